@@ -1,0 +1,93 @@
+"""The Typer application and the one place where errors become exit codes."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Sequence
+
+import typer
+
+from ffplan import __version__
+from ffplan.errors import EXIT_INPUT, FfplanError
+
+__all__ = ["app", "main", "fail"]
+
+app = typer.Typer(
+    name="ffplan",
+    help=(
+        "Manoeuvre planner for car-like vehicles by function fitting "
+        "(Wang & Cartmell, Robotica 1998): parallel transfers, reverse parking, "
+        "moving off, lane change, overtaking.\n\n"
+        "Lengths are metres, angles degrees. Exit codes: 0 feasible, 1 infeasible "
+        "(an answer, with the reason), 2 bad input."
+    ),
+    epilog="Example: ffplan xmin --vehicle car --curve all",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+    context_settings={"help_option_names": ["-h", "--help"]},
+)
+
+
+def _version(value: bool) -> None:
+    if value:
+        sys.stdout.write(f"ffplan {__version__}\n")
+        raise typer.Exit(0)
+
+
+@app.callback()
+def _root(
+    version: bool = typer.Option(
+        False, "--version", callback=_version, is_eager=True, help="Print the version and exit."
+    ),
+) -> None:
+    """Manoeuvre planner for car-like vehicles by function fitting."""
+
+
+def fail(message: str, code: int = EXIT_INPUT) -> "typer.Exit":
+    """Print one error line on stderr and return the Exit to raise."""
+    sys.stderr.write(f"ffplan: error: {message}\n")
+    return typer.Exit(code)
+
+
+def _one_line(text: str) -> str:
+    return " ".join(part.strip() for part in text.strip().splitlines() if part.strip())
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    """Run the CLI; every error is one line on stderr and an exit code, never a traceback."""
+    try:  # typer >= 0.26 vendors click
+        from typer._click import exceptions as click_errors
+    except ImportError:  # pragma: no cover - older typer depends on click
+        from click import exceptions as click_errors
+
+    command = typer.main.get_command(app)
+    args = list(sys.argv[1:] if argv is None else argv)
+    try:
+        result = command.main(args=args, prog_name="ffplan", standalone_mode=False)
+    except click_errors.UsageError as exc:
+        if type(exc).__name__ == "NoArgsIsHelpError" and exc.ctx is not None:
+            sys.stdout.write(exc.ctx.get_help() + "\n")
+            sys.exit(0)
+        hint = ""
+        if exc.ctx is not None and not isinstance(exc, click_errors.NoSuchOption):
+            hint = f" (see '{exc.ctx.command_path} --help')"
+        sys.stderr.write(f"ffplan: error: {_one_line(exc.format_message())}{hint}\n")
+        sys.exit(EXIT_INPUT)
+    except click_errors.ClickException as exc:
+        sys.stderr.write(f"ffplan: error: {_one_line(exc.format_message())}\n")
+        sys.exit(EXIT_INPUT)
+    except FfplanError as exc:
+        sys.stderr.write(f"ffplan: error: {_one_line(str(exc))}\n")
+        sys.exit(exc.exit_code)
+    except (typer.Abort, click_errors.Abort if hasattr(click_errors, "Abort") else typer.Abort):
+        sys.stderr.write("ffplan: interrupted\n")
+        sys.exit(130)
+    except KeyboardInterrupt:
+        sys.stderr.write("ffplan: interrupted\n")
+        sys.exit(130)
+    except BrokenPipeError:
+        # The reader of stdout went away (``ffplan ... | head``): not an error of ours.
+        sys.stderr.close()
+        sys.exit(0)
+    sys.exit(result if isinstance(result, int) else 0)

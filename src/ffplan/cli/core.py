@@ -1,0 +1,271 @@
+"""Commands of the core: ``xmin``, ``path``, ``plot``, ``vehicles``."""
+
+from __future__ import annotations
+
+import math
+from enum import Enum
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from ffplan.cli.app import app, fail
+from ffplan.cli.options import (
+    CurveName,
+    CurveOrAll,
+    JsonOpt,
+    MaxSteerOpt,
+    OffsetOpt,
+    VehicleOpt,
+    VehiclesDirOpt,
+    curve_names,
+    load_vehicle,
+    positive_length,
+)
+from ffplan.errors import EXIT_INFEASIBLE, EXIT_OK
+
+PLOT_SUFFIXES = (".png", ".svg", ".pdf")
+
+
+@app.command(epilog="Example: ffplan xmin --vehicle truck --curve all --json")
+def xmin(
+    vehicle: VehicleOpt = "car",
+    curve: Annotated[
+        CurveOrAll, typer.Option("--curve", "-c", case_sensitive=False, help="Fitting curve, or all three.")
+    ] = CurveOrAll.all,
+    offset: OffsetOpt = None,
+    max_steer: MaxSteerOpt = None,
+    vehicles_dir: VehiclesDirOpt = None,
+    json: JsonOpt = False,
+) -> None:
+    """Minimum transfer length X_min of each curve for a vehicle's steering limit (paper §4.2, eq. 19-23).
+
+    X_min is the length at which the largest steering angle along the parallel
+    transfer equals the limit: eq. 22 (cubic) and eq. 23 (cosine) in closed
+    form, the exact threshold for the quintic. k1 = x/X is where the steering
+    peaks, k2 = X_min/Y.
+    """
+    from ffplan.output import dumps_json
+    from ffplan.steering import x_min_for
+
+    car = load_vehicle(vehicle, vehicles_dir, offset=offset, max_steer_deg=max_steer)
+    results = [x_min_for(car, name) for name in curve_names(curve)]
+    if json:
+        typer.echo(dumps_json([r.as_dict() for r in results]))
+        return
+    from ffplan.output import console, fmt, table
+
+    rows = [
+        [
+            r.curve.name,
+            r.curve.x_min_equation.split(" ")[0],
+            fmt(r.r_min),
+            fmt(r.x_min),
+            fmt(r.k1, 4),
+            fmt(r.k2, 4),
+            "continuous" if r.curve.continuous_steering else "set at standstill (eq. 8)",
+        ]
+        for r in results
+    ]
+    title = (
+        f"X_min for {car.name}: L = {car.wheelbase:g} m, φmax = {car.max_steer_deg:g}°, "
+        f"Y = {results[0].offset:g} m, R_min = {car.r_min:.3f} m"
+    )
+    console().print(
+        table(
+            title,
+            [("curve", "left"), "eq.", "R_min [m]", "X_min [m]", "k1 = x/X", "k2 = X/Y", ("end steering", "left")],
+            rows,
+            caption="k1: where the steering peaks (0 = at both ends); steering at X_min equals the limit.",
+        )
+    )
+
+
+@app.command(epilog="Example: ffplan path --curve quintic --length 6.5 --offset 2.4 -o path.csv")
+def path(
+    curve: Annotated[CurveName, typer.Option("--curve", "-c", case_sensitive=False, help="Fitting curve.")] = CurveName.quintic,
+    length: Annotated[
+        Optional[float],
+        typer.Option("--length", "-x", metavar="X", callback=positive_length, help="Transfer length X, m (default: X_min of the curve)."),
+    ] = None,
+    offset: OffsetOpt = None,
+    vehicle: VehicleOpt = "car",
+    max_steer: MaxSteerOpt = None,
+    step: Annotated[
+        float, typer.Option("--step", metavar="DS", callback=positive_length, help="Sample spacing along x, m.")
+    ] = 0.1,
+    output: Annotated[
+        Optional[Path], typer.Option("--output", "-o", metavar="FILE", help="Write the CSV here (default: stdout).")
+    ] = None,
+    vehicles_dir: VehiclesDirOpt = None,
+) -> None:
+    """The sampled path of a parallel transfer as CSV: x, y, heading_deg, curvature, radius, steer_deg.
+
+    Heading θ = atan y' (eq. 2), curvature κ = y''/(1+y'²)^1.5 (eq. 4), steering
+    φ = atan(L·κ) (eq. 3, 5), for forward travel. If the path needs more
+    steering than the vehicle has, the path is still written and the command
+    says so on stderr and exits 1.
+    """
+    import numpy as np
+
+    from ffplan.curves import ParallelTransfer, get_curve
+    from ffplan.output import write_csv
+    from ffplan.steering import peak_steer, sample_path, x_min_for
+
+    car = load_vehicle(vehicle, vehicles_dir, offset=offset, max_steer_deg=max_steer)
+    fit = get_curve(curve.value)
+    limit = x_min_for(car, fit)
+    transfer = ParallelTransfer(fit, limit.x_min if length is None else length, car.offset)
+    if transfer.length / step > 1e6:
+        raise fail(f"option --step: {step:g} m gives more than a million samples over {transfer.length:g} m; use a larger step")
+    samples = sample_path(transfer, car.wheelbase, step)
+    with np.errstate(divide="ignore"):
+        radius = np.where(samples.curvature == 0.0, np.inf, 1.0 / samples.curvature)
+    write_csv(
+        {
+            "x": samples.x,
+            "y": samples.y,
+            "heading_deg": np.degrees(samples.heading),
+            "curvature": samples.curvature,
+            "radius": radius,
+            "steer_deg": np.degrees(samples.steer),
+        },
+        output,
+    )
+    peak = peak_steer(transfer, car.wheelbase)
+    if peak.steer > car.max_steer * (1.0 + 1e-12):
+        import sys
+
+        sys.stderr.write(
+            f"ffplan: infeasible: the {fit.name} path of length {transfer.length:.3f} m and offset "
+            f"{transfer.offset:.3f} m needs {peak.steer_deg:.2f}° of steering at x = {peak.x:.3f} m; "
+            f"{car.name} allows {car.max_steer_deg:g}° (X_min = {limit.x_min:.3f} m)\n"
+        )
+        raise typer.Exit(EXIT_INFEASIBLE)
+
+
+class PlotKind(str, Enum):
+    curves = "curves"
+    heading = "heading"
+    steering = "steering"
+    k1k2 = "k1k2"
+
+
+@app.command(epilog="Example: ffplan plot steering --vehicle car --length 6 -o fig5.png")
+def plot(
+    kind: Annotated[PlotKind, typer.Argument(case_sensitive=False, help="curves (Fig. 3), heading (Fig. 4), steering (Fig. 5) or k1k2 (Fig. 7).")],
+    output: Annotated[Path, typer.Option("--output", "-o", metavar="FILE", help="Output file: .png, .svg or .pdf.")],
+    vehicle: VehicleOpt = "car",
+    length: Annotated[
+        float, typer.Option("--length", "-x", metavar="X", callback=positive_length, help="Transfer length X, m (the paper's figures use 6).")
+    ] = 6.0,
+    offset: OffsetOpt = None,
+    max_steer: MaxSteerOpt = None,
+    vehicles_dir: VehiclesDirOpt = None,
+) -> None:
+    """Draw the paper's Figures 3, 4, 5 and 7 for a vehicle: the three curves, their heading, the steering they need, and eq. 20.
+
+    The defaults reproduce the paper's figures: X = 6 m, Y = 2.4 m, L = 2.4 m (the car).
+    """
+    if output.suffix.lower() not in PLOT_SUFFIXES:
+        raise fail(f"option --output: unsupported file type '{output.suffix or output.name}'; use .png, .svg or .pdf")
+    car = load_vehicle(vehicle, vehicles_dir, offset=offset, max_steer_deg=max_steer)
+    from ffplan import plotting
+
+    drawers = {
+        PlotKind.curves: plotting.plot_curves,
+        PlotKind.heading: plotting.plot_heading,
+        PlotKind.steering: plotting.plot_steering,
+        PlotKind.k1k2: plotting.plot_k1k2,
+    }
+    figure = plotting.new_figure()
+    drawers[kind](car, length=length, ax=figure.gca())
+    plotting.save_figure(figure, output)
+
+
+vehicles_app = typer.Typer(
+    help="List the vehicle profiles found, or show one.",
+    invoke_without_command=True,
+    no_args_is_help=False,
+    context_settings={"help_option_names": ["-h", "--help"]},
+)
+app.add_typer(vehicles_app, name="vehicles")
+
+
+@vehicles_app.callback(invoke_without_command=True, epilog="Example: ffplan vehicles --vehicles-dir ./my-vehicles")
+def vehicles_list(
+    ctx: typer.Context,
+    vehicles_dir: VehiclesDirOpt = None,
+    json: JsonOpt = False,
+) -> None:
+    """List the vehicle profiles found: built-in, in --vehicles-dir or in $FFPLAN_VEHICLES."""
+    if ctx.invoked_subcommand is not None:
+        ctx.obj = {"vehicles_dir": vehicles_dir}
+        return
+    import sys
+
+    from ffplan.output import console, dumps_json, fmt, table
+    from ffplan.profiles import list_profiles
+
+    found, errors = list_profiles(vehicles_dir)
+    for error in errors:
+        sys.stderr.write(f"ffplan: error: {error}\n")
+    if json:
+        typer.echo(dumps_json([v.as_dict() for v in found]))
+    else:
+        rows = [
+            [
+                v.name,
+                v.source,
+                fmt(v.width, 2),
+                fmt(v.wheelbase, 2),
+                fmt(v.front_overhang, 2),
+                fmt(v.rear_overhang, 2),
+                fmt(v.length, 2),
+                fmt(v.max_steer_deg, 1),
+                fmt(v.r_min),
+                fmt(v.offset, 2),
+            ]
+            for v in found
+        ]
+        console().print(
+            table(
+                "Vehicle profiles",
+                [("name", "left"), ("source", "left"), "W", "L", "TF", "TB", "TL", "φmax [°]", "R_min", "Y"],
+                rows,
+                caption="Lengths in metres; R_min = L / tan φmax.",
+            )
+        )
+    if errors:
+        raise typer.Exit(2)
+
+
+@vehicles_app.command("show", epilog="Example: ffplan vehicles show truck --json")
+def vehicles_show(
+    ctx: typer.Context,
+    name: Annotated[str, typer.Argument(metavar="NAME|FILE", help="Profile name or YAML file.")],
+    vehicles_dir: VehiclesDirOpt = None,
+    json: JsonOpt = False,
+) -> None:
+    """Print one vehicle profile with its derived quantities."""
+    from ffplan.output import console, dumps_json, fmt, table
+
+    parent_dir = (ctx.obj or {}).get("vehicles_dir")
+    car = load_vehicle(name, vehicles_dir or parent_dir, option="NAME")
+    if json:
+        typer.echo(dumps_json(car.as_dict()))
+        return
+    rows = [
+        ["description", car.description or "—", ""],
+        ["source", car.source, ""],
+        ["width", fmt(car.width), "W, m"],
+        ["front_overhang", fmt(car.front_overhang), "TF, m"],
+        ["wheelbase", fmt(car.wheelbase), "L, m"],
+        ["rear_overhang", fmt(car.rear_overhang), "TB, m"],
+        ["length", fmt(car.length), "TL = TF + L + TB, m"],
+        ["max_steer_deg", fmt(car.max_steer_deg, 2), "φmax, degrees"],
+        ["offset", fmt(car.offset), "default lateral offset Y, m"],
+        ["track", fmt(car.track_width), "rear track, m" + (" (= width: not given)" if car.track is None else "")],
+        ["r_min", fmt(car.r_min), "R_min = L / tan φmax, m (eq. 3)"],
+    ]
+    console().print(table(f"Vehicle {car.name}", [("field", "left"), "value", ("meaning", "left")], rows))

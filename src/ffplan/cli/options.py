@@ -1,0 +1,142 @@
+"""Options shared by the commands, their validation, and vehicle loading.
+
+Every numeric option is checked by a callback, so that a bad value is one line
+naming the option and what would be valid (exit 2).
+"""
+
+from __future__ import annotations
+
+import math
+from enum import Enum
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from ffplan.errors import FieldError, OptionError
+from ffplan.vehicle import Vehicle, check_length, check_steer_deg
+
+__all__ = [
+    "CurveName",
+    "CurveOrAll",
+    "VehicleOpt",
+    "VehiclesDirOpt",
+    "OffsetOpt",
+    "MaxSteerOpt",
+    "JsonOpt",
+    "positive_length",
+    "non_negative_length",
+    "steer_limit",
+    "load_vehicle",
+    "curve_names",
+]
+
+
+class CurveName(str, Enum):
+    """A fitting curve (``triangular`` is the paper's name for ``cosine``)."""
+
+    quintic = "quintic"
+    cubic = "cubic"
+    cosine = "cosine"
+    triangular = "triangular"
+
+
+class CurveOrAll(str, Enum):
+    quintic = "quintic"
+    cubic = "cubic"
+    cosine = "cosine"
+    triangular = "triangular"
+    all = "all"
+
+
+def curve_names(choice: "CurveOrAll | CurveName") -> list[str]:
+    """Canonical curve names selected by a ``--curve`` value."""
+    if choice.value == "all":
+        return ["quintic", "cubic", "cosine"]
+    return ["cosine" if choice.value == "triangular" else choice.value]
+
+
+def positive_length(value: Optional[float]) -> Optional[float]:
+    """Callback: a positive, finite length in metres (or None when not given)."""
+    if value is None:
+        return None
+    try:
+        return check_length(value, "value")
+    except FieldError as exc:
+        raise typer.BadParameter(exc.message) from None
+
+
+def non_negative_length(value: Optional[float]) -> Optional[float]:
+    """Callback: a finite length ≥ 0 in metres (a clearance, a distance)."""
+    if value is None:
+        return None
+    if not math.isfinite(value) or value < 0.0:
+        raise typer.BadParameter(f"must be a finite number of metres >= 0, got {value!r}")
+    return value
+
+
+def steer_limit(value: Optional[float]) -> Optional[float]:
+    """Callback: a steering limit in degrees, strictly between 0 and 90."""
+    if value is None:
+        return None
+    try:
+        return check_steer_deg(value, "value")
+    except FieldError as exc:
+        raise typer.BadParameter(exc.message) from None
+
+
+VehicleOpt = Annotated[
+    str,
+    typer.Option(
+        "--vehicle",
+        "-v",
+        metavar="NAME|FILE",
+        help="Vehicle profile: a built-in name (car, truck, robot), a name in --vehicles-dir, or a YAML file.",
+    ),
+]
+VehiclesDirOpt = Annotated[
+    Optional[Path],
+    typer.Option(
+        "--vehicles-dir",
+        metavar="DIR",
+        help="Directory of extra vehicle profiles (<name>.yaml); replaces $FFPLAN_VEHICLES.",
+    ),
+]
+OffsetOpt = Annotated[
+    Optional[float],
+    typer.Option(
+        "--offset",
+        "-y",
+        metavar="Y",
+        callback=positive_length,
+        help="Lateral offset Y of the transfer, m (default: the vehicle profile's offset).",
+    ),
+]
+MaxSteerOpt = Annotated[
+    Optional[float],
+    typer.Option(
+        "--max-steer",
+        metavar="DEG",
+        callback=steer_limit,
+        help="Steering limit φmax, degrees, in (0, 90) (default: the vehicle profile's).",
+    ),
+]
+JsonOpt = Annotated[bool, typer.Option("--json", help="Print JSON on stdout instead of a table.")]
+
+
+def load_vehicle(
+    spec: str,
+    vehicles_dir: Path | None = None,
+    *,
+    offset: float | None = None,
+    max_steer_deg: float | None = None,
+    option: str = "--vehicle",
+) -> Vehicle:
+    """The vehicle named by ``--vehicle``, with ``--offset`` / ``--max-steer`` applied."""
+    from ffplan.profiles import resolve_vehicle
+
+    try:
+        vehicle = resolve_vehicle(spec, vehicles_dir)
+    except FieldError as exc:
+        raise OptionError(option, exc.message) from None
+    return vehicle.with_overrides(offset=offset, max_steer_deg=max_steer_deg)

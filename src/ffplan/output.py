@@ -1,0 +1,150 @@
+"""Rendering of result objects: JSON, CSV and rich tables; atomic file writes.
+
+Nothing here plans. JSON goes to stdout with nothing else on it (scripts parse
+it); tables are for people. Files are written atomically: to a temporary file
+in the same directory, renamed over the target only when complete, so that an
+interrupted run never leaves a half-written file under the final name.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import csv
+import io
+import json
+import math
+import os
+import sys
+import tempfile
+from collections.abc import Iterator, Mapping, Sequence
+from pathlib import Path
+from typing import IO, Any
+
+import numpy as np
+
+__all__ = ["to_jsonable", "dumps_json", "atomic_writer", "write_text", "csv_text", "write_csv", "fmt"]
+
+
+def to_jsonable(value: Any) -> Any:
+    """Convert numpy scalars and arrays, tuples and non-finite floats (to None) for JSON."""
+    if isinstance(value, Mapping):
+        return {str(k): to_jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [to_jsonable(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return [to_jsonable(v) for v in value.tolist()]
+    if isinstance(value, (bool, np.bool_)):
+        return bool(value)
+    if isinstance(value, (int, np.integer)):
+        return int(value)
+    if isinstance(value, (float, np.floating)):
+        number = float(value)
+        return number if math.isfinite(number) else None
+    return value
+
+
+def dumps_json(value: Any, *, indent: int | None = 2) -> str:
+    """JSON text of ``value`` (non-finite numbers become null; strictly valid JSON)."""
+    return json.dumps(to_jsonable(value), indent=indent, allow_nan=False, ensure_ascii=False)
+
+
+def _file_mode(target: Path) -> int:
+    """The mode a new file would get (0o666 less the umask), or the target's own if it exists."""
+    try:
+        return target.stat().st_mode & 0o7777
+    except FileNotFoundError:
+        umask = os.umask(0)
+        os.umask(umask)
+        return 0o666 & ~umask
+
+
+@contextlib.contextmanager
+def atomic_writer(path: Path | str, mode: str = "w", newline: str | None = None) -> Iterator[IO[Any]]:
+    """Open a temporary file beside ``path``; rename it to ``path`` only if the block succeeds."""
+    target = Path(path)
+    directory = target.parent if str(target.parent) else Path(".")
+    fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
+    try:
+        if "b" in mode:
+            handle: IO[Any] = os.fdopen(fd, mode)
+        else:
+            handle = os.fdopen(fd, mode, encoding="utf-8", newline=newline)
+        with handle:
+            yield handle
+        os.chmod(tmp_name, _file_mode(target))
+        os.replace(tmp_name, target)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp_name)
+        raise
+
+
+def write_text(text: str, path: Path | str | None) -> None:
+    """Write ``text`` to ``path`` atomically, or to stdout when ``path`` is None or ``-``."""
+    if path is None or str(path) == "-":
+        sys.stdout.write(text)
+        sys.stdout.flush()
+        return
+    with atomic_writer(path) as handle:
+        handle.write(text)
+
+
+def _cell(value: Any, digits: int) -> str:
+    if isinstance(value, (float, np.floating)):
+        number = float(value)
+        if math.isnan(number):
+            return ""
+        if math.isinf(number):
+            return "inf" if number > 0 else "-inf"
+        return f"{number:.{digits}f}"
+    return str(value)
+
+
+def csv_text(columns: Mapping[str, Sequence[Any] | np.ndarray], digits: int = 6) -> str:
+    """CSV text with a header row from equal-length columns (floats to ``digits`` decimals)."""
+    names = list(columns)
+    arrays = [np.asarray(columns[name]) for name in names]
+    lengths = {len(a) for a in arrays}
+    if len(lengths) > 1:
+        raise ValueError(f"columns of unequal length: {dict(zip(names, map(len, arrays)))}")
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(names)
+    for row in zip(*(a.tolist() for a in arrays)):
+        writer.writerow([_cell(v, digits) for v in row])
+    return buffer.getvalue()
+
+
+def write_csv(columns: Mapping[str, Sequence[Any] | np.ndarray], path: Path | str | None, digits: int = 6) -> None:
+    """Write columns as CSV to ``path`` (atomically) or stdout."""
+    write_text(csv_text(columns, digits), path)
+
+
+def fmt(value: float | None, digits: int = 3, unit: str = "") -> str:
+    """A number for a table cell: fixed decimals, '—' for None or non-finite."""
+    if value is None or not math.isfinite(float(value)):
+        return "—"
+    return f"{float(value):.{digits}f}{unit}"
+
+
+def console(stderr: bool = False):  # -> rich.console.Console
+    """A rich console on stdout (or stderr); wide when not a terminal, so tables do not wrap in logs."""
+    from rich.console import Console
+
+    stream = sys.stderr if stderr else sys.stdout
+    width = None if stream.isatty() else int(os.environ.get("COLUMNS", "160"))
+    return Console(file=stream, width=width, highlight=False, soft_wrap=False)
+
+
+def table(title: str, columns: Sequence[str | tuple[str, str]], rows: Sequence[Sequence[str]], caption: str | None = None):
+    """A rich Table; a column given as (header, 'left') is left-justified, others right."""
+    from rich import box
+    from rich.table import Table
+
+    result = Table(title=title, caption=caption, box=box.SIMPLE_HEAD, title_justify="left", caption_justify="left")
+    for column in columns:
+        header, justify = column if isinstance(column, tuple) else (column, "right")
+        result.add_column(header, justify=justify)
+    for row in rows:
+        result.add_row(*row)
+    return result

@@ -1,0 +1,311 @@
+"""Vehicle profiles: YAML files, their validation, and where they are found.
+
+This is the only module that imports ``yaml``. A profile is a mapping with the
+fields below (metres and degrees); the field names are a contract that other
+tools write to::
+
+    name: car                 # required; the file must be <name>.yaml in a profile directory
+    description: ...          # optional free text
+    width: 1.6                # W
+    front_overhang: 0.6       # TF
+    wheelbase: 2.4            # L
+    rear_overhang: 0.8        # TB
+    length: 3.8               # optional TL; must equal TF + L + TB within 1 mm
+    max_steer_deg: 40         # φmax, in (0, 90)
+    offset: 2.4               # default lateral offset Y of a parallel transfer
+    track: 1.5                # optional rear track; defaults to the width
+
+Profiles are looked up by name in, first, the directory given by
+``--vehicles-dir`` (or else the directories in ``FFPLAN_VEHICLES``, separated
+by ``os.pathsep``), then the built-in profiles shipped inside the package.
+A ``--vehicle`` value that names an existing file, or ends in ``.yaml``/``.yml``,
+is read as a path.
+"""
+
+from __future__ import annotations
+
+import difflib
+import functools
+import os
+import re
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import yaml
+
+from ffplan.errors import FieldError, InputError, ProfileError
+from ffplan.vehicle import Vehicle, check_length
+
+__all__ = [
+    "ENV_VAR",
+    "REQUIRED_FIELDS",
+    "OPTIONAL_FIELDS",
+    "ProfileDir",
+    "builtin_dir",
+    "profile_dirs",
+    "load_profile",
+    "resolve_vehicle",
+    "list_profiles",
+    "builtin_names",
+]
+
+ENV_VAR = "FFPLAN_VEHICLES"
+REQUIRED_FIELDS = ("name", "width", "front_overhang", "wheelbase", "rear_overhang", "max_steer_deg", "offset")
+OPTIONAL_FIELDS = ("description", "length", "track")
+_ALL_FIELDS = REQUIRED_FIELDS + OPTIONAL_FIELDS
+_NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+_LENGTH_TOLERANCE = 1e-3  # m, between `length` and TF + L + TB
+_SUFFIXES = (".yaml", ".yml")
+
+
+@dataclass(frozen=True)
+class ProfileDir:
+    """A directory searched for profiles, and how it was named (for messages)."""
+
+    path: Path
+    label: str  # "built-in", "--vehicles-dir" or "FFPLAN_VEHICLES"
+
+
+def builtin_dir() -> Path:
+    """The directory of the built-in profiles inside the installed package.
+
+    Running from a source checkout without installing, the top-level
+    ``vehicles/`` directory is used instead.
+    """
+    packaged = Path(__file__).resolve().parent / "vehicles"
+    if packaged.is_dir():
+        return packaged
+    return Path(__file__).resolve().parents[2] / "vehicles"
+
+
+def profile_dirs(vehicles_dir: Path | str | None = None, environ: dict[str, str] | None = None) -> list[ProfileDir]:
+    """The directories searched for profiles, in order of precedence.
+
+    ``vehicles_dir`` (the ``--vehicles-dir`` option) replaces ``FFPLAN_VEHICLES``;
+    the built-in profiles are always searched last.
+    """
+    env = os.environ if environ is None else environ
+    dirs: list[ProfileDir] = []
+    if vehicles_dir is not None:
+        path = Path(vehicles_dir)
+        if not path.is_dir():
+            raise InputError(f"option --vehicles-dir: no such directory '{path}'")
+        dirs.append(ProfileDir(path, "--vehicles-dir"))
+    elif env.get(ENV_VAR):
+        for part in env[ENV_VAR].split(os.pathsep):
+            if not part:
+                continue
+            path = Path(part)
+            if not path.is_dir():
+                raise InputError(f"environment variable {ENV_VAR}: no such directory '{path}'")
+            dirs.append(ProfileDir(path, ENV_VAR))
+    dirs.append(ProfileDir(builtin_dir(), "built-in"))
+    return dirs
+
+
+class _StrictLoader(yaml.SafeLoader):
+    """Safe YAML (no object construction) that refuses duplicate keys."""
+
+
+def _construct_mapping(loader: _StrictLoader, node: yaml.MappingNode, deep: bool = False) -> dict:
+    seen: dict[object, yaml.Node] = {}
+    for key_node, _ in node.value:
+        key = loader.construct_object(key_node, deep=deep)
+        if key in seen:
+            raise yaml.constructor.ConstructorError(
+                None, None, f"duplicate key '{key}'", key_node.start_mark
+            )
+        seen[key] = key_node
+    return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+
+
+_StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+
+
+def _read_yaml(path: Path) -> object:
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ProfileError(path, None, "no such file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ProfileError(path, None, f"cannot be read ({exc.__class__.__name__}: {exc})") from None
+    try:
+        return yaml.load(text, Loader=_StrictLoader)  # noqa: S506 - a SafeLoader subclass
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
+        problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        raise ProfileError(path, None, f"malformed YAML{where}: {problem}") from None
+
+
+def _unknown_key_message(key: str) -> str:
+    close = difflib.get_close_matches(key, _ALL_FIELDS, n=1, cutoff=0.6)
+    hint = f"; did you mean '{close[0]}'?" if close else f"; valid fields are {', '.join(_ALL_FIELDS)}"
+    return f"unknown field{hint}"
+
+
+def vehicle_from_mapping(data: object, source: str | Path) -> Vehicle:
+    """Validate a parsed profile mapping and build the :class:`Vehicle`.
+
+    Raises
+    ------
+    ProfileError
+        Naming ``source`` and the first offending field.
+    """
+    if not isinstance(data, dict):
+        kind = "empty" if data is None else f"a {type(data).__name__}"
+        raise ProfileError(source, None, f"must be a mapping of field: value, got {kind}")
+    for key in data:
+        if not isinstance(key, str):
+            raise ProfileError(source, str(key), "field names must be strings")
+        if key not in _ALL_FIELDS:
+            raise ProfileError(source, key, _unknown_key_message(key))
+    missing = [name for name in REQUIRED_FIELDS if name not in data]
+    if missing:
+        raise ProfileError(source, missing[0], f"missing (required fields: {', '.join(REQUIRED_FIELDS)})")
+    name = data["name"]
+    if not isinstance(name, str) or not _NAME_RE.match(name):
+        raise ProfileError(source, "name", f"must be a word of letters, digits, '_', '-' or '.', got {name!r}")
+    description = data.get("description", "")
+    if description is None:
+        description = ""
+    if not isinstance(description, str):
+        raise ProfileError(source, "description", f"must be text, got {description!r}")
+    try:
+        vehicle = Vehicle(
+            name=name,
+            width=data["width"],
+            front_overhang=data["front_overhang"],
+            wheelbase=data["wheelbase"],
+            rear_overhang=data["rear_overhang"],
+            max_steer_deg=data["max_steer_deg"],
+            offset=data["offset"],
+            track=data.get("track"),
+            description=description,
+            source=str(source),
+        )
+    except FieldError as exc:
+        raise ProfileError(source, exc.field, exc.message) from None
+    if "length" in data:
+        try:
+            length = check_length(data["length"], "length")
+        except FieldError as exc:
+            raise ProfileError(source, "length", exc.message) from None
+        if abs(length - vehicle.length) > _LENGTH_TOLERANCE:
+            raise ProfileError(
+                source,
+                "length",
+                f"{length:g} m does not equal front_overhang + wheelbase + rear_overhang = "
+                f"{vehicle.length:g} m (tolerance 1 mm); correct it or leave it out",
+            )
+    return vehicle
+
+
+@functools.lru_cache(maxsize=256)
+def _load_cached(path: str, _mtime_ns: int, _size: int, label: str) -> Vehicle:
+    vehicle = vehicle_from_mapping(_read_yaml(Path(path)), path)
+    if label == "built-in":
+        vehicle = replace(vehicle, source="built-in")
+    return vehicle
+
+
+def load_profile(path: Path | str, *, label: str = "file") -> Vehicle:
+    """Read and validate one profile file (cached on path and modification time)."""
+    path = Path(path)
+    try:
+        stat = path.stat()
+    except FileNotFoundError:
+        raise ProfileError(path, None, "no such file") from None
+    except OSError as exc:
+        raise ProfileError(path, None, f"cannot be read ({exc})") from None
+    if not path.is_file():
+        raise ProfileError(path, None, "is not a file")
+    return _load_cached(str(path), stat.st_mtime_ns, stat.st_size, label)
+
+
+def _profile_files(directory: Path) -> Iterator[Path]:
+    for child in sorted(directory.iterdir()):
+        if child.suffix in _SUFFIXES and child.is_file():
+            yield child
+
+
+def _find_in(directory: ProfileDir, name: str) -> Path | None:
+    for suffix in _SUFFIXES:
+        candidate = directory.path / f"{name}{suffix}"
+        if candidate.is_file():
+            return candidate
+    return None
+
+
+def _load_named(path: Path, directory: ProfileDir) -> Vehicle:
+    vehicle = load_profile(path, label=directory.label)
+    if vehicle.name != path.stem:
+        raise ProfileError(
+            path, "name", f"'{vehicle.name}' does not match the file name '{path.name}'; rename one of them"
+        )
+    return vehicle
+
+
+def _looks_like_path(spec: str) -> bool:
+    return spec.endswith(_SUFFIXES) or "/" in spec or os.sep in spec or Path(spec).is_file()
+
+
+def available_names(dirs: Iterable[ProfileDir]) -> list[str]:
+    """Names of the profiles in ``dirs`` (without loading them)."""
+    names: set[str] = set()
+    for directory in dirs:
+        names.update(path.stem for path in _profile_files(directory.path))
+    return sorted(names)
+
+
+def resolve_vehicle(spec: str, vehicles_dir: Path | str | None = None) -> Vehicle:
+    """The vehicle named ``spec`` (a profile name or a path to a YAML file).
+
+    Raises
+    ------
+    FieldError
+        Field ``vehicle``, when no profile of that name exists (lists the known names).
+    ProfileError
+        When the profile file exists but is invalid.
+    """
+    if not spec:
+        raise FieldError("vehicle", "must name a profile or a YAML file")
+    if _looks_like_path(spec):
+        path = Path(spec)
+        if not path.exists():
+            raise FieldError("vehicle", f"no such profile file '{spec}'")
+        return load_profile(path)
+    dirs = profile_dirs(vehicles_dir)
+    for directory in dirs:
+        found = _find_in(directory, spec)
+        if found is not None:
+            return _load_named(found, directory)
+    known = available_names(dirs)
+    close = difflib.get_close_matches(spec, known, n=1)
+    hint = f"did you mean '{close[0]}'? " if close else ""
+    raise FieldError(
+        "vehicle", f"no vehicle '{spec}'; {hint}known: {', '.join(known)} (or give a path to a YAML file)"
+    )
+
+
+def list_profiles(vehicles_dir: Path | str | None = None) -> tuple[list[Vehicle], list[ProfileError]]:
+    """Every profile found, first of each name in order of precedence, and the files that failed."""
+    vehicles: list[Vehicle] = []
+    errors: list[ProfileError] = []
+    seen: set[str] = set()
+    for directory in profile_dirs(vehicles_dir):
+        for path in _profile_files(directory.path):
+            if path.stem in seen:
+                continue
+            seen.add(path.stem)
+            try:
+                vehicles.append(_load_named(path, directory))
+            except ProfileError as exc:
+                errors.append(exc)
+    return vehicles, errors
+
+
+def builtin_names() -> list[str]:
+    """Names of the built-in profiles."""
+    return available_names([ProfileDir(builtin_dir(), "built-in")])

@@ -1,0 +1,153 @@
+"""The vehicle: a rectangle body on a kinematic bicycle.
+
+The reference point is the middle of the rear axle (paper §2, Fig. 1). Along
+the body axis the vehicle runs from the rear bumper, ``rear_overhang`` behind
+the rear axle, to the front bumper, ``front_overhang`` ahead of the front axle;
+the wheelbase L separates the axles. All lengths are metres; the steering limit
+is given in degrees (``max_steer_deg``) and used in radians (``max_steer``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+from numbers import Real
+
+from ffplan.errors import FieldError
+
+__all__ = ["Vehicle", "check_length", "check_steer_deg"]
+
+
+def check_length(value: object, name: str) -> float:
+    """Return ``value`` as a float if it is a positive, finite length in metres.
+
+    Raises
+    ------
+    FieldError
+        Naming ``name``, when the value is not a number, not finite or not > 0.
+    """
+    if isinstance(value, bool) or not isinstance(value, Real):
+        raise FieldError(name, f"must be a number of metres, got {value!r}")
+    number = float(value)
+    if not math.isfinite(number) or number <= 0.0:
+        raise FieldError(name, f"must be a positive finite number of metres, got {value!r}")
+    return number
+
+
+def check_steer_deg(value: object, name: str) -> float:
+    """Return ``value`` as a float if it is a steering limit strictly between 0° and 90°."""
+    if isinstance(value, bool) or not isinstance(value, Real):
+        raise FieldError(name, f"must be a number of degrees, got {value!r}")
+    number = float(value)
+    if not math.isfinite(number) or not 0.0 < number < 90.0:
+        raise FieldError(name, f"must be between 0 and 90 degrees (exclusive), got {value!r}")
+    return number
+
+
+@dataclass(frozen=True, slots=True)
+class Vehicle:
+    """A car-like vehicle (paper Table I, Fig. 6).
+
+    Parameters
+    ----------
+    name : str
+        Profile name (``car``, ``truck``, ``robot`` are built in).
+    width : float
+        W, body width, m.
+    front_overhang : float
+        TF, distance from the front axle to the front bumper, m.
+    wheelbase : float
+        L, distance between the axles, m.
+    rear_overhang : float
+        TB, distance from the rear axle to the rear bumper, m.
+    max_steer_deg : float
+        φmax, steering limit of the front wheels, degrees, in (0, 90).
+    offset : float
+        Default lateral offset Y of a parallel transfer, m (Table I).
+    track : float or None
+        Rear track width (between the rear wheel contact points), m. When
+        None, the body width is used: the kerb-side rear wheel is then traced
+        at the body's side, the conservative choice against the kerb.
+    description : str
+        Free text.
+    source : str
+        Where the profile came from ("built-in" or a file path).
+    """
+
+    name: str
+    width: float
+    front_overhang: float
+    wheelbase: float
+    rear_overhang: float
+    max_steer_deg: float
+    offset: float
+    track: float | None = None
+    description: str = ""
+    source: str = field(default="", compare=False)
+
+    def __post_init__(self) -> None:
+        for name in ("width", "front_overhang", "wheelbase", "rear_overhang", "offset"):
+            object.__setattr__(self, name, check_length(getattr(self, name), name))
+        object.__setattr__(self, "max_steer_deg", check_steer_deg(self.max_steer_deg, "max_steer_deg"))
+        if self.track is not None:
+            track = check_length(self.track, "track")
+            if track > self.width + 1e-9:
+                raise FieldError("track", f"must not exceed the body width {self.width:g} m, got {track:g}")
+            object.__setattr__(self, "track", track)
+
+    # -- derived quantities -------------------------------------------------
+    @property
+    def length(self) -> float:
+        """TL = TF + L + TB, the overall length, m (Table I)."""
+        return self.front_overhang + self.wheelbase + self.rear_overhang
+
+    @property
+    def max_steer(self) -> float:
+        """φmax in radians."""
+        return math.radians(self.max_steer_deg)
+
+    @property
+    def r_min(self) -> float:
+        """Minimum turning radius of the rear-axle midpoint, R_min = L / tan φmax (eq. 3), m."""
+        return self.wheelbase / math.tan(self.max_steer)
+
+    @property
+    def kappa_max(self) -> float:
+        """Largest path curvature the steering allows, 1 / R_min = tan φmax / L, 1/m."""
+        return math.tan(self.max_steer) / self.wheelbase
+
+    @property
+    def track_width(self) -> float:
+        """Rear track used for the wheel contact point: ``track``, or the body width if not given."""
+        return self.width if self.track is None else self.track
+
+    @property
+    def front_reach(self) -> float:
+        """L + TF, the distance from the rear axle to the front bumper, m (eq. 24)."""
+        return self.wheelbase + self.front_overhang
+
+    def with_overrides(self, *, offset: float | None = None, max_steer_deg: float | None = None) -> "Vehicle":
+        """This vehicle with a different default offset Y and/or steering limit."""
+        changes: dict[str, float] = {}
+        if offset is not None:
+            changes["offset"] = offset
+        if max_steer_deg is not None:
+            changes["max_steer_deg"] = max_steer_deg
+        return replace(self, **changes) if changes else self
+
+    def as_dict(self) -> dict[str, object]:
+        """The profile fields and derived quantities, for JSON output."""
+        return {
+            "name": self.name,
+            "description": self.description,
+            "source": self.source,
+            "width": self.width,
+            "front_overhang": self.front_overhang,
+            "wheelbase": self.wheelbase,
+            "rear_overhang": self.rear_overhang,
+            "length": self.length,
+            "max_steer_deg": self.max_steer_deg,
+            "offset": self.offset,
+            "track": self.track_width,
+            "r_min": self.r_min,
+        }

@@ -1,0 +1,164 @@
+"""The core commands as a user runs them: exit codes, messages, and the JSON/CSV contracts."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+
+import pytest
+
+from conftest import assert_input_error
+from ffplan.steering import x_min
+
+XMIN_KEYS = {"vehicle", "curve", "offset", "wheelbase", "max_steer_deg", "r_min", "x_min", "k1", "k2"}
+
+
+def test_xmin_json_contract_from_another_directory(ffplan_sub):
+    run = ffplan_sub("xmin", "--vehicle", "car", "--curve", "all", "--json")
+    assert run.code == 0, run.err
+    rows = json.loads(run.out)  # stdout is nothing but JSON
+    assert [r["curve"] for r in rows] == ["quintic", "cubic", "cosine"]
+    for row in rows:
+        assert XMIN_KEYS <= row.keys()
+        assert row["vehicle"] == "car" and row["offset"] == 2.4 and row["wheelbase"] == 2.4
+        assert row["r_min"] == pytest.approx(2.4 / math.tan(math.radians(40)))
+        assert row["k2"] == pytest.approx(row["x_min"] / row["offset"])
+    cosine = rows[2]
+    assert cosine["x_min"] == pytest.approx(math.pi * math.sqrt(2.4 * 2.4 / (2 * math.tan(math.radians(40)))))
+    assert run.err == ""
+
+
+def test_xmin_table_lists_each_curve(ffplan_sub):
+    run = ffplan_sub("xmin", "--vehicle", "truck")
+    assert run.code == 0
+    for name in ("quintic", "cubic", "cosine", "R_min", "X_min"):
+        assert name in run.out
+    assert "7.389" in run.out  # R_min of the truck
+
+
+def test_xmin_overrides_and_alias(ffplan):
+    run = ffplan("xmin", "--curve", "triangular", "--offset", "3", "--max-steer", "30", "--json")
+    assert run.code == 0
+    (row,) = json.loads(run.out)
+    assert row["curve"] == "cosine" and row["offset"] == 3.0 and row["max_steer_deg"] == 30.0
+    assert row["x_min"] == pytest.approx(x_min("cosine", wheelbase=2.4, offset=3, max_steer_deg=30).x_min)
+
+
+@pytest.mark.parametrize(
+    "args,needles",
+    [
+        (["--offset", "-1"], ["--offset", "positive"]),
+        (["--offset", "0"], ["--offset", "positive"]),
+        (["--offset", "nan"], ["--offset", "finite"]),
+        (["--offset", "inf"], ["--offset", "finite"]),
+        (["--offset", "abc"], ["--offset"]),
+        (["--max-steer", "90"], ["--max-steer", "between 0 and 90"]),
+        (["--max-steer", "0"], ["--max-steer", "between 0 and 90"]),
+        (["--curve", "spline"], ["--curve", "quintic", "cosine"]),
+        (["--vehicle", "bus"], ["--vehicle", "known: car, robot, truck"]),
+        (["--vehicle", "nowhere.yaml"], ["--vehicle", "no such profile file"]),
+        (["--vehicles-dir", "/no/such/dir"], ["--vehicles-dir", "no such directory"]),
+        (["--frobnicate"], ["--frobnicate"]),
+    ],
+)
+def test_xmin_bad_options(ffplan, args, needles):
+    assert_input_error(ffplan("xmin", *args), *needles)
+
+
+def test_bad_profile_file_is_one_line_naming_file_and_field(ffplan_sub, tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: bad\nwidth: 1.6\nfront_overhang: 0.6\nwheel_base: 2.4\nrear_overhang: 0.8\nmax_steer_deg: 40\noffset: 2\n")
+    run = ffplan_sub("xmin", "--vehicle", str(bad))
+    assert_input_error(run, str(bad), "field 'wheel_base'", "did you mean 'wheelbase'")
+
+
+def test_environment_directory_of_profiles(ffplan_sub, tmp_path):
+    d = tmp_path / "fleet"
+    d.mkdir()
+    (d / "van.yaml").write_text("name: van\nwidth: 2\nfront_overhang: 0.9\nwheelbase: 3.3\nrear_overhang: 1.1\nmax_steer_deg: 35\noffset: 2.8\n")
+    run = ffplan_sub("xmin", "--vehicle", "van", "--json", env={"FFPLAN_VEHICLES": str(d)})
+    assert run.code == 0, run.err
+    assert json.loads(run.out)[0]["vehicle"] == "van"
+    listing = ffplan_sub("vehicles", "--json", env={"FFPLAN_VEHICLES": str(d)})
+    assert {v["name"] for v in json.loads(listing.out)} == {"car", "robot", "truck", "van"}
+
+
+def test_vehicles_list_and_show(ffplan):
+    run = ffplan("vehicles")
+    assert run.code == 0
+    for name in ("car", "truck", "robot", "built-in", "R_min"):
+        assert name in run.out
+    shown = ffplan("vehicles", "show", "robot", "--json")
+    data = json.loads(shown.out)
+    assert data["wheelbase"] == 1.1 and data["length"] == pytest.approx(1.5)
+    assert_input_error(ffplan("vehicles", "show", "bus"), "no vehicle 'bus'")
+
+
+def _csv(text):
+    return list(csv.DictReader(io.StringIO(text)))
+
+
+def test_path_csv_meets_the_boundary_conditions(ffplan):
+    run = ffplan("path", "--curve", "quintic", "--length", "6.5", "--offset", "2.4", "--step", "0.5")
+    assert run.code == 0, run.err
+    rows = _csv(run.out)
+    assert {"x", "y", "heading_deg", "curvature", "steer_deg"} <= rows[0].keys()
+    assert float(rows[0]["x"]) == 0 and float(rows[-1]["x"]) == pytest.approx(6.5)
+    assert float(rows[-1]["y"]) == pytest.approx(2.4)
+    assert float(rows[0]["steer_deg"]) == 0 and float(rows[-1]["steer_deg"]) == pytest.approx(0, abs=1e-9)
+    assert len(rows) == 14
+
+
+def test_path_defaults_to_x_min_and_writes_a_file(ffplan, tmp_path):
+    out = tmp_path / "p.csv"
+    run = ffplan("path", "--curve", "cosine", "-o", str(out))
+    assert run.code == 0 and run.out == ""
+    rows = _csv(out.read_text())
+    assert float(rows[-1]["x"]) == pytest.approx(x_min("cosine", wheelbase=2.4, offset=2.4, max_steer_deg=40).x_min, abs=1e-6)
+    assert abs(float(rows[0]["steer_deg"])) == pytest.approx(40.0, abs=1e-6)
+
+
+def test_path_that_needs_too_much_steering_is_an_answer_with_exit_1(ffplan):
+    run = ffplan("path", "--curve", "cubic", "--length", "6.0")
+    assert run.code == 1
+    needed = math.degrees(math.atan(6 * 2.4 * 2.4 / 6.0**2))  # eq. 22 solved for φ at X = 6
+    limit = x_min("cubic", wheelbase=2.4, offset=2.4, max_steer_deg=40).x_min
+    assert f"needs {needed:.2f}°" in run.err and "allows 40" in run.err and f"X_min = {limit:.3f}" in run.err
+    assert "Traceback" not in run.err
+    assert _csv(run.out)  # the path itself is still given
+
+
+def test_plot_writes_each_figure(ffplan_sub, tmp_path):
+    for kind, ext in (("curves", "png"), ("heading", "svg"), ("steering", "pdf"), ("k1k2", "png")):
+        out = tmp_path / f"{kind}.{ext}"
+        run = ffplan_sub("plot", kind, "-o", str(out))
+        assert run.code == 0, run.err
+        head = out.read_bytes()[:8]
+        assert head.startswith({"png": b"\x89PNG", "svg": b"<?xml", "pdf": b"%PDF"}[ext])
+    assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith(".")) == []  # no temp files left
+
+
+def test_plot_rejects_unknown_extension_and_kind(ffplan):
+    assert_input_error(ffplan("plot", "steering", "-o", "fig.jpg"), "--output", ".png, .svg or .pdf")
+    assert_input_error(ffplan("plot", "spiral", "-o", "fig.png"), "spiral")
+
+
+def test_version_and_help_everywhere(ffplan_sub):
+    from ffplan import __version__
+
+    run = ffplan_sub("--version")
+    assert run.code == 0 and run.out.strip() == f"ffplan {__version__}"
+    for command in (["xmin"], ["path"], ["plot"], ["vehicles"], ["vehicles", "show"]):
+        help_run = ffplan_sub(*command, "--help")
+        assert help_run.code == 0, command
+        assert "Example: ffplan" in help_run.out, command
+
+
+def test_module_entry_point(tmp_path):
+    import subprocess
+    import sys
+
+    proc = subprocess.run([sys.executable, "-m", "ffplan", "xmin", "--json"], cwd=tmp_path, capture_output=True, text=True)
+    assert proc.returncode == 0 and json.loads(proc.stdout)

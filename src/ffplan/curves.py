@@ -331,6 +331,16 @@ class ParallelTransfer:
         """Slope ratio r = Y/X = 1/k2."""
         return self.offset / self.length
 
+    @property
+    def x_start(self) -> float:
+        """Where the curve starts along its own x axis (0)."""
+        return 0.0
+
+    @property
+    def x_end(self) -> float:
+        """Where the curve ends along its own x axis (X)."""
+        return self.length
+
     def _u(self, x: ArrayLike) -> FloatArray:
         return np.asarray(x, dtype=float) / self.length
 

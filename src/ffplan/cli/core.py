@@ -171,12 +171,13 @@ def plot(
         raise fail(f"option --output: unsupported file type '{output.suffix or output.name}'; use .png, .svg or .pdf")
     car = load_vehicle(vehicle, vehicles_dir, offset=offset, max_steer_deg=max_steer)
     from ffplan import plotting
+    from ffplan.plotting import paper
 
     drawers = {
-        PlotKind.curves: plotting.plot_curves,
-        PlotKind.heading: plotting.plot_heading,
-        PlotKind.steering: plotting.plot_steering,
-        PlotKind.k1k2: plotting.plot_k1k2,
+        PlotKind.curves: paper.plot_curves,
+        PlotKind.heading: paper.plot_heading,
+        PlotKind.steering: paper.plot_steering,
+        PlotKind.k1k2: paper.plot_k1k2,
     }
     figure = plotting.new_figure()
     drawers[kind](car, length=length, ax=figure.gca())

@@ -1,15 +1,8 @@
-"""Figures: matplotlib drawings of result objects. Imported only by commands that draw.
-
-Each ``plot_*`` function takes an optional ``ax`` (a new figure when None),
-draws on it and returns what it drew, in the manner of python-control. The
-figures follow the paper: Fig. 3 (the curves), Fig. 4 (heading), Fig. 5
-(steering), Fig. 7 (eq. 20, k1 against k2).
-"""
+"""The paper's figures: Fig. 3 (the curves), Fig. 4 (heading), Fig. 5 (steering), Fig. 7 (eq. 20)."""
 
 from __future__ import annotations
 
 import math
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -18,43 +11,12 @@ from ffplan.curves import CURVES, ParallelTransfer, quintic_k2_of_k1
 from ffplan.steering import curvature, heading, x_min_for
 from ffplan.vehicle import Vehicle
 
-__all__ = ["new_figure", "save_figure", "plot_curves", "plot_heading", "plot_steering", "plot_k1k2"]
+from ffplan.plotting import axes_or_new as _axes
+
+__all__ = ["plot_curves", "plot_heading", "plot_steering", "plot_k1k2"]
 
 _COLOURS = {"quintic": "tab:blue", "cubic": "tab:orange", "cosine": "tab:green"}
 _SAMPLES = 601
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def new_figure(width: float = 7.0, height: float = 4.5):
-    """A new figure with one axes (Agg backend: no display needed)."""
-    plt = _pyplot()
-    figure, _ = plt.subplots(figsize=(width, height), layout="constrained")
-    return figure
-
-
-def save_figure(figure: Any, path: Path | str) -> None:
-    """Save as PNG, SVG or PDF by the extension, atomically; close the figure."""
-    from ffplan.output import atomic_writer
-
-    path = Path(path)
-    fmt = path.suffix.lower().lstrip(".")
-    try:
-        with atomic_writer(path, "wb") as handle:
-            figure.savefig(handle, format=fmt, dpi=150)
-    finally:
-        _pyplot().close(figure)
-
-
-def _axes(ax: Any) -> Any:
-    return new_figure().gca() if ax is None else ax
 
 
 def _transfers(vehicle: Vehicle, length: float) -> list[ParallelTransfer]:

@@ -1,0 +1,179 @@
+"""The vehicle body, the points the paper traces, and distances between the body and obstacles.
+
+Body frame: ``a`` forward along the body axis from the rear-axle midpoint,
+``l`` to the vehicle's left. The body is the rectangle −TB ≤ a ≤ L + TF,
+|l| ≤ W/2 (paper Fig. 8); its corners are kept counter-clockwise:
+front_right, front_left, rear_left, rear_right. A pose (x, y, heading) places
+the body frame in the scene, ``heading`` being the direction the front points.
+
+The paper traces six points (Figs. 9-11): the rear-axle midpoint, the right
+rear wheel's contact point (at l = −track/2) and the four corners. In every
+scene of ffplan the kerb, where there is one, is on the vehicle's right.
+
+Obstacles are axis-aligned rectangles (:class:`Rect`). :func:`signed_distance`
+is exact for convex polygons: the Euclidean distance between body and
+obstacle when they are apart, minus the penetration depth (the shortest
+translation that separates them, by the separating-axis theorem) when they
+overlap, so that it is continuous through contact and zero at a graze.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ffplan.vehicle import Vehicle
+
+__all__ = [
+    "CORNERS",
+    "TRACKED_POINTS",
+    "body_points",
+    "tracked_points",
+    "place",
+    "body_corners",
+    "Rect",
+    "signed_distance",
+    "point_rect_distance",
+    "minimize_along",
+]
+
+FloatArray = NDArray[np.float64]
+
+#: Corner names, counter-clockwise in the body frame.
+CORNERS = ("front_right", "front_left", "rear_left", "rear_right")
+#: The six points the paper traces, in output order.
+TRACKED_POINTS = ("rear_axle", "rear_right_wheel", "front_left", "front_right", "rear_left", "rear_right")
+
+
+def body_points(vehicle: Vehicle) -> FloatArray:
+    """The body corners in the body frame, shape (4, 2), in the order of :data:`CORNERS`."""
+    front = vehicle.wheelbase + vehicle.front_overhang
+    rear = -vehicle.rear_overhang
+    half = 0.5 * vehicle.width
+    return np.array([[front, -half], [front, half], [rear, half], [rear, -half]])
+
+
+def tracked_points(vehicle: Vehicle) -> dict[str, tuple[float, float]]:
+    """The six traced points in the body frame (a, l), by name (:data:`TRACKED_POINTS`)."""
+    corners = dict(zip(CORNERS, map(tuple, body_points(vehicle))))
+    points = {"rear_axle": (0.0, 0.0), "rear_right_wheel": (0.0, -0.5 * vehicle.track_width)}
+    return {name: points.get(name) or corners[name] for name in TRACKED_POINTS}
+
+
+def place(points: ArrayLike, x: ArrayLike, y: ArrayLike, heading: ArrayLike) -> FloatArray:
+    """Body-frame points (k, 2) at poses (n,) → scene coordinates, shape (n, k, 2)."""
+    pts = np.asarray(points, dtype=float)
+    x = np.asarray(x, dtype=float)[..., None]
+    y = np.asarray(y, dtype=float)[..., None]
+    heading = np.asarray(heading, dtype=float)[..., None]
+    c, s = np.cos(heading), np.sin(heading)
+    a, l = pts[:, 0], pts[:, 1]
+    return np.stack([x + c * a - s * l, y + s * a + c * l], axis=-1)
+
+
+def body_corners(vehicle: Vehicle, x: ArrayLike, y: ArrayLike, heading: ArrayLike) -> FloatArray:
+    """The body's corners at poses (n,), shape (n, 4, 2), counter-clockwise."""
+    return place(body_points(vehicle), x, y, heading)
+
+
+@dataclass(frozen=True, slots=True)
+class Rect:
+    """An axis-aligned rectangular obstacle (a parked car, a kerb), m."""
+
+    name: str
+    x_min: float
+    x_max: float
+    y_min: float
+    y_max: float
+
+    def shifted(self, dx: float = 0.0, dy: float = 0.0) -> "Rect":
+        return Rect(self.name, self.x_min + dx, self.x_max + dx, self.y_min + dy, self.y_max + dy)
+
+    def corners(self) -> FloatArray:
+        """Shape (4, 2), counter-clockwise from (x_min, y_min)."""
+        return np.array(
+            [[self.x_min, self.y_min], [self.x_max, self.y_min], [self.x_max, self.y_max], [self.x_min, self.y_max]]
+        )
+
+    def as_dict(self) -> dict[str, object]:
+        return {"name": self.name, "x_min": self.x_min, "x_max": self.x_max, "y_min": self.y_min, "y_max": self.y_max}
+
+
+def point_rect_distance(points: ArrayLike, rect: Rect) -> FloatArray:
+    """Euclidean distance from points (..., 2) to the rectangle (0 inside)."""
+    p = np.asarray(points, dtype=float)
+    dx = np.maximum(np.maximum(rect.x_min - p[..., 0], p[..., 0] - rect.x_max), 0.0)
+    dy = np.maximum(np.maximum(rect.y_min - p[..., 1], p[..., 1] - rect.y_max), 0.0)
+    return np.hypot(dx, dy)
+
+
+def _point_segment_distance(p: FloatArray, a: FloatArray, b: FloatArray) -> FloatArray:
+    ab = b - a
+    t = np.clip(np.sum((p - a) * ab, axis=-1) / np.maximum(np.sum(ab * ab, axis=-1), 1e-300), 0.0, 1.0)
+    closest = a + t[..., None] * ab
+    return np.linalg.norm(p - closest, axis=-1)
+
+
+def signed_distance(quads: ArrayLike, rect: Rect) -> FloatArray:
+    """Signed distance between convex quadrilaterals (n, 4, 2) and ``rect``, shape (n,).
+
+    Positive: the Euclidean gap. Negative: minus the penetration depth. Zero: touching.
+    """
+    q = np.asarray(quads, dtype=float)
+    corners = rect.corners()
+    # separating-axis test on the rectangle's axes and the quadrilateral's two edge directions
+    edges = np.roll(q, -1, axis=-2) - q  # (n, 4, 2)
+    normals = np.stack([-edges[..., 1], edges[..., 0]], axis=-1)[..., :2, :]  # (n, 2, 2)
+    normals = normals / np.linalg.norm(normals, axis=-1, keepdims=True)
+    unit = np.broadcast_to(np.eye(2), q.shape[:-2] + (2, 2))
+    axes = np.concatenate([unit, normals], axis=-2)  # (n, 4, 2)
+    proj_q = np.einsum("nkd,nad->nak", q.reshape(-1, 4, 2), axes.reshape(-1, 4, 2))
+    proj_r = np.einsum("kd,nad->nak", corners, axes.reshape(-1, 4, 2))
+    overlap = np.minimum(proj_q.max(-1) - proj_r.min(-1), proj_r.max(-1) - proj_q.min(-1))  # (n, 4)
+    penetration = overlap.min(axis=-1).reshape(q.shape[:-2])
+    # exact distance when apart: vertex-to-edge in both directions
+    d_q = point_rect_distance(q, rect).min(axis=-1)
+    a = q[..., None, :, :]
+    b = np.roll(q, -1, axis=-2)[..., None, :, :]
+    p = corners[None, :, None, :] if q.ndim == 3 else corners[:, None, :]
+    d_r = _point_segment_distance(p, a, b).min(axis=(-1, -2))
+    apart = np.minimum(d_q, d_r)
+    return np.where(penetration > 0.0, -penetration, apart)
+
+
+def minimize_along(
+    func: Callable[[FloatArray], FloatArray], lo: float, hi: float, samples: int = 401, iterations: int = 60
+) -> tuple[float, float]:
+    """Minimum of a piecewise-smooth ``func`` over [lo, hi]: (argmin, min).
+
+    ``func`` maps an array of parameters to an array of values. A uniform grid
+    of ``samples`` brackets the smallest value; golden-section search refines
+    it within the neighbouring grid cells.
+    """
+    grid = np.linspace(lo, hi, samples)
+    values = func(grid)
+    i = int(np.argmin(values))
+    best_t, best_v = float(grid[i]), float(values[i])
+    a, b = float(grid[max(i - 1, 0)]), float(grid[min(i + 1, samples - 1)])
+    ratio = (math.sqrt(5.0) - 1.0) / 2.0
+    c, d = b - ratio * (b - a), a + ratio * (b - a)
+    fc, fd = func(np.array([c, d]))
+    for _ in range(iterations):
+        if fc < fd:
+            b, d, fd = d, c, fc
+            c = b - ratio * (b - a)
+            fc = float(func(np.array([c]))[0])
+        else:
+            a, c, fc = c, d, fd
+            d = a + ratio * (b - a)
+            fd = float(func(np.array([d]))[0])
+        if b - a < 1e-13 * max(1.0, abs(a)):
+            break
+    for t, v in ((c, fc), (d, fd)):
+        if v < best_v:
+            best_t, best_v = float(t), float(v)
+    return best_t, best_v

@@ -37,6 +37,7 @@ __all__ = [
     "body_corners",
     "Rect",
     "signed_distance",
+    "signed_distance_to_box",
     "point_rect_distance",
     "minimize_along",
 ]
@@ -119,30 +120,42 @@ def _point_segment_distance(p: FloatArray, a: FloatArray, b: FloatArray) -> Floa
 
 
 def signed_distance(quads: ArrayLike, rect: Rect) -> FloatArray:
-    """Signed distance between convex quadrilaterals (n, 4, 2) and ``rect``, shape (n,).
+    """Signed distance between convex quadrilaterals (..., 4, 2) and ``rect``, shape (...).
 
     Positive: the Euclidean gap. Negative: minus the penetration depth. Zero: touching.
     """
+    return signed_distance_to_box(quads, rect.x_min, rect.x_max, rect.y_min, rect.y_max)
+
+
+def signed_distance_to_box(
+    quads: ArrayLike, x_min: ArrayLike, x_max: ArrayLike, y_min: ArrayLike, y_max: ArrayLike
+) -> FloatArray:
+    """:func:`signed_distance` to axis-aligned boxes given by bounds that broadcast with ``quads[..., 0, 0]``."""
     q = np.asarray(quads, dtype=float)
-    corners = rect.corners()
-    # separating-axis test on the rectangle's axes and the quadrilateral's two edge directions
-    edges = np.roll(q, -1, axis=-2) - q  # (n, 4, 2)
-    normals = np.stack([-edges[..., 1], edges[..., 0]], axis=-1)[..., :2, :]  # (n, 2, 2)
+    bounds = [np.asarray(v, dtype=float) for v in (x_min, x_max, y_min, y_max)]
+    lead = np.broadcast_shapes(q.shape[:-2], *(b.shape for b in bounds))
+    q = np.broadcast_to(q, lead + q.shape[-2:])
+    x0, x1, y0, y1 = (np.broadcast_to(b, lead) for b in bounds)
+    box = np.stack(
+        [np.stack([x0, y0], -1), np.stack([x1, y0], -1), np.stack([x1, y1], -1), np.stack([x0, y1], -1)], axis=-2
+    )  # (..., 4, 2)
+    # separating-axis test on the box's axes and the quadrilateral's two edge directions
+    edges = np.roll(q, -1, axis=-2) - q
+    normals = np.stack([-edges[..., :2, 1], edges[..., :2, 0]], axis=-1)
     normals = normals / np.linalg.norm(normals, axis=-1, keepdims=True)
-    unit = np.broadcast_to(np.eye(2), q.shape[:-2] + (2, 2))
-    axes = np.concatenate([unit, normals], axis=-2)  # (n, 4, 2)
-    proj_q = np.einsum("nkd,nad->nak", q.reshape(-1, 4, 2), axes.reshape(-1, 4, 2))
-    proj_r = np.einsum("kd,nad->nak", corners, axes.reshape(-1, 4, 2))
-    overlap = np.minimum(proj_q.max(-1) - proj_r.min(-1), proj_r.max(-1) - proj_q.min(-1))  # (n, 4)
-    penetration = overlap.min(axis=-1).reshape(q.shape[:-2])
-    # exact distance when apart: vertex-to-edge in both directions
-    d_q = point_rect_distance(q, rect).min(axis=-1)
+    axes = np.concatenate([np.broadcast_to(np.eye(2), lead + (2, 2)), normals], axis=-2)  # (..., 4, 2)
+    proj_q = np.einsum("...kd,...ad->...ak", q, axes)
+    proj_b = np.einsum("...kd,...ad->...ak", box, axes)
+    overlap = np.minimum(proj_q.max(-1) - proj_b.min(-1), proj_b.max(-1) - proj_q.min(-1))
+    penetration = overlap.min(axis=-1)
+    # exact distance when apart: quad vertices to the box, box vertices to the quad's edges
+    dx = np.maximum(np.maximum(x0[..., None] - q[..., 0], q[..., 0] - x1[..., None]), 0.0)
+    dy = np.maximum(np.maximum(y0[..., None] - q[..., 1], q[..., 1] - y1[..., None]), 0.0)
+    d_q = np.hypot(dx, dy).min(axis=-1)
     a = q[..., None, :, :]
     b = np.roll(q, -1, axis=-2)[..., None, :, :]
-    p = corners[None, :, None, :] if q.ndim == 3 else corners[:, None, :]
-    d_r = _point_segment_distance(p, a, b).min(axis=(-1, -2))
-    apart = np.minimum(d_q, d_r)
-    return np.where(penetration > 0.0, -penetration, apart)
+    d_b = _point_segment_distance(box[..., :, None, :], a, b).min(axis=(-1, -2))
+    return np.where(penetration > 0.0, -penetration, np.minimum(d_q, d_b))
 
 
 def minimize_along(

@@ -1,0 +1,397 @@
+"""The exact collision geometry of a parallel transfer among parked cars, vectorised over rows.
+
+This is the engine behind reverse parking and moving off (paper §4.3) and the
+batch runner: every function takes arrays of shape (R,) — one row per case —
+and returns arrays of shape (R,), so that many cases cost a few numpy calls.
+
+Scene (the paper's Fig. 8; the frame of every CSV and JSON of ``ffplan park``):
+the origin is the rear-axle midpoint at the start, x points the way the
+vehicle reverses, y towards the kerb. The rear-axle midpoint follows the
+transfer y = f(x) from (0, 0) to (X, Y) while the front points towards −x
+(heading θ + π, θ = atan f'). A body point (a forward, l left) is then at
+
+    (x − a·cos θ + l·sin θ,  y − a·sin θ − l·cos θ)                      (eq. 24)
+
+so that the front right corner P (a = L + TF, l = −W/2) is the paper's eq. 24.
+Parked cars have their kerb-side edge on the moving vehicle's final kerb-side
+edge, y = Y + W/2, and span y ∈ [Y + W/2 − Wp, Y + W/2] (the *parked strip*).
+Car 1 ends at x = Δx1 (its rear edge), car 2 begins at x = Δx1 + Δx2.
+
+Limits with a clearance c ≥ 0 kept to both cars (the shortest distance between
+the body and a car at any moment, as a driver means it):
+
+* Δx1_max(c): car 1, slid towards +x, first comes within c of the body at
+  Δx1 = min over the manoeuvre of ``reach(u)``, the smallest x of the body
+  inflated by c within the parked strip. Exact: the first contact of a
+  rectangle inflated by a disc (a rounded rectangle) sliding along x with a
+  convex polygon is a body vertex against the rounded front of the car, or a
+  body edge tangent to the disc around one of the car's two rear corners;
+  ``reach`` is the least of those closed-form candidates.
+* the front of car 2 must lie at or beyond p2_min(c) = max over the manoeuvre of
+  the largest x of the inflated body within the strip (the mirror image);
+* Δx2_min(c) = p2_min(c) − Δx1_max(c), the smallest gap: the start offset is
+  the largest allowed and car 2 is as close as allowed (eq. 30-31, with the
+  clearance applied consistently; eq. 31's "− 0.05" is a sign slip, NOTES.md).
+
+The minimum over the manoeuvre is found on a grid of the path parameter
+u = x/X, then refined by golden-section search between the neighbouring grid
+points, to ~1e-9 m.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ffplan.curves import Curve
+
+__all__ = ["TransferGeometry", "Limits", "golden_minimise"]
+
+FloatArray = NDArray[np.float64]
+_INF = np.inf
+#: Grid over u = x/X on which the extremes are bracketed, and golden-section steps after it:
+#: the bracket (2 grid cells) shrinks to ~1e-8 of u, i.e. well under a micrometre of length.
+SAMPLES = 48
+ITERATIONS = 32
+_GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
+
+
+def golden_minimise(func, lo: FloatArray, hi: FloatArray, iterations: int) -> tuple[FloatArray, FloatArray]:
+    """Golden-section search, vectorised: minimise ``func`` over [lo, hi] elementwise.
+
+    ``func`` takes an array of parameters shaped like ``lo`` and returns values
+    of the same shape. Returns (argmin, min) after ``iterations`` steps (the
+    bracket shrinks by 0.618 per step); the bracket's ends are candidates too.
+    """
+    a, b = lo.copy(), hi.copy()
+    c = b - _GOLDEN * (b - a)
+    d = a + _GOLDEN * (b - a)
+    fc, fd = func(c), func(d)
+    for _ in range(iterations):
+        left = fc < fd  # the minimum lies in [a, d]
+        b = np.where(left, d, b)
+        a = np.where(left, a, c)
+        keep = np.where(left, c, d)  # the surviving interior point
+        fkeep = np.where(left, fc, fd)
+        new = np.where(left, b - _GOLDEN * (b - a), a + _GOLDEN * (b - a))
+        fnew = func(new)
+        c = np.where(left, new, keep)
+        fc = np.where(left, fnew, fkeep)
+        d = np.where(left, keep, new)
+        fd = np.where(left, fkeep, fnew)
+    best_u = np.where(fc < fd, c, d)
+    best_f = np.minimum(fc, fd)
+    for end in (lo, hi):
+        f_end = func(end)
+        better = f_end < best_f
+        best_u = np.where(better, end, best_u)
+        best_f = np.where(better, f_end, best_f)
+    return best_u, best_f
+
+
+def _vertex_reach(vx: FloatArray, vy: FloatArray, ya: FloatArray, yb: FloatArray, c: FloatArray, side: float) -> FloatArray:
+    """Where the rounded end of a box over the strip [ya, yb], inflated by c, meets the vertex (vx, vy).
+
+    ``side`` −1: the box lies towards −x and its end is at the returned x;
+    +1: towards +x. ±inf when the vertex lies outside the inflated strip.
+    """
+    delta = np.maximum(np.maximum(ya - vy, vy - yb), 0.0)
+    return np.where(delta <= c, vx + side * np.sqrt(np.maximum(c * c - delta * delta, 0.0)), -side * _INF)
+
+
+def _edge_reach(px, py, nx, ny, ex, ey, lo, hi, yq, c, side):
+    """Where a box end whose corner slides along y = yq comes within c of an edge (first contact).
+
+    The edge is the points p + t·(ex, ey), lo ≤ t ≤ hi (a unit direction), with
+    unit outward normal (nx, ny) facing the box (side·nx < 0 is required). The
+    corner (x, yq) is then at distance c from the edge's line on the outer side,
+    and the foot of the perpendicular must lie on the edge.
+    """
+    usable = side * nx < -1e-12
+    safe = np.where(usable, nx, -side)
+    x = px + (c - (yq - py) * ny) / safe
+    t = (x - c * nx - px) * ex + (yq - c * ny - py) * ey
+    ok = usable & (t >= lo) & (t <= hi)
+    return np.where(ok, x, -side * _INF)
+
+
+@dataclass(frozen=True)
+class Limits:
+    """Limits of a transfer among parked cars, arrays of shape (R,), metres (see module docstring).
+
+    Attributes
+    ----------
+    start_offset_max : Δx1_max(c), the largest start offset that clears car 1 by c.
+    car2_front_min : the nearest the front of car 2 may be, p2_min(c).
+    gap_min : Δx2_min(c) = p2_min(c) − Δx1_max(c).
+    body_y_max, body_y_min : the highest and lowest y the body reaches (kerb side, road side).
+    corner_offset : the paper's Δx1_max from corner P grazing corner Q (eq. 27-28), NaN
+        when P never reaches the parked strip.
+    u_car1, u_car2 : where along the path (x/X) the car-1 and car-2 limits bind.
+    """
+
+    start_offset_max: FloatArray
+    car2_front_min: FloatArray
+    gap_min: FloatArray
+    body_y_max: FloatArray
+    body_y_min: FloatArray
+    corner_offset: FloatArray
+    u_car1: FloatArray
+    u_car2: FloatArray
+
+
+class TransferGeometry:
+    """Rows of (vehicle, parked car, transfer) for one curve; see the module docstring.
+
+    Parameters
+    ----------
+    curve : Curve
+    length, offset : array_like, shape (R,)
+        X and Y, m.
+    wheelbase, front_overhang, rear_overhang, width : array_like, shape (R,)
+        L, TF, TB, W of the moving vehicle, m.
+    parked_width : array_like, shape (R,)
+        Wp, width of the parked cars, m.
+    """
+
+    def __init__(self, curve: Curve, length: ArrayLike, offset: ArrayLike, wheelbase: ArrayLike,
+                 front_overhang: ArrayLike, rear_overhang: ArrayLike, width: ArrayLike, parked_width: ArrayLike) -> None:
+        arrays = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float)) for v in
+                                       (length, offset, wheelbase, front_overhang, rear_overhang, width, parked_width)))
+        self.curve = curve
+        self.X, self.Y, self.L, self.TF, self.TB, self.W, self.Wp = arrays
+        if np.any(self.Y <= 0.0) or np.any(self.X <= 0.0):
+            raise ValueError("TransferGeometry needs X > 0 and Y > 0 (heading in [0, π/2))")
+        self.strip_low = self.Y + 0.5 * self.W - self.Wp  # y of the parked cars' road-side edge
+        self.strip_high = self.Y + 0.5 * self.W  # y of the parked line (kerb-side edge)
+
+    @property
+    def rows(self) -> int:
+        return self.X.shape[0]
+
+    def pose(self, u: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray, FloatArray]:
+        """Rear-axle midpoint (x, y) and cos θ, sin θ of the path heading at u = x/X, shape (R, k).
+
+        θ = atan f' lies in [0, π/2) for every transfer here (Y > 0, f monotone).
+        """
+        col = (slice(None),) + (None,) * (u.ndim - 1)
+        X, Y = self.X[col], self.Y[col]
+        slope = Y / X * self.curve.g1(u)
+        cos = 1.0 / np.sqrt(1.0 + slope * slope)
+        return X * u, Y * self.curve.g(u), cos, slope * cos
+
+    def corners(self, u: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Body corners at path parameters u, shape (R, k) → x, y of shape (R, k, 4).
+
+        Order: front_right, front_left, rear_left, rear_right (counter-clockwise).
+        """
+        col = (slice(None),) + (None,) * (u.ndim - 1)
+        x, y, cos, sin = (v[..., None] for v in self.pose(u))
+        front = (self.L + self.TF)[col][..., None]
+        rear = -self.TB[col][..., None]
+        half = 0.5 * self.W[col][..., None]
+        a = np.concatenate(np.broadcast_arrays(front, front, rear, rear), axis=-1)
+        l = np.concatenate(np.broadcast_arrays(-half, half, half, -half), axis=-1)
+        return x - a * cos + l * sin, y - a * sin - l * cos
+
+    def vertices(self, u: FloatArray) -> dict[str, tuple[FloatArray, FloatArray]]:
+        """The corners (x, y) at path parameters u, shape (R, k), by name: p(a, l) = (x − a·cos + l·sin, y − a·sin − l·cos)."""
+        col = (slice(None),) + (None,) * (u.ndim - 1)
+        x, y, cos, sin = self.pose(u)
+        F, B, h = (self.L + self.TF)[col], self.TB[col], 0.5 * self.W[col]
+        return {
+            "front_right": (x - F * cos - h * sin, y - F * sin + h * cos),
+            "front_left": (x - F * cos + h * sin, y - F * sin - h * cos),
+            "rear_left": (x + B * cos + h * sin, y + B * sin - h * cos),
+            "rear_right": (x + B * cos - h * sin, y + B * sin + h * cos),
+        }
+
+    def take(self, rows: NDArray[np.int_]) -> "TransferGeometry":
+        """The sub-problem of the given rows."""
+        return TransferGeometry(self.curve, self.X[rows], self.Y[rows], self.L[rows], self.TF[rows],
+                                self.TB[rows], self.W[rows], self.Wp[rows])
+
+    def _profiles(self, u: FloatArray, clearance: FloatArray, which: tuple[bool, bool] = (True, True)):
+        """car1(u), car2(u), body y max(u), body y min(u) at path parameters u (R, k).
+
+        car1: the x at which car 1's rear edge first comes within c of the body
+        in this pose (only the body's −x-facing features can be touched first:
+        the front edge, the kerb-side edge and their three vertices; θ ∈ [0, π/2)).
+        car2: the same for the front edge of car 2 from +x (rear edge, road-side edge).
+        """
+        col = (slice(None),) + (None,) * (u.ndim - 1)
+        x, y, cos, sin = self.pose(u)
+        F, B, h = (self.L + self.TF)[col], self.TB[col], 0.5 * self.W[col]
+        ya, yb, c = self.strip_low[col], self.strip_high[col], clearance[col]
+        corners = self.vertices(u)
+        (fr_x, fr_y), (fl_x, fl_y) = corners["front_right"], corners["front_left"]
+        (rl_x, rl_y), (rr_x, rr_y) = corners["rear_left"], corners["rear_right"]
+        car1 = car2 = None
+        if which[0]:
+            car1 = np.minimum(
+                np.minimum(_vertex_reach(fr_x, fr_y, ya, yb, c, -1.0), _vertex_reach(fl_x, fl_y, ya, yb, c, -1.0)),
+                _vertex_reach(rr_x, rr_y, ya, yb, c, -1.0),
+            )
+            for yq in (ya, yb):
+                # front edge: from FR along +l, normal (−cos, −sin); kerb-side edge: from RR along +a, normal (−sin, cos)
+                car1 = np.minimum(car1, _edge_reach(fr_x, fr_y, -cos, -sin, sin, -cos, 0.0, 2.0 * h, yq, c, -1.0))
+                car1 = np.minimum(car1, _edge_reach(rr_x, rr_y, -sin, cos, -cos, -sin, 0.0, F + B, yq, c, -1.0))
+        if which[1]:
+            car2 = np.maximum(
+                np.maximum(_vertex_reach(rl_x, rl_y, ya, yb, c, 1.0), _vertex_reach(rr_x, rr_y, ya, yb, c, 1.0)),
+                _vertex_reach(fl_x, fl_y, ya, yb, c, 1.0),
+            )
+            for yq in (ya, yb):
+                # rear edge: from RR along +l, normal (cos, sin); road-side edge: from RL along +a, normal (sin, −cos)
+                car2 = np.maximum(car2, _edge_reach(rr_x, rr_y, cos, sin, sin, -cos, 0.0, 2.0 * h, yq, c, 1.0))
+                car2 = np.maximum(car2, _edge_reach(rl_x, rl_y, sin, -cos, -cos, -sin, 0.0, F + B, yq, c, 1.0))
+        return car1, car2, rr_y, fl_y
+
+    def limits(self, clearance: ArrayLike = 0.0, *, samples: int = SAMPLES, iterations: int = ITERATIONS) -> Limits:
+        """Δx1_max, p2_min, Δx2_min, body y extremes and the paper's corner test for every row."""
+        c = np.broadcast_to(np.asarray(clearance, dtype=float), self.X.shape)
+        grid = np.linspace(0.0, 1.0, samples)
+        u = np.broadcast_to(grid, (self.rows, samples))
+        car1, car2, ymax, ymin = self._profiles(u, c)
+        # one golden-section search for each of the four extremes, all rows at once
+        signs = np.array([1.0, -1.0, -1.0, 1.0])  # minimise car1 and ymin; maximise car2 and ymax
+        idx = np.stack([np.argmin(car1, 1), np.argmax(car2, 1), np.argmax(ymax, 1), np.argmin(ymin, 1)], axis=1)
+        lo = grid[np.maximum(idx - 1, 0)]
+        hi = grid[np.minimum(idx + 1, samples - 1)]
+
+        def objective(points: FloatArray) -> FloatArray:
+            car1, _, _, _ = self._profiles(points[:, :1], c, (True, False))
+            _, car2, _, _ = self._profiles(points[:, 1:2], c, (False, True))
+            _, _, ymax, ymin = self._profiles(points[:, 2:], c, (False, False))
+            return signs * np.concatenate([car1, car2, ymax[:, :1], ymin[:, 1:]], axis=1)
+
+        best_u, best = golden_minimise(objective, lo, hi, iterations)
+        best *= signs
+        start_max, car2_min = best[:, 0].copy(), best[:, 1].copy()
+        u1, u2 = best_u[:, 0].copy(), best_u[:, 1].copy()
+        self._narrow_windows(c, grid, start_max, u1, car=1, iterations=iterations)
+        self._narrow_windows(c, grid, car2_min, u2, car=2, iterations=iterations)
+        return Limits(
+            start_offset_max=start_max,
+            car2_front_min=car2_min,
+            gap_min=car2_min - start_max,
+            body_y_max=best[:, 2],
+            body_y_min=best[:, 3],
+            corner_offset=self.corner_offset(),
+            u_car1=u1,
+            u_car2=u2,
+        )
+
+    def _narrow_windows(self, c: FloatArray, grid: FloatArray, best: FloatArray, best_u: FloatArray, *,
+                        car: int, iterations: int) -> None:
+        """Catch contacts too short-lived for the grid (updates ``best`` and ``best_u`` in place).
+
+        While a corner crosses the band of width c along the strip's edge, its
+        contact with a car's rounded corner, x_v ∓ √(c² − δ²), dips sharply
+        (δ: the corner's distance from the strip); the dip can fall between
+        two grid points. Every grid cell in which a candidate corner may be
+        within the band (its y, smooth and monotone or with one extremum per
+        cell, brackets a band level) is searched with golden sections on that
+        corner's contact, made continuous outside the band by a steep penalty.
+        """
+        names = ("front_right", "front_left", "rear_right") if car == 1 else ("rear_left", "rear_right", "front_left")
+        sign = 1.0 if car == 1 else -1.0  # car 1: the least contact x; car 2: the greatest
+        corners = self.vertices(np.broadcast_to(grid, (self.rows, grid.size)))
+        zones = ((self.strip_low - c, self.strip_low), (self.strip_high, self.strip_high + c))
+        # body-frame (a, l) of the candidate corners
+        front, rear, half = self.L + self.TF, -self.TB, 0.5 * self.W
+        frame = {"front_right": (front, -half), "front_left": (front, half),
+                 "rear_left": (rear, half), "rear_right": (rear, -half)}
+        pair_rows, pair_cells, pair_a, pair_l = [], [], [], []
+        for name in names:
+            vy = corners[name][1]
+            y0, y1 = vy[:, :-1], vy[:, 1:]
+            slope = np.diff(vy, axis=1)
+            turning = np.zeros_like(y0, dtype=bool)
+            turning[:, 1:] |= np.sign(slope[:, 1:]) != np.sign(slope[:, :-1])
+            turning[:, :-1] |= np.sign(slope[:, :-1]) != np.sign(slope[:, 1:])
+            low, high = np.minimum(y0, y1), np.maximum(y0, y1)
+            spread = np.abs(slope)  # a generous bound on how far a smooth y overshoots its cell's ends
+            near = np.zeros_like(y0, dtype=bool)
+            for zone_low, zone_high in zones:
+                zl, zh = zone_low[:, None], zone_high[:, None]
+                # the corner crosses a level of the band within the cell, or turns near the band
+                near |= ((low <= zl) & (high >= zl)) | ((low <= zh) & (high >= zh))
+                near |= turning & (high + spread >= zl) & (low - spread <= zh)
+            # a window can only matter if its contact can beat the best found so far:
+            # within a cell the contact lies within c (plus the cell's x change) of x at its ends
+            vx = corners[name][0]
+            x0, x1 = vx[:, :-1], vx[:, 1:]
+            slack = np.abs(x1 - x0) + c[:, None]
+            if sign > 0:
+                near &= np.minimum(x0, x1) - slack < best[:, None]
+            else:
+                near &= np.maximum(x0, x1) + slack > best[:, None]
+            rows, cells = np.nonzero(near)
+            a, l = frame[name]
+            pair_rows.append(rows)
+            pair_cells.append(cells)
+            pair_a.append(a[rows])
+            pair_l.append(l[rows])
+        rows = np.concatenate(pair_rows)
+        if rows.size == 0:
+            return
+        cells = np.concatenate(pair_cells)
+        lo, hi = grid[cells], grid[cells + 1]
+        a, l = np.concatenate(pair_a), np.concatenate(pair_l)
+        X, Y, ya, yb, cs = self.X[rows], self.Y[rows], self.strip_low[rows], self.strip_high[rows], c[rows]
+        curve = self.curve
+
+        def contact(points: FloatArray) -> FloatArray:
+            slope = Y / X * curve.g1(points)
+            cos = 1.0 / np.sqrt(1.0 + slope * slope)
+            sin = slope * cos
+            vx = X * points - a * cos + l * sin
+            vy = Y * curve.g(points) - a * sin - l * cos
+            delta = np.maximum(np.maximum(ya - vy, vy - yb), 0.0)
+            inside = vx - sign * np.sqrt(np.maximum(cs * cs - delta * delta, 0.0))
+            return sign * np.where(delta <= cs, inside, vx + sign * 1e6 * (delta - cs))
+
+        u_win, value = golden_minimise(contact, lo, hi, iterations)
+        value = sign * value
+        found = np.abs(value) < 1e5  # the penalty did not win: the corner is within the band
+        rows, value, u_win = rows[found], value[found], u_win[found]
+        if rows.size == 0:
+            return
+        # per row, the best of the window searches; then keep it where it beats the grid search
+        order = np.lexsort((sign * value, rows))
+        first = np.unique(rows[order], return_index=True)[1]
+        pick = order[first]
+        r, v, uw = rows[pick], value[pick], u_win[pick]
+        better = sign * v < sign * best[r]
+        best[r[better]] = v[better]
+        best_u[r[better]] = uw[better]
+
+    def corner_offset(self, samples: int = 64, iterations: int = 48) -> FloatArray:
+        """The paper's Δx1_max (eq. 27-28): x_P where P first reaches the parked strip's road-side edge."""
+        grid = np.linspace(0.0, 1.0, samples)
+
+        col = (slice(None), None)
+        F, h = (self.L + self.TF)[col], 0.5 * self.W[col]
+
+        def p_of(u: FloatArray) -> tuple[FloatArray, FloatArray]:
+            x, y, cos, sin = self.pose(u)
+            return x - F * cos - h * sin, y - F * sin + h * cos  # eq. 24
+
+        _, py = p_of(np.broadcast_to(grid, (self.rows, samples)))
+        above = py >= self.strip_low[:, None]
+        reached = above.any(axis=1)
+        first = np.where(reached, np.argmax(above, axis=1), 1)
+        lo = grid[np.maximum(first - 1, 0)]
+        hi = grid[first]
+        for _ in range(iterations):
+            mid = 0.5 * (lo + hi)
+            _, y_mid = p_of(mid[:, None])
+            up = y_mid[:, 0] >= self.strip_low
+            hi = np.where(up, mid, hi)
+            lo = np.where(up, lo, mid)
+        x_at, _ = p_of(hi[:, None])
+        return np.where(reached, x_at[:, 0], np.nan)

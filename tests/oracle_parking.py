@@ -35,18 +35,25 @@ overlap.
 Method
 ------
 Every pose is sampled (``n`` poses, 20001 by default, x = 0 and x = X
-included); the exact rectangle–rectangle signed distance is computed at each
-(separating axis theorem for overlap and penetration depth, vertex–edge
-distances both ways when apart); every sampled local minimum within a safety
-margin of the smallest sample is then refined by a bounded 1-D minimisation
-over its two neighbouring intervals.  The limits on Δx1 and on car 2's front
-edge are found by plain bisection on that clearance, which is monotone in
-either (the obstacle only grows as it is pushed into the path).
+included).  At each, the exact rectangle–rectangle signed distance is computed
+(separating axis theorem for overlap and penetration depth; the smallest
+vertex–edge distance, both ways, when apart; the separating-axis value, a
+lower bound of the distance, spares the vertex–edge work at poses that cannot
+matter).  Every sampled local minimum within a safety margin (twice the
+largest move of any body point between neighbouring samples) of the smallest
+sample is then refined by zooming into its two neighbouring intervals until
+the bracket is under 1e-13 m.  The limits on Δx1 and on car 2's front edge
+are found by plain bisection (to 1e-10 m) on that clearance, which is
+monotone in either (the semi-infinite obstacle only grows as it is pushed into
+the path).
 
-Measured accuracy (tests/test_oracle_parking.py, and refining ``n`` ten-fold):
-every returned length agrees with a sampling ten times finer, and with an
-independent band-clipping construction, to better than 1e-6 m; the bisection
-itself stops at 1e-10 m.  A call takes about 0.1–0.5 s.
+Accuracy, measured (tests/test_oracle_parking.py and by hand): the limits
+agree to < 1e-10 m with 2001 and with 200001 poses instead of 20001, and to
+< 1e-9 m with an independent construction (the body clipped to the parked
+cars' band, θ-form poses) at clearance 0; at clearance 0.05 they lie inside
+that construction's inscribed/circumscribed bracket (3e-5 m wide).  Claimed
+accuracy: 1e-8 m on every returned length.  A limit call takes 0.2–0.4 s,
+``clearances`` about 0.03 s, ``corner_test`` a few ms.
 """
 
 from __future__ import annotations
@@ -55,7 +62,7 @@ import math
 from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
-from scipy.optimize import brentq, minimize_scalar
+from scipy.optimize import brentq
 
 __all__ = [
     "N_SAMPLES",
@@ -399,6 +406,8 @@ def start_offset_max(
     parked cars' width Wp is used from ``parked``.  With clearance 0 the
     result is the offset at which the body just touches car 1.
     """
+    if clearance < 0:
+        raise ValueError("clearance must be >= 0")
     y0, y1, _ = _band(dims, Y, parked)
     sweep = _Sweep(dims, curve, X, Y, n)
 
@@ -406,7 +415,7 @@ def start_offset_max(
         box = (dx1 - SEMI_INFINITE, dx1, y0, y1)
         return sweep.clearance_to_box(box, decide=clearance) >= clearance
 
-    c = abs(clearance)
+    c = clearance
     return _bisect(ok, float(sweep.xmin.min()) - c - 1.0, float(sweep.xmax.max()) + c + 1.0)
 
 
@@ -419,6 +428,8 @@ def car2_front_min(
     the parked cars' width Wp is used from ``parked``.  Always ≥ X + TB +
     clearance when Wp > 0 (the end pose's rear edge).
     """
+    if clearance < 0:
+        raise ValueError("clearance must be >= 0")
     y0, y1, _ = _band(dims, Y, parked)
     sweep = _Sweep(dims, curve, X, Y, n)
 
@@ -426,7 +437,7 @@ def car2_front_min(
         box = (p, p + SEMI_INFINITE, y0, y1)
         return sweep.clearance_to_box(box, decide=clearance) >= clearance
 
-    c = abs(clearance)
+    c = clearance
     return _bisect(ok, float(sweep.xmax.max()) + c + 1.0, float(sweep.xmin.min()) - c - 1.0)
 
 
@@ -443,7 +454,9 @@ def gap_min(
     )
 
 
-def corner_test(dims: object, curve: object, X: float, Y: float, parked: object = None, n: int = N_SAMPLES) -> float | None:
+def corner_test(
+    dims: object, curve: object, X: float, Y: float, parked: object = None, n: int = N_SAMPLES
+) -> float | None:
     """The paper's Δx1_max (eq. 27–28): x_P where the front right corner P first reaches y = Y + W/2 − Wp.
 
     The first x along the path at which y_P(x) ≥ Y + W/2 − Wp (found on the
@@ -515,7 +528,57 @@ def collides(
     clearance: float = 0.0,
     n: int = N_SAMPLES,
 ) -> bool:
-    """True if the clearance to car 1, car 2 or the kerb (if any) is below ``clearance`` (touching is no collision at 0)."""
+    """True if the clearance to car 1, car 2 or the kerb (if any) is below ``clearance``.
+
+    Touching (clearance exactly 0) is not a collision at ``clearance=0``.
+    """
     c = clearances(dims, curve, X, Y, start_offset, gap, kerb, parked, n)
     values = [c["car1"], c["car2"]] + ([] if c["kerb"] is None else [c["kerb"]])
     return any(v < clearance for v in values)
+
+
+# --------------------------------------------------------------------------
+# `python tests/oracle_parking.py`: the oracle beside the paper's Table I
+# --------------------------------------------------------------------------
+_TABLE_I = {
+    # name: ((W, TF, L, TB), Y, {curve: (printed X, printed Δx1_max, printed Δx2_min)})
+    "truck": (
+        (2.5, 1.3, 6.2, 2.5),
+        3.5,
+        {"quintic": (11.86, 1.41, 12.95), "cubic": (12.46, 2.14, 12.82), "cosine": (11.37, 1.32, 12.55)},
+    ),
+    "car": (
+        (1.6, 0.6, 2.4, 0.8),
+        2.4,
+        {"quintic": (6.00, 1.27, 5.53), "cubic": (6.42, 1.72, 5.50), "cosine": (5.82, 1.31, 5.31)},
+    ),
+    "robot": (
+        (1.5, 0.2, 1.1, 0.2),
+        2.0,
+        {"quintic": (3.58, 0.80, 2.98), "cubic": (3.97, 0.96, 3.21), "cosine": (3.60, 0.79, 3.01)},
+    ),
+}
+
+
+def _print_table_i() -> None:  # pragma: no cover - a report, not a test
+    print("At the printed X. corner = eq. 27-28; full = whole footprint, clearance 0 / 0.05;")
+    print("gap = car2_front_min - start_offset_max. Printed values are the paper's, for comparison only.")
+    print(
+        f"{'':14s}{'X':>7s} | {'dx1 printed':>11s} {'corner':>8s} {'full':>8s} {'full.05':>8s} |"
+        f" {'dx2 printed':>11s} {'gap':>8s} {'gap.05':>8s}"
+    )
+    for name, (dims, Y, cols) in _TABLE_I.items():
+        for curve, (X, dx1, dx2) in cols.items():
+            corner = corner_test(dims, curve, X, Y)
+            full0 = start_offset_max(dims, curve, X, Y)
+            full5 = start_offset_max(dims, curve, X, Y, 0.05)
+            gap0 = car2_front_min(dims, curve, X, Y) - full0
+            gap5 = car2_front_min(dims, curve, X, Y, 0.05) - full5
+            print(
+                f"{name + ' ' + curve:14s}{X:7.2f} | {dx1:11.2f} {corner:8.4f} {full0:8.4f} {full5:8.4f} |"
+                f" {dx2:11.2f} {gap0:8.4f} {gap5:8.4f}"
+            )
+
+
+if __name__ == "__main__":  # pragma: no cover
+    _print_table_i()

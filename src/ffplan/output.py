@@ -136,15 +136,43 @@ def console(stderr: bool = False):  # -> rich.console.Console
     return Console(file=stream, width=width, highlight=False, soft_wrap=False)
 
 
-def table(title: str, columns: Sequence[str | tuple[str, str]], rows: Sequence[Sequence[str]], caption: str | None = None):
+def table(
+    title: str,
+    columns: Sequence[str | tuple[str, str]],
+    rows: Sequence[Sequence[str]],
+    caption: str | None = None,
+    show_header: bool = True,
+):
     """A rich Table; a column given as (header, 'left') is left-justified, others right."""
     from rich import box
     from rich.table import Table
 
-    result = Table(title=title, caption=caption, box=box.SIMPLE_HEAD, title_justify="left", caption_justify="left")
+    result = Table(title=title, caption=caption, box=box.SIMPLE_HEAD, title_justify="left", caption_justify="left",
+                   show_header=show_header)
     for column in columns:
         header, justify = column if isinstance(column, tuple) else (column, "right")
         result.add_column(header, justify=justify)
     for row in rows:
         result.add_row(*row)
     return result
+
+
+def route_columns(route, vehicle, step: float = 0.05) -> dict[str, np.ndarray]:
+    """CSV columns of a route: s, x, y, heading_deg, steer_deg of the rear-axle midpoint, then x, y of the six traced points."""
+    from ffplan.footprint import TRACKED_POINTS, place, tracked_points
+    from ffplan.route import wrap_angle
+
+    samples = route.sample(vehicle.wheelbase, step=step)
+    points = tracked_points(vehicle)
+    located = place(np.array([points[name] for name in TRACKED_POINTS]), samples.x, samples.y, samples.heading)
+    columns: dict[str, np.ndarray] = {
+        "s": samples.s,
+        "x": samples.x,
+        "y": samples.y,
+        "heading_deg": np.degrees(wrap_angle(samples.heading)),
+        "steer_deg": np.degrees(samples.steer),
+    }
+    for k, name in enumerate(TRACKED_POINTS):
+        columns[f"{name}_x"] = located[:, k, 0]
+        columns[f"{name}_y"] = located[:, k, 1]
+    return columns

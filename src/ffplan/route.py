@@ -167,6 +167,13 @@ class Leg:
     def end_pose(self) -> Pose:
         return self._pose_at(self.shape.x_end)
 
+    def poses(self, x_frame: ArrayLike) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Rear-axle midpoint (x, y) and front heading at frame positions ``x_frame`` (any shape), cheaply."""
+        xf = np.asarray(x_frame, dtype=float)
+        x, y = self.to_scene(xf, self.shape.y(xf))
+        heading = self.angle + np.arctan(self.shape.dy(xf)) + (np.pi if self.reverse else 0.0)
+        return x, y, heading
+
     def arc_length(self) -> float:
         """Length of the leg along the path, m."""
         return float(self.sample(1.0, count=257).s[-1])

@@ -46,9 +46,47 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ffplan.curves import Curve
+from ffplan.curves import CURVES, Curve, get_curve
 
-__all__ = ["TransferGeometry", "Limits", "golden_minimise"]
+__all__ = ["TransferGeometry", "Limits", "golden_minimise", "CURVE_CODES", "curve_codes"]
+
+#: Curves by integer code, for rows that mix curves.
+CURVE_CODES: tuple[Curve, ...] = tuple(CURVES.values())
+
+
+def curve_codes(curves: object, rows: int) -> NDArray[np.int_]:
+    """Integer codes (index in :data:`CURVE_CODES`) of a curve, or of one curve (name, Curve or code) per row."""
+    if isinstance(curves, (str, Curve)):
+        return np.full(rows, CURVE_CODES.index(get_curve(curves)), dtype=np.int_)
+    values = np.asarray(curves)
+    if values.dtype.kind in "iu":
+        return np.broadcast_to(values.astype(np.int_), (rows,)).copy()
+    return np.array([CURVE_CODES.index(get_curve(v)) for v in np.broadcast_to(values, (rows,))], dtype=np.int_)
+
+
+class _Shapes:
+    """g and g' of one curve, or of a curve chosen per row (rows of a mixed batch)."""
+
+    def __init__(self, codes: NDArray[np.int_]) -> None:
+        self.codes = codes
+        present = np.unique(codes)
+        self.single = CURVE_CODES[int(present[0])] if present.size == 1 else None
+        self.present = [int(k) for k in present]
+
+    def _pick(self, method: str, u: FloatArray) -> FloatArray:
+        if self.single is not None:
+            return getattr(self.single, method)(u)
+        codes = self.codes.reshape((-1,) + (1,) * (u.ndim - 1))
+        out = np.zeros(np.broadcast_shapes(u.shape, codes.shape))
+        for k in self.present:
+            out = np.where(codes == k, getattr(CURVE_CODES[k], method)(u), out)
+        return out
+
+    def g(self, u: FloatArray) -> FloatArray:
+        return self._pick("g", u)
+
+    def g1(self, u: FloatArray) -> FloatArray:
+        return self._pick("g1", u)
 
 FloatArray = NDArray[np.float64]
 _INF = np.inf
@@ -56,6 +94,8 @@ _INF = np.inf
 #: the bracket (2 grid cells) shrinks to ~1e-8 of u, i.e. well under a micrometre of length.
 SAMPLES = 48
 ITERATIONS = 32
+#: Below this many rows a vectorised step costs its numpy call overhead, not its arithmetic.
+_FEW_ROWS = 64
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
 
 
@@ -106,11 +146,11 @@ def _edge_reach(px, py, nx, ny, ex, ey, lo, hi, yq, c, side):
     """Where a box end whose corner slides along y = yq comes within c of an edge (first contact).
 
     The edge is the points p + t·(ex, ey), lo ≤ t ≤ hi (a unit direction), with
-    unit outward normal (nx, ny) facing the box (side·nx < 0 is required). The
+    unit outward normal (nx, ny) facing the box (side·nx > 0: towards −x for car 1). The
     corner (x, yq) is then at distance c from the edge's line on the outer side,
     and the foot of the perpendicular must lie on the edge.
     """
-    usable = side * nx < -1e-12
+    usable = side * nx > 1e-12
     safe = np.where(usable, nx, -side)
     x = px + (c - (yq - py) * ny) / safe
     t = (x - c * nx - px) * ex + (yq - c * ny - py) * ey
@@ -144,11 +184,12 @@ class Limits:
 
 
 class TransferGeometry:
-    """Rows of (vehicle, parked car, transfer) for one curve; see the module docstring.
+    """Rows of (vehicle, parked car, transfer); see the module docstring.
 
     Parameters
     ----------
-    curve : Curve
+    curve : Curve, str, or array_like of curve codes/names, shape (R,)
+        One curve for all rows, or one per row.
     length, offset : array_like, shape (R,)
         X and Y, m.
     wheelbase, front_overhang, rear_overhang, width : array_like, shape (R,)
@@ -157,12 +198,13 @@ class TransferGeometry:
         Wp, width of the parked cars, m.
     """
 
-    def __init__(self, curve: Curve, length: ArrayLike, offset: ArrayLike, wheelbase: ArrayLike,
+    def __init__(self, curve: object, length: ArrayLike, offset: ArrayLike, wheelbase: ArrayLike,
                  front_overhang: ArrayLike, rear_overhang: ArrayLike, width: ArrayLike, parked_width: ArrayLike) -> None:
         arrays = np.broadcast_arrays(*(np.atleast_1d(np.asarray(v, dtype=float)) for v in
                                        (length, offset, wheelbase, front_overhang, rear_overhang, width, parked_width)))
-        self.curve = curve
         self.X, self.Y, self.L, self.TF, self.TB, self.W, self.Wp = arrays
+        self.codes = curve_codes(curve, self.X.shape[0])
+        self.curve = _Shapes(self.codes)
         if np.any(self.Y <= 0.0) or np.any(self.X <= 0.0):
             raise ValueError("TransferGeometry needs X > 0 and Y > 0 (heading in [0, π/2))")
         self.strip_low = self.Y + 0.5 * self.W - self.Wp  # y of the parked cars' road-side edge
@@ -211,7 +253,7 @@ class TransferGeometry:
 
     def take(self, rows: NDArray[np.int_]) -> "TransferGeometry":
         """The sub-problem of the given rows."""
-        return TransferGeometry(self.curve, self.X[rows], self.Y[rows], self.L[rows], self.TF[rows],
+        return TransferGeometry(self.codes[rows], self.X[rows], self.Y[rows], self.L[rows], self.TF[rows],
                                 self.TB[rows], self.W[rows], self.Wp[rows])
 
     def _profiles(self, u: FloatArray, clearance: FloatArray, which: tuple[bool, bool] = (True, True)):
@@ -250,6 +292,25 @@ class TransferGeometry:
                 car2 = np.maximum(car2, _edge_reach(rl_x, rl_y, sin, -cos, -cos, -sin, 0.0, F + B, yq, c, 1.0))
         return car1, car2, rr_y, fl_y
 
+    def start_offset_max(self, clearance: ArrayLike = 0.0, *, samples: int = SAMPLES,
+                         iterations: int = ITERATIONS) -> tuple[FloatArray, FloatArray]:
+        """Δx1_max(c) alone, and where it binds (u = x/X): cheaper than :meth:`limits`."""
+        c = np.broadcast_to(np.asarray(clearance, dtype=float), self.X.shape)
+        grid = np.linspace(0.0, 1.0, samples)
+        car1 = self._profiles(np.broadcast_to(grid, (self.rows, samples)), c, (True, False))[0]
+        idx = np.argmin(car1, axis=1)
+        lo, hi = grid[np.maximum(idx - 1, 0)], grid[np.minimum(idx + 1, samples - 1)]
+        best_u, best = golden_minimise(lambda u: self._profiles(u[:, None], c, (True, False))[0][:, 0], lo, hi, iterations)
+        best, best_u = best.copy(), best_u.copy()
+        self._narrow_windows(c, grid, best, best_u, car=1, iterations=iterations)
+        return best, best_u
+
+    def profiles_at(self, u: ArrayLike, clearance: ArrayLike) -> tuple[FloatArray, FloatArray]:
+        """car1(u) and car2(u) of every row at one path parameter per row (shape (R,))."""
+        c = np.broadcast_to(np.asarray(clearance, dtype=float), self.X.shape)
+        car1, car2, _, _ = self._profiles(np.asarray(u, dtype=float)[:, None], c)
+        return car1[:, 0], car2[:, 0]
+
     def limits(self, clearance: ArrayLike = 0.0, *, samples: int = SAMPLES, iterations: int = ITERATIONS) -> Limits:
         """Δx1_max, p2_min, Δx2_min, body y extremes and the paper's corner test for every row."""
         c = np.broadcast_to(np.asarray(clearance, dtype=float), self.X.shape)
@@ -263,6 +324,9 @@ class TransferGeometry:
         hi = grid[np.minimum(idx + 1, samples - 1)]
 
         def objective(points: FloatArray) -> FloatArray:
+            if self.rows <= _FEW_ROWS:  # few rows: numpy's per-call cost dominates, so compute all at once
+                values = self._profiles(points, c)
+                return signs * np.stack([values[k][:, k] for k in range(4)], axis=1)
             car1, _, _, _ = self._profiles(points[:, :1], c, (True, False))
             _, car2, _, _ = self._profiles(points[:, 1:2], c, (False, True))
             _, _, ymax, ymin = self._profiles(points[:, 2:], c, (False, False))
@@ -343,7 +407,7 @@ class TransferGeometry:
         lo, hi = grid[cells], grid[cells + 1]
         a, l = np.concatenate(pair_a), np.concatenate(pair_l)
         X, Y, ya, yb, cs = self.X[rows], self.Y[rows], self.strip_low[rows], self.strip_high[rows], c[rows]
-        curve = self.curve
+        curve = _Shapes(self.codes[rows])
 
         def contact(points: FloatArray) -> FloatArray:
             slope = Y / X * curve.g1(points)

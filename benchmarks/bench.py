@@ -87,6 +87,37 @@ def startup(args: argparse.Namespace) -> None:
     report("Cold start (issue 2)", medians, names[0], {names[1]: 1.5, names[2]: 1.5})
 
 
+@section("park")
+def park(args: argparse.Namespace) -> None:
+    """Issue 3: one park answer in-process; cold starts of park --json and --png against their baselines."""
+    import timeit
+
+    from ffplan.manoeuvres.parking import plan_park
+    from ffplan.profiles import resolve_vehicle
+
+    car = resolve_vehicle("car")
+    plan_park(car, 6.2)
+    number = 20
+    runs = [timeit.timeit(lambda: plan_park(car, 6.2), number=number) / number for _ in range(5)]
+    print("\n## One park answer in-process (issue 3)")
+    print(f"plan_park(car, gap=6.2), all three curves: median {statistics.median(runs) * 1e3:.1f} ms "
+          f"(best {min(runs) * 1e3:.1f} ms) over 5 x {number} calls")
+    exe = ffplan_exe()
+    with tempfile.TemporaryDirectory() as tmp:
+        png = str(Path(tmp) / "park.png")
+        commands = {
+            "baseline: python -c 'import numpy, typer, rich, yaml'": [sys.executable, "-c", "import numpy, typer, rich, yaml"],
+            "ffplan park --gap 6.2 --json": [*exe, "park", "--gap", "6.2", "--json"],
+            "baseline + matplotlib: ... yaml, matplotlib.pyplot": [
+                sys.executable, "-c", "import numpy, typer, rich, yaml, matplotlib; matplotlib.use('Agg'); import matplotlib.pyplot"],
+            "ffplan park --gap 6.2 --png F.png": [*exe, "park", "--gap", "6.2", "--png", png],
+        }
+        medians = cold_start(commands, args.repeat)
+    names = list(commands)
+    report("Cold start of park (issue 3)", {k: medians[k] for k in names[:2]}, names[0], {names[1]: 2.0})
+    report("Cold start of park with a picture (issue 3)", {k: medians[k] for k in names[2:]}, names[2], {})
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("sections", nargs="*", choices=[[], *SECTIONS] if False else None, help=f"any of {', '.join(SECTIONS)}")

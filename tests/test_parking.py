@@ -159,15 +159,18 @@ def test_auto_picks_the_curve_with_the_shortest_gap():
 
 
 def test_ties_prefer_continuous_steering():
-    from ffplan.manoeuvres.parking import TIE_TOLERANCE, _choose
+    from ffplan.manoeuvres.parking import TIE_TOLERANCE, _select
 
-    car = resolve_vehicle("car")
-    lims = curve_limits(car, list(CURVES), clearance=0.05)
-    from dataclasses import replace
-
-    cosine = next(lim for lim in lims if lim.curve.name == "cosine")
-    tied = [replace(lim, gap_min=cosine.gap_min + TIE_TOLERANCE / 2) if lim.curve.name == "quintic" else lim for lim in lims]
-    assert _choose(tied, [True, True, True]).curve.name == "quintic"
+    rows = np.array([0, 0, 0, 1, 1, 1])
+    g = 5.37
+    continuous = np.array([True, False, False] * 2)
+    usable = np.ones(6, dtype=bool)
+    key = np.array([g + TIE_TOLERANCE / 2, g + 0.1, g, g + 2 * TIE_TOLERANCE, g + 0.1, g])
+    assert list(_select(rows, 2, usable, key, continuous)) == [0, 5]  # a tie goes to the quintic
+    usable[[0, 2]] = False  # row 0: only the cubic fits
+    assert list(_select(rows, 2, usable, key, continuous)) == [1, 5]
+    usable[:3] = False  # row 0: nothing fits: the best of all, for the reason
+    assert _select(rows, 2, usable, key, continuous)[0] == 0
 
 
 def test_start_outside_the_window_is_infeasible_with_the_numbers():
@@ -184,7 +187,7 @@ def test_a_length_below_x_min_is_infeasible_for_the_steering():
     car = resolve_vehicle("car")
     plan = plan_park(car, 8.0, curve="cosine", length=5.0)
     assert not plan.feasible
-    assert "needs" in plan.reason and "allows 40°" in plan.reason
+    assert "needs" in plan.reason and "the limit is 40°" in plan.reason
 
 
 @pytest.mark.parametrize("profile", ["car", "truck", "robot"])

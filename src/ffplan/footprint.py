@@ -38,6 +38,7 @@ __all__ = [
     "Rect",
     "signed_distance",
     "signed_distance_to_box",
+    "rect_box_signed_distance",
     "point_rect_distance",
     "minimize_along",
 ]
@@ -156,6 +157,55 @@ def signed_distance_to_box(
     b = np.roll(q, -1, axis=-2)[..., None, :, :]
     d_b = _point_segment_distance(box[..., :, None, :], a, b).min(axis=(-1, -2))
     return np.where(penetration > 0.0, -penetration, np.minimum(d_q, d_b))
+
+
+def rect_box_signed_distance(
+    x: ArrayLike, y: ArrayLike, cos: ArrayLike, sin: ArrayLike,
+    front: ArrayLike, rear: ArrayLike, half: ArrayLike,
+    x_min: ArrayLike, x_max: ArrayLike, y_min: ArrayLike, y_max: ArrayLike,
+) -> FloatArray:
+    """:func:`signed_distance` specialised to a rectangular body, elementwise and fast.
+
+    The body is −rear ≤ a ≤ front, |l| ≤ half in the frame at (x, y) with the
+    front along (cos, sin); the obstacle is the box [x_min, x_max] × [y_min, y_max].
+    All arguments broadcast. Exact: when apart, the distance of two convex
+    polygons is that of a vertex of one to the other (each a point-to-box
+    distance in the box's own frame); when they overlap, minus the smallest
+    overlap over the four separating axes.
+    """
+    x, y, c, s = (np.asarray(v, dtype=float) for v in (x, y, cos, sin))
+    front, rear, half = (np.asarray(v, dtype=float) for v in (front, rear, half))
+    x0, x1, y0, y1 = (np.asarray(v, dtype=float) for v in (x_min, x_max, y_min, y_max))
+    apart = None
+    body_x, body_y = [], []
+    for a, l in ((front, -half), (front, half), (-rear, half), (-rear, -half)):
+        px, py = x + a * c - l * s, y + a * s + l * c
+        body_x.append(px)
+        body_y.append(py)
+        dx = np.maximum(np.maximum(x0 - px, px - x1), 0.0)
+        dy = np.maximum(np.maximum(y0 - py, py - y1), 0.0)
+        d = np.hypot(dx, dy)
+        apart = d if apart is None else np.minimum(apart, d)
+    along_lo = along_hi = across_lo = across_hi = None
+    for bx, by in ((x0, y0), (x1, y0), (x1, y1), (x0, y1)):
+        a = (bx - x) * c + (by - y) * s  # the box corner in the body frame
+        l = -(bx - x) * s + (by - y) * c
+        da = np.maximum(np.maximum(-rear - a, a - front), 0.0)
+        dl = np.maximum(np.maximum(-half - l, l - half), 0.0)
+        apart = np.minimum(apart, np.hypot(da, dl))
+        along_lo = a if along_lo is None else np.minimum(along_lo, a)
+        along_hi = a if along_hi is None else np.maximum(along_hi, a)
+        across_lo = l if across_lo is None else np.minimum(across_lo, l)
+        across_hi = l if across_hi is None else np.maximum(across_hi, l)
+    bx_lo = np.minimum(np.minimum(body_x[0], body_x[1]), np.minimum(body_x[2], body_x[3]))
+    bx_hi = np.maximum(np.maximum(body_x[0], body_x[1]), np.maximum(body_x[2], body_x[3]))
+    by_lo = np.minimum(np.minimum(body_y[0], body_y[1]), np.minimum(body_y[2], body_y[3]))
+    by_hi = np.maximum(np.maximum(body_y[0], body_y[1]), np.maximum(body_y[2], body_y[3]))
+    overlap = np.minimum(
+        np.minimum(np.minimum(bx_hi - x0, x1 - bx_lo), np.minimum(by_hi - y0, y1 - by_lo)),
+        np.minimum(np.minimum(front - along_lo, along_hi + rear), np.minimum(half - across_lo, across_hi + half)),
+    )
+    return np.where(overlap > 0.0, -overlap, apart)
 
 
 def minimize_along(

@@ -35,7 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ffplan.curves import CURVES, Curve, ParallelTransfer, get_curve
 from ffplan.errors import FieldError
-from ffplan.footprint import Rect, body_corners, signed_distance_to_box
+from ffplan.footprint import Rect, body_corners, rect_box_signed_distance
 from ffplan.manoeuvres.geometry import CURVE_CODES, TransferGeometry, curve_codes, golden_minimise
 from ffplan.route import Leg, Route
 from ffplan.steering import x_min_array
@@ -366,12 +366,352 @@ def _curve_limits_row(curve: Curve, arrays: dict[str, FloatArray], i: int) -> Cu
     )
 
 
-def _choose(limits: list[CurveLimits], usable: list[bool]) -> CurveLimits:
-    """The usable curve with the shortest gap; within TIE_TOLERANCE, continuous steering first."""
-    pool = [lim for lim, ok in zip(limits, usable) if ok] or limits
-    shortest = min(lim.gap_min for lim in pool)
-    tied = [lim for lim in pool if lim.gap_min <= shortest + TIE_TOLERANCE]
-    return min(tied, key=lambda lim: (not lim.curve.continuous_steering, lim.gap_min))
+# --------------------------------------------------------------------------- many cases at once
+
+#: Curve code meaning "choose the best" (``--curve auto``).
+AUTO = -1
+
+
+def _pairs(codes: NDArray[np.int_]) -> tuple[NDArray[np.int_], NDArray[np.int_]]:
+    """(row, curve) pairs to evaluate: all three curves for AUTO rows, the given one otherwise."""
+    counts = np.where(codes == AUTO, len(CURVE_CODES), 1)
+    pair_row = np.repeat(np.arange(codes.size), counts)
+    first = np.cumsum(counts) - counts
+    within = np.arange(pair_row.size) - first[pair_row]
+    pair_code = np.where(codes[pair_row] == AUTO, within, codes[pair_row])
+    return pair_row, pair_code
+
+
+def _select(pair_row: NDArray[np.int_], rows: int, usable: NDArray[np.bool_], key: FloatArray,
+            continuous: NDArray[np.bool_]) -> NDArray[np.int_]:
+    """Per row, the pair to use: among the usable ones (all, if none is) the smallest key;
+    within TIE_TOLERANCE of it, continuous steering first."""
+    any_usable = np.zeros(rows, dtype=bool)
+    np.logical_or.at(any_usable, pair_row, usable)
+    pool = usable | ~any_usable[pair_row]
+    best = np.full(rows, np.inf)
+    np.minimum.at(best, pair_row[pool], key[pool])
+    tied = pool & (key <= best[pair_row] + TIE_TOLERANCE)
+    order = np.lexsort((key, ~continuous, ~tied, pair_row))
+    return order[np.unique(pair_row[order], return_index=True)[1]]
+
+
+def _clearance_rows(geometry: TransferGeometry, boxes: FloatArray, samples: int = 49,
+                    iterations: int = 40) -> tuple[FloatArray, FloatArray]:
+    """Signed distance from the body to boxes (R, K, 4: x_min, x_max, y_min, y_max), minimised over the path.
+
+    Returns (distance, u) of shape (R, K). The distance is continuous along
+    the path: the two lowest local minima of a grid are refined by golden sections.
+    """
+    front = (geometry.L + geometry.TF)[:, None, None]
+    rear, half = geometry.TB[:, None, None], 0.5 * geometry.W[:, None, None]
+
+    def distance(u: FloatArray, bounds: FloatArray) -> FloatArray:
+        x, y, cos, sin = geometry.pose(u)
+        return rect_box_signed_distance(
+            x, y, -cos, -sin, front, rear, half,  # the front points against the travel: heading θ + π
+            bounds[..., 0], bounds[..., 1], bounds[..., 2], bounds[..., 3])
+
+    grid = np.linspace(0.0, 1.0, samples)
+    u = np.broadcast_to(grid[None, :, None], (geometry.rows, samples, boxes.shape[1]))
+    values = distance(u, boxes[:, None, :, :])  # (R, M, K)
+    first = np.argmin(values, axis=1)  # (R, K)
+    masked = values.copy()
+    idx = np.arange(samples)[None, :, None]
+    masked[np.abs(idx - first[:, None, :]) <= 2] = np.inf
+    second = np.argmin(masked, axis=1)
+    picks = np.stack([first, second], axis=-1)  # (R, K, 2)
+    lo = grid[np.maximum(picks - 1, 0)]
+    hi = grid[np.minimum(picks + 1, samples - 1)]
+    bounds = boxes[:, :, None, :]
+    u_best, v_best = golden_minimise(lambda t: distance(t, bounds), lo, hi, iterations)
+    r = np.arange(geometry.rows)[:, None, None]
+    sampled = values[r, picks, np.arange(boxes.shape[1])[None, :, None]]
+    better = sampled < v_best
+    v_best = np.where(better, sampled, v_best)
+    u_best = np.where(better, grid[picks], u_best)
+    k = np.argmin(v_best, axis=-1)[..., None]
+    return np.take_along_axis(v_best, k, -1)[..., 0], np.take_along_axis(u_best, k, -1)[..., 0]
+
+
+@dataclass(frozen=True)
+class Rows:
+    """Answers for R cases as columns, with every (row, curve) pair's limits behind them.
+
+    ``columns``: arrays of shape (R,), one per scalar JSON field of the command.
+    ``pair_row``, ``pair_code``, ``pair_limits``: the curves evaluated for each
+    row and their limits (from :func:`limits_arrays`); ``chosen``: the pair
+    each row uses; ``worst_obstacle``, ``worst_u``: where the smallest
+    clearance occurs (obstacle index in the command's order, u = x/X in the
+    command's frame).
+    """
+
+    columns: dict[str, np.ndarray]
+    pair_row: NDArray[np.int_]
+    pair_code: NDArray[np.int_]
+    pair_limits: dict[str, np.ndarray]
+    chosen: NDArray[np.int_]
+    worst_obstacle: NDArray[np.int_]
+    worst_u: FloatArray
+
+    def limits_of(self, row: int) -> list[CurveLimits]:
+        return [_curve_limits_row(CURVE_CODES[int(self.pair_code[p])], self.pair_limits, int(p))
+                for p in np.nonzero(self.pair_row == row)[0]]
+
+
+def _as_rows(**values: ArrayLike) -> dict[str, FloatArray]:
+    arrays = [np.atleast_1d(np.asarray(v, dtype=float)) for v in values.values()]
+    shape = np.broadcast_shapes(*(a.shape for a in arrays))
+    return {k: np.array(np.broadcast_to(a, shape)) for k, a in zip(values, arrays)}
+
+
+def _steer_reason(name: str, length: float, peak: float, limit: float, x_min: float) -> str:
+    return (f"the {name} transfer of length {length:.2f} m needs {math.degrees(peak):.1f}° of steering; "
+            f"the limit is {math.degrees(limit):g}° (X_min = {x_min:.2f} m)")
+
+
+def _kerb_words(name: str, length: float, swing: float, kerb: float, clearance: float) -> str:
+    return (f"the {name} transfer ({length:.2f} m) swings {swing:.3f} m beyond the parked line; with a clearance "
+            f"of {clearance:.2f} m the kerb must be at least {swing + clearance:.3f} m beyond it, not {kerb:.3f} m")
+
+
+def park_rows(
+    *,
+    wheelbase: ArrayLike,
+    front_overhang: ArrayLike,
+    rear_overhang: ArrayLike,
+    width: ArrayLike,
+    max_steer: ArrayLike,
+    parked_width: ArrayLike,
+    parked_length: ArrayLike,
+    offset: ArrayLike,
+    gap: ArrayLike,
+    clearance: ArrayLike,
+    kerb: ArrayLike = np.nan,
+    start: ArrayLike = np.nan,
+    length: ArrayLike = np.nan,
+    curve: ArrayLike = AUTO,
+) -> Rows:
+    """Reverse parking for R cases at once (arrays of shape (R,), broadcast); the core of ``park``.
+
+    ``curve``: codes of :data:`~ffplan.manoeuvres.geometry.CURVE_CODES`, or
+    AUTO; ``kerb``, ``start``, ``length``: NaN when not given; ``max_steer`` in
+    radians. Columns: the scalar fields of ``park --json`` (see the README).
+    """
+    v = _as_rows(L=wheelbase, TF=front_overhang, TB=rear_overhang, W=width, phi=max_steer, Wp=parked_width,
+                 TLp=parked_length, Y=offset, gap=gap, c=clearance, kerb=kerb, start=start, length=length,
+                 curve=curve)
+    R = v["L"].size
+    codes = v["curve"].astype(np.int_)
+    pair_row, pair_code = _pairs(codes)
+    lim = limits_arrays(pair_code, wheelbase=v["L"][pair_row], front_overhang=v["TF"][pair_row],
+                        rear_overhang=v["TB"][pair_row], width=v["W"][pair_row], max_steer=v["phi"][pair_row],
+                        parked_width=v["Wp"][pair_row], offset=v["Y"][pair_row], clearance=v["c"][pair_row],
+                        kerb=v["kerb"][pair_row], length=v["length"][pair_row])
+    somewhere = lim["steer_ok"] & lim["kerb_ok"]
+    fits = somewhere & (v["gap"][pair_row] >= lim["gap_min"] - 1e-9)
+    continuous = np.array([CURVE_CODES[k].continuous_steering for k in pair_code], dtype=bool)
+    chosen = _select(pair_row, R, fits, lim["gap_min"], continuous)
+    pick = {k: a[chosen] for k, a in lim.items()}
+    gap, c, start = v["gap"], v["c"], v["start"]
+    low, high = pick["car2_front_min"] - gap, pick["start_offset_max"]
+    feasible = pick["steer_ok"] & pick["kerb_ok"] & (gap >= pick["gap_min"] - 1e-9)
+    given = ~np.isnan(start)
+    start_at = np.where(given, start, np.where(feasible, 0.5 * (low + high), high))
+    outside = given & feasible & ~((start >= low - 1e-9) & (start <= high + 1e-9))
+    codes_chosen = pair_code[chosen]
+    names = [CURVE_CODES[k].name for k in codes_chosen]
+    # clearances of the plan: to car 1 and car 2 exactly; to the kerb line from the body's highest point
+    geometry = TransferGeometry(codes_chosen, pick["length"], v["Y"], v["L"], v["TF"], v["TB"], v["W"], v["Wp"])
+    ya, yb = geometry.strip_low, geometry.strip_high
+    boxes = np.stack([
+        np.stack([start_at - v["TLp"], start_at, ya, yb], axis=-1),
+        np.stack([start_at + gap, start_at + gap + v["TLp"], ya, yb], axis=-1),
+    ], axis=1)
+    dist, where = _clearance_rows(geometry, boxes)
+    kerb_clear = pick["kerb_clearance"]
+    reasons = []
+    for i in range(R):
+        name = names[i]
+        if not pick["steer_ok"][i]:
+            reasons.append(_steer_reason(name, pick["length"][i], pick["peak_steer"][i], v["phi"][i], pick["x_min"][i]))
+        elif not pick["kerb_ok"][i]:
+            reasons.append(_kerb_words(name, pick["length"][i], pick["kerb_swing"][i], v["kerb"][i], c[i]))
+        elif not feasible[i]:
+            d = _digits(pick["gap_min"][i] - gap[i])
+            reasons.append(f"gap {_m(gap[i], d)} m is {_m(pick['gap_min'][i] - gap[i], d)} m short of the "
+                           f"{_m(pick['gap_min'][i], d)} m the {name} curve needs")
+        elif outside[i] and start[i] > high[i]:
+            reasons.append(f"start offset {start[i]:.2f} m is beyond the {high[i]:.2f} m at which the body clears "
+                           f"car 1 by {c[i]:.2f} m")
+        elif outside[i]:
+            reasons.append(f"start offset {start[i]:.2f} m is below the {low[i]:.2f} m needed to clear car 2 by "
+                           f"{c[i]:.2f} m in a {gap[i]:.2f} m gap")
+        else:
+            reasons.append(f"{name} transfer of {pick['length'][i]:.2f} m from a start offset of {start_at[i]:.2f} m "
+                           f"(feasible {low[i]:.2f} to {high[i]:.2f} m)")
+    corner = pick["start_offset_max_corner"]
+    binding = np.where(np.isnan(corner), None, np.abs(corner - pick["start_offset_max_contact"]) <= CORNER_TOLERANCE)
+    columns = {
+        "feasible": feasible & ~outside,
+        "reason": np.array(reasons, dtype=object),
+        "curve": np.array(names, dtype=object),
+        "offset": v["Y"],
+        "gap": gap,
+        "clearance": c,
+        "kerb": v["kerb"],
+        "length": pick["length"],
+        "x_min": pick["x_min"],
+        "peak_steer_deg": np.degrees(pick["peak_steer"]),
+        "max_steer_deg": np.degrees(v["phi"]),
+        "start_offset": start_at,
+        "start_offset_min": low,
+        "start_offset_max": high,
+        "start_offset_max_contact": pick["start_offset_max_contact"],
+        "start_offset_max_corner": corner,
+        "corner_test_binding": binding,
+        "gap_min": pick["gap_min"],
+        "one_move_limit": pick["one_move_limit"],
+        "clearance_car1": dist[:, 0],
+        "clearance_car2": dist[:, 1],
+        "clearance_kerb": kerb_clear,
+        "road_sweep": pick["road_sweep"],
+        "kerb_swing": pick["kerb_swing"],
+    }
+    # where the smallest clearance is, for the picture: car 1, car 2, then the kerb (at the body's highest point)
+    worst = np.argmin(dist, axis=1)
+    worst_u = where[np.arange(R), worst]
+    worst_value = dist[np.arange(R), worst]
+    kerb_worse = ~np.isnan(kerb_clear) & (kerb_clear < worst_value)
+    worst = np.where(kerb_worse, 2, worst)
+    return Rows(columns, pair_row, pair_code, lim, chosen, worst, worst_u)
+
+
+def moveoff_rows(
+    *,
+    wheelbase: ArrayLike,
+    front_overhang: ArrayLike,
+    rear_overhang: ArrayLike,
+    width: ArrayLike,
+    max_steer: ArrayLike,
+    parked_width: ArrayLike,
+    parked_length: ArrayLike,
+    offset: ArrayLike,
+    clearance: ArrayLike,
+    space_ahead: ArrayLike = np.nan,
+    space_behind: ArrayLike = np.nan,
+    kerb: ArrayLike = np.nan,
+    length: ArrayLike = np.nan,
+    curve: ArrayLike = 0,
+) -> Rows:
+    """Moving off for R cases at once; the core of ``moveoff`` (quintic, code 0, by default).
+
+    Computed in the parking frame (the car ahead is car 1 with Δx1 = X − L − TF − D,
+    the car behind is car 2 with its front at X + TB + B); distances are the
+    same in the move-off frame, a half-turn of it.
+    """
+    v = _as_rows(L=wheelbase, TF=front_overhang, TB=rear_overhang, W=width, phi=max_steer, Wp=parked_width,
+                 TLp=parked_length, Y=offset, c=clearance, D=space_ahead, B=space_behind, kerb=kerb,
+                 length=length, curve=curve)
+    R = v["L"].size
+    codes = v["curve"].astype(np.int_)
+    pair_row, pair_code = _pairs(codes)
+    lim = limits_arrays(pair_code, wheelbase=v["L"][pair_row], front_overhang=v["TF"][pair_row],
+                        rear_overhang=v["TB"][pair_row], width=v["W"][pair_row], max_steer=v["phi"][pair_row],
+                        parked_width=v["Wp"][pair_row], offset=v["Y"][pair_row], clearance=v["c"][pair_row],
+                        kerb=v["kerb"][pair_row], length=v["length"][pair_row])
+    D, B = v["D"][pair_row], v["B"][pair_row]
+    somewhere = lim["steer_ok"] & lim["kerb_ok"]
+    fits = (somewhere & (np.isnan(D) | (D >= lim["exit_gap_min"] - 1e-9))
+            & (np.isnan(B) | (B >= lim["space_behind_min"] - 1e-9)))
+    continuous = np.array([CURVE_CODES[k].continuous_steering for k in pair_code], dtype=bool)
+    chosen = _select(pair_row, R, fits, lim["exit_gap_min"], continuous)
+    pick = {k: a[chosen] for k, a in lim.items()}
+    D, B, c = v["D"], v["B"], v["c"]
+    ok_ahead = np.isnan(D) | (D >= pick["exit_gap_min"] - 1e-9)
+    ok_behind = np.isnan(B) | (B >= pick["space_behind_min"] - 1e-9)
+    feasible = pick["steer_ok"] & pick["kerb_ok"] & ok_ahead & ok_behind
+    codes_chosen = pair_code[chosen]
+    names = [CURVE_CODES[k].name for k in codes_chosen]
+    X = pick["length"]
+    geometry = TransferGeometry(codes_chosen, X, v["Y"], v["L"], v["TF"], v["TB"], v["W"], v["Wp"])
+    ya, yb = geometry.strip_low, geometry.strip_high
+    ahead_used = np.where(np.isnan(D), pick["exit_gap_min"], D)
+    car1_rear = X - v["L"] - v["TF"] - ahead_used
+    behind_used = np.where(np.isnan(B), 1e6, B)  # no car behind: far away
+    car2_front = X + v["TB"] + behind_used
+    boxes = np.stack([
+        np.stack([car1_rear - v["TLp"], car1_rear, ya, yb], axis=-1),
+        np.stack([car2_front, car2_front + v["TLp"], ya, yb], axis=-1),
+    ], axis=1)
+    dist, where = _clearance_rows(geometry, boxes)
+    dist[:, 1] = np.where(np.isnan(B), np.nan, dist[:, 1])
+    reasons = []
+    for i in range(R):
+        name = names[i]
+        if not pick["steer_ok"][i]:
+            reasons.append(_steer_reason(name, X[i], pick["peak_steer"][i], v["phi"][i], pick["x_min"][i]))
+        elif not pick["kerb_ok"][i]:
+            reasons.append(_kerb_words(name, X[i], pick["kerb_swing"][i], v["kerb"][i], c[i]))
+        elif not ok_ahead[i]:
+            d = _digits(pick["exit_gap_min"][i] - D[i])
+            reasons.append(f"space ahead {_m(D[i], d)} m is {_m(pick['exit_gap_min'][i] - D[i], d)} m short of the "
+                           f"{_m(pick['exit_gap_min'][i], d)} m the {name} curve needs")
+        elif not ok_behind[i]:
+            reasons.append(f"space behind {B[i]:.2f} m is short of the {pick['space_behind_min'][i]:.2f} m the "
+                           f"{name} curve needs to clear the car behind by {c[i]:.2f} m")
+        elif np.isnan(D[i]):
+            reasons.append(f"the {name} curve needs {pick['exit_gap_min'][i]:.2f} m of space ahead "
+                           f"({X[i]:.2f} m transfer)")
+        else:
+            reasons.append(f"{name} transfer of {X[i]:.2f} m; {pick['exit_gap_min'][i]:.2f} m of space ahead needed")
+    corner = pick["start_offset_max_corner"]
+    columns = {
+        "feasible": feasible,
+        "reason": np.array(reasons, dtype=object),
+        "curve": np.array(names, dtype=object),
+        "offset": v["Y"],
+        "space_ahead": D,
+        "space_behind": B,
+        "clearance": c,
+        "kerb": v["kerb"],
+        "length": X,
+        "x_min": pick["x_min"],
+        "peak_steer_deg": np.degrees(pick["peak_steer"]),
+        "max_steer_deg": np.degrees(v["phi"]),
+        "exit_gap_min": pick["exit_gap_min"],
+        "exit_gap_min_corner": X - v["L"] - v["TF"] - corner,
+        "space_behind_min": pick["space_behind_min"],
+        "gap_min": pick["gap_min"],
+        "clearance_ahead": dist[:, 0],
+        "clearance_behind": dist[:, 1],
+        "clearance_kerb": pick["kerb_clearance"],
+        "road_sweep": pick["road_sweep"],
+        "kerb_swing": pick["kerb_swing"],
+    }
+    present = np.where(np.isnan(dist), np.inf, dist)
+    worst = np.argmin(present, axis=1)
+    worst_value = present[np.arange(R), worst]
+    worst_u = 1.0 - where[np.arange(R), worst]  # the move-off leg runs the parking path backwards
+    kerb_clear = pick["kerb_clearance"]
+    worst = np.where(~np.isnan(kerb_clear) & (kerb_clear < worst_value), 2, worst)
+    return Rows(columns, pair_row, pair_code, lim, chosen, worst, worst_u)
+
+
+# --------------------------------------------------------------------------- one case, as objects
+
+
+def _json_value(value: object) -> object:
+    if isinstance(value, (np.floating, float)):
+        number = float(value)
+        return None if math.isnan(number) else number
+    if isinstance(value, np.bool_):
+        return bool(value)
+    return value
+
+
+def _row(rows: Rows, i: int = 0) -> dict[str, object]:
+    return {k: _json_value(a[i]) for k, a in rows.columns.items()}
 
 
 @dataclass(frozen=True)
@@ -380,141 +720,125 @@ class Clearances:
 
     by_name: dict[str, float]
     worst_name: str | None
-    worst_u: float | None  # where the smallest clearance occurs (x/X along the transfer)
-
-
-def _clearances(leg: Leg, vehicle: Vehicle, obstacles: list[Rect], samples: int = 97, iterations: int = 40) -> Clearances:
-    """Exact minimum over the leg of the signed distance to each obstacle (grid, then golden sections).
-
-    The signed distance is continuous along the path, so the grid brackets
-    each obstacle's closest approach and the golden sections refine it; all
-    obstacles are searched together.
-    """
-    if not obstacles:
-        return Clearances({}, None, None)
-    shape = leg.shape
-    span = shape.x_end - shape.x_start
-    bounds = np.array([[r.x_min, r.x_max, r.y_min, r.y_max] for r in obstacles])  # (K, 4)
-
-    def distance(u: FloatArray) -> FloatArray:  # u: (k, K) → (k, K)
-        x, y, heading = leg.poses(shape.x_start + span * u)
-        quads = body_corners(vehicle, x.reshape(-1), y.reshape(-1), heading.reshape(-1)).reshape(u.shape + (4, 2))
-        return signed_distance_to_box(quads, bounds[:, 0], bounds[:, 1], bounds[:, 2], bounds[:, 3])
-
-    grid = np.linspace(0.0, 1.0, samples)
-    values = distance(np.repeat(grid[:, None], len(obstacles), axis=1))  # (samples, K)
-    i = np.argmin(values, axis=0)
-    lo = grid[np.maximum(i - 1, 0)][None, :]
-    hi = grid[np.minimum(i + 1, samples - 1)][None, :]
-    u_best, v_best = golden_minimise(distance, lo, hi, iterations)
-    best = np.minimum(v_best[0], values[i, np.arange(len(obstacles))])
-    where = np.where(v_best[0] <= values[i, np.arange(len(obstacles))], u_best[0], grid[i])
-    k = int(np.argmin(best))
-    return Clearances({r.name: float(v) for r, v in zip(obstacles, best)}, obstacles[k].name, float(where[k]))
+    worst_u: float | None  # where along the leg (0 start, 1 end) the smallest clearance occurs
 
 
 @dataclass(frozen=True)
-class ParkPlan:
-    """The answer to "can this vehicle park in this gap, and how" (see the module docstring for terms).
+class _Plan:
+    """Common to the plans: the row of answers, the curves' limits, the route and the obstacles."""
 
-    ``route`` is the reverse transfer in the scene frame; ``obstacles`` the
-    parked cars (and kerb) in that frame; ``limits`` every curve considered.
-    """
-
-    feasible: bool
-    reason: str
     vehicle: Vehicle
     parked: Vehicle
-    curve: Curve
-    offset: float
-    gap: float
-    clearance: float
-    kerb: float | None
-    chosen: CurveLimits
+    values: dict[str, object]
     limits: tuple[CurveLimits, ...]
-    start_offset: float
-    start_window: tuple[float, float]
     route: Route
     obstacles: tuple[Rect, ...]
     clearances: Clearances
     motion: dict[str, object] = field(default_factory=dict)
 
     @property
+    def feasible(self) -> bool:
+        return bool(self.values["feasible"])
+
+    @property
+    def reason(self) -> str:
+        return str(self.values["reason"])
+
+    @property
+    def curve(self) -> Curve:
+        return get_curve(str(self.values["curve"]))
+
+    @property
+    def chosen(self) -> CurveLimits:
+        return next(lim for lim in self.limits if lim.curve is self.curve)
+
+    @property
     def length(self) -> float:
-        return self.chosen.length
+        return float(self.values["length"])
+
+    @property
+    def offset(self) -> float:
+        return float(self.values["offset"])
+
+    @property
+    def clearance(self) -> float:
+        return float(self.values["clearance"])
 
     def as_dict(self) -> dict[str, object]:
-        c = self.clearances.by_name
         return {
             "feasible": self.feasible,
             "reason": self.reason,
             "vehicle": self.vehicle.name,
             "parked_vehicle": self.parked.name,
-            "curve": self.curve.name,
-            "offset": self.offset,
-            "gap": self.gap,
-            "clearance": self.clearance,
-            "kerb": self.kerb,
-            "length": self.chosen.length,
-            "x_min": self.chosen.x_min,
-            "peak_steer_deg": math.degrees(self.chosen.peak_steer),
-            "max_steer_deg": self.vehicle.max_steer_deg,
-            "start_offset": self.start_offset,
-            "start_offset_min": self.start_window[0],
-            "start_offset_max": self.chosen.start_offset_max,
-            "start_offset_max_contact": self.chosen.start_offset_max_contact,
-            "start_offset_max_corner": self.chosen.start_offset_max_corner,
-            "corner_test_binding": self.chosen.corner_test_binding,
-            "gap_min": self.chosen.gap_min,
-            "one_move_limit": self.chosen.one_move_limit,
-            "clearance_car1": c.get("car1"),
-            "clearance_car2": c.get("car2"),
-            "clearance_kerb": c.get("kerb"),
-            "road_sweep": self.chosen.road_sweep,
-            "kerb_swing": self.chosen.kerb_swing,
+            **{k: v for k, v in self.values.items() if k not in ("feasible", "reason")},
             "obstacles": [r.as_dict() for r in self.obstacles],
             "curves": [lim.as_dict() for lim in self.limits],
             **self.motion,
         }
 
 
-def _kerb_reason(chosen: CurveLimits, kerb: float, clearance: float) -> str:
-    return (f"the {chosen.curve.name} transfer ({chosen.length:.2f} m) swings {chosen.kerb_swing:.3f} m beyond the "
-            f"parked line; with a clearance of {clearance:.2f} m the kerb must be at least "
-            f"{chosen.kerb_swing + clearance:.3f} m beyond it, not {kerb:.3f} m")
+class ParkPlan(_Plan):
+    """The answer to "can this vehicle park in this gap, and how" (see the module docstring for terms).
+
+    ``route`` is the reverse transfer in the scene frame; ``obstacles`` the
+    parked cars (and kerb) in that frame; ``limits`` every curve considered.
+    """
+
+    @property
+    def gap(self) -> float:
+        return float(self.values["gap"])
+
+    @property
+    def start_offset(self) -> float:
+        return float(self.values["start_offset"])
+
+    @property
+    def start_window(self) -> tuple[float, float]:
+        return float(self.values["start_offset_min"]), float(self.values["start_offset_max"])
 
 
-def _parked_rects(vehicle: Vehicle, parked: Vehicle, offset: float, car1_rear: float, gap: float,
-                  kerb: float | None, extent: tuple[float, float]) -> list[Rect]:
-    top = offset + 0.5 * vehicle.width
-    bottom = top - parked.width
-    rects = [
-        Rect("car1", car1_rear - parked.length, car1_rear, bottom, top),
-        Rect("car2", car1_rear + gap, car1_rear + gap + parked.length, bottom, top),
-    ]
-    if kerb is not None:
-        rects.append(Rect("kerb", extent[0], extent[1], top + kerb, top + kerb + KERB_DEPTH))
-    return rects
+class MoveOffPlan(_Plan):
+    """Moving off forwards from behind a parked car (Fig. 12), the time reverse of a park.
+
+    Frame: the origin at the start position of the rear-axle midpoint, x
+    forwards, y towards the road; the transfer goes from (0, 0) to (X, Y).
+    The car ahead spans x ≥ L + TF + space_ahead; the kerb is on the right (−y).
+    """
 
 
-def _curves_to_consider(curve: str | Curve) -> list[Curve]:
-    if isinstance(curve, Curve):
-        return [curve]
-    if str(curve).lower() == "auto":
-        return list(CURVES.values())
-    return [get_curve(curve)]
+def _vehicle_rows(vehicle: Vehicle, parked: Vehicle) -> dict[str, float]:
+    return dict(wheelbase=vehicle.wheelbase, front_overhang=vehicle.front_overhang,
+                rear_overhang=vehicle.rear_overhang, width=vehicle.width, max_steer=vehicle.max_steer,
+                parked_width=parked.width, parked_length=parked.length)
+
+
+def _curve_code(curve: str | Curve) -> int:
+    if not isinstance(curve, Curve) and str(curve).lower() == "auto":
+        return AUTO
+    return CURVE_CODES.index(get_curve(curve))
+
+
+def _nan(value: float | None) -> float:
+    return np.nan if value is None else value
 
 
 def _check_inputs(**values: float | None) -> None:
+    positive = ("gap", "offset", "length", "space_ahead")
+    non_negative = ("clearance", "kerb", "space_behind")
     for name, value in values.items():
         if value is None:
             continue
         if not math.isfinite(value):
             raise FieldError(name, f"must be a finite number of metres, got {value!r}")
-        if name in ("gap", "offset", "length", "space_ahead", "space_behind") and value <= 0 and name != "space_behind":
+        if name in positive and value <= 0:
             raise FieldError(name, f"must be a positive number of metres, got {value!r}")
-        if name in ("clearance", "kerb", "space_behind") and value < 0:
+        if name in non_negative and value < 0:
             raise FieldError(name, f"must be a number of metres >= 0, got {value!r}")
+
+
+def _worst(rows: Rows, names: list[str]) -> tuple[str | None, float | None]:
+    k = int(rows.worst_obstacle[0])
+    return (names[k], float(rows.worst_u[0])) if k < len(names) else (None, None)
 
 
 def plan_park(
@@ -537,7 +861,7 @@ def plan_park(
     gap : float
         Δx2, from car 1's rear edge to car 2's front edge, m.
     curve : str or Curve
-        ``auto`` (the feasible curve with the shortest gap_min; continuous
+        ``auto`` (the usable curve with the shortest gap_min; continuous
         steering on ties), or a curve name.
     offset : float, optional
         Y, m (default: the vehicle's).
@@ -555,124 +879,44 @@ def plan_park(
     parked = vehicle if parked is None else parked
     offset = vehicle.offset if offset is None else offset
     _check_inputs(gap=gap, offset=offset, start=start, length=length, clearance=clearance, kerb=kerb)
-    limits = curve_limits(vehicle, _curves_to_consider(curve), offset=offset, clearance=clearance, kerb=kerb,
-                          length=length, parked=parked)
-    fits = [lim.feasible_somewhere and gap >= lim.gap_min - 1e-9 for lim in limits]
-    chosen = _choose(limits, fits)
-    window = (chosen.car2_front_min - gap, chosen.start_offset_max)
-    feasible = chosen.feasible_somewhere and gap >= chosen.gap_min - 1e-9
-    reason = ""
-    if start is None:
-        start_at = 0.5 * (window[0] + window[1]) if feasible else chosen.start_offset_max
-    else:
-        start_at = start
-    name = chosen.curve.name
-    if not chosen.steer_ok:
-        reason = (f"the {name} transfer of length {chosen.length:.2f} m needs {math.degrees(chosen.peak_steer):.1f}° of "
-                  f"steering; {vehicle.name} allows {vehicle.max_steer_deg:g}° (X_min = {chosen.x_min:.2f} m)")
-    elif not chosen.kerb_ok:
-        reason = _kerb_reason(chosen, kerb, clearance)
-    elif not feasible:
-        fine = _digits(chosen.gap_min - gap)
-        reason = (f"gap {_m(gap, fine)} m is {_m(chosen.gap_min - gap, fine)} m short of the "
-                  f"{_m(chosen.gap_min, fine)} m the {name} curve needs")
-    elif start is not None and not (window[0] - 1e-9 <= start <= window[1] + 1e-9):
-        feasible = False
-        if start > window[1]:
-            reason = (f"start offset {start:.2f} m is beyond the {window[1]:.2f} m at which the body clears "
-                      f"car 1 by {clearance:.2f} m")
-        else:
-            reason = (f"start offset {start:.2f} m is below the {window[0]:.2f} m needed to clear car 2 by "
-                      f"{clearance:.2f} m in a {gap:.2f} m gap")
-    else:
-        reason = (f"{name} transfer of {chosen.length:.2f} m from a start offset of {start_at:.2f} m "
-                  f"(feasible {window[0]:.2f} to {window[1]:.2f} m)")
-    transfer = ParallelTransfer(chosen.curve, chosen.length, offset)
-    route = Route([Leg(transfer, reverse=True, label="reverse transfer")])
-    extent = (start_at - parked.length - vehicle.length, start_at + gap + parked.length + vehicle.length)
-    obstacles = _parked_rects(vehicle, parked, offset, start_at, gap, kerb, extent)
-    clearances = _clearances(route.legs[0], vehicle, obstacles)
-    return ParkPlan(
-        feasible=feasible,
-        reason=reason,
-        vehicle=vehicle,
-        parked=parked,
-        curve=chosen.curve,
-        offset=offset,
-        gap=gap,
-        clearance=clearance,
-        kerb=kerb,
-        chosen=chosen,
-        limits=tuple(limits),
-        start_offset=start_at,
-        start_window=window,
-        route=route,
-        obstacles=tuple(obstacles),
-        clearances=clearances,
-    )
+    rows = park_rows(**_vehicle_rows(vehicle, parked), offset=offset, gap=gap, clearance=clearance, kerb=_nan(kerb),
+                     start=_nan(start), length=_nan(length), curve=_curve_code(curve))
+    values = _row(rows)
+    limits = tuple(rows.limits_of(0))
+    chosen = get_curve(str(values["curve"]))
+    X, at = float(values["length"]), float(values["start_offset"])
+    route = Route([Leg(ParallelTransfer(chosen, X, offset), reverse=True, label="reverse transfer")])
+    extent = (at - parked.length - vehicle.length, at + gap + parked.length + vehicle.length)
+    obstacles = _parked_rects(vehicle, parked, offset, at, gap, kerb, extent)
+    names = [r.name for r in obstacles]
+    by_name = {"car1": values["clearance_car1"], "car2": values["clearance_car2"]}
+    if kerb is not None:
+        by_name["kerb"] = values["clearance_kerb"]
+    worst_name, worst_u = _worst(rows, names)
+    if worst_name == "kerb":
+        worst_u = _highest_point_u(route.legs[0], vehicle)
+    return ParkPlan(vehicle, parked, values, limits, route, tuple(obstacles), Clearances(by_name, worst_name, worst_u))
 
 
-@dataclass(frozen=True)
-class MoveOffPlan:
-    """Moving off forwards from behind a parked car (Fig. 12), the time reverse of a park.
+def _highest_point_u(leg: Leg, vehicle: Vehicle) -> float:
+    """Where along the leg the body reaches highest (towards the kerb of a park), u in [0, 1]."""
+    u = np.linspace(0.0, 1.0, 2001)
+    x, y, heading = leg.poses(leg.shape.x_start + (leg.shape.x_end - leg.shape.x_start) * u)
+    top = body_corners(vehicle, x, y, heading)[..., 1].max(axis=-1)
+    return float(u[int(np.argmax(top))])
 
-    Frame: the origin at the start position of the rear-axle midpoint, x
-    forwards, y towards the road; the transfer goes from (0, 0) to (X, Y).
-    The car ahead spans x ≥ L + TF + space_ahead; the kerb is on the right (−y).
-    """
 
-    feasible: bool
-    reason: str
-    vehicle: Vehicle
-    parked: Vehicle
-    curve: Curve
-    offset: float
-    clearance: float
-    space_ahead: float | None
-    space_behind: float | None
-    kerb: float | None
-    chosen: CurveLimits
-    limits: tuple[CurveLimits, ...]
-    route: Route
-    obstacles: tuple[Rect, ...]
-    clearances: Clearances
-    motion: dict[str, object] = field(default_factory=dict)
-
-    @property
-    def length(self) -> float:
-        return self.chosen.length
-
-    def as_dict(self) -> dict[str, object]:
-        c = self.clearances.by_name
-        return {
-            "feasible": self.feasible,
-            "reason": self.reason,
-            "vehicle": self.vehicle.name,
-            "parked_vehicle": self.parked.name,
-            "curve": self.curve.name,
-            "offset": self.offset,
-            "space_ahead": self.space_ahead,
-            "space_behind": self.space_behind,
-            "clearance": self.clearance,
-            "kerb": self.kerb,
-            "length": self.chosen.length,
-            "x_min": self.chosen.x_min,
-            "peak_steer_deg": math.degrees(self.chosen.peak_steer),
-            "max_steer_deg": self.vehicle.max_steer_deg,
-            "exit_gap_min": self.chosen.exit_gap_min,
-            "exit_gap_min_corner": (None if self.chosen.start_offset_max_corner is None else
-                                    self.chosen.length - self.vehicle.front_reach - self.chosen.start_offset_max_corner),
-            "space_behind_min": self.chosen.space_behind_min,
-            "gap_min": self.chosen.gap_min,
-            "clearance_ahead": c.get("car_ahead"),
-            "clearance_behind": c.get("car_behind"),
-            "clearance_kerb": c.get("kerb"),
-            "road_sweep": self.chosen.road_sweep,
-            "kerb_swing": self.chosen.kerb_swing,
-            "obstacles": [r.as_dict() for r in self.obstacles],
-            "curves": [lim.as_dict() for lim in self.limits],
-            **self.motion,
-        }
+def _parked_rects(vehicle: Vehicle, parked: Vehicle, offset: float, car1_rear: float, gap: float,
+                  kerb: float | None, extent: tuple[float, float]) -> list[Rect]:
+    top = offset + 0.5 * vehicle.width
+    bottom = top - parked.width
+    rects = [
+        Rect("car1", car1_rear - parked.length, car1_rear, bottom, top),
+        Rect("car2", car1_rear + gap, car1_rear + gap + parked.length, bottom, top),
+    ]
+    if kerb is not None:
+        rects.append(Rect("kerb", extent[0], extent[1], top + kerb, top + kerb + KERB_DEPTH))
+    return rects
 
 
 def plan_moveoff(
@@ -696,61 +940,30 @@ def plan_moveoff(
     offset = vehicle.offset if offset is None else offset
     _check_inputs(space_ahead=space_ahead, space_behind=space_behind, offset=offset, length=length,
                   clearance=clearance, kerb=kerb)
-    limits = curve_limits(vehicle, _curves_to_consider(curve), offset=offset, clearance=clearance, kerb=kerb,
-                          length=length, parked=parked)
-    fits = [lim.feasible_somewhere and (space_ahead is None or space_ahead >= lim.exit_gap_min - 1e-9)
-            and (space_behind is None or space_behind >= lim.space_behind_min - 1e-9) for lim in limits]
-    pool = [lim for lim, ok in zip(limits, fits) if ok] or limits
-    shortest = min(lim.exit_gap_min for lim in pool)
-    chosen = min((lim for lim in pool if lim.exit_gap_min <= shortest + TIE_TOLERANCE),
-                 key=lambda lim: (not lim.curve.continuous_steering, lim.exit_gap_min))
-    name = chosen.curve.name
-    feasible = chosen.feasible_somewhere
-    if not chosen.steer_ok:
-        reason = (f"the {name} transfer of length {chosen.length:.2f} m needs {math.degrees(chosen.peak_steer):.1f}° of "
-                  f"steering; {vehicle.name} allows {vehicle.max_steer_deg:g}° (X_min = {chosen.x_min:.2f} m)")
-    elif not chosen.kerb_ok:
-        reason = _kerb_reason(chosen, kerb, clearance)
-    elif space_ahead is not None and space_ahead < chosen.exit_gap_min - 1e-9:
-        feasible = False
-        fine = _digits(chosen.exit_gap_min - space_ahead)
-        reason = (f"space ahead {_m(space_ahead, fine)} m is {_m(chosen.exit_gap_min - space_ahead, fine)} m short "
-                  f"of the {_m(chosen.exit_gap_min, fine)} m the {name} curve needs")
-    elif space_behind is not None and space_behind < chosen.space_behind_min - 1e-9:
-        feasible = False
-        reason = (f"space behind {space_behind:.2f} m is short of the {chosen.space_behind_min:.2f} m the "
-                  f"{name} curve needs to clear the car behind by {clearance:.2f} m")
-    elif space_ahead is None:
-        reason = f"the {name} curve needs {chosen.exit_gap_min:.2f} m of space ahead ({chosen.length:.2f} m transfer)"
-    else:
-        reason = f"{name} transfer of {chosen.length:.2f} m; {chosen.exit_gap_min:.2f} m of space ahead needed"
-    ahead = chosen.exit_gap_min if space_ahead is None else space_ahead
-    transfer = ParallelTransfer(chosen.curve, chosen.length, offset)
-    route = Route([Leg(transfer, label="forward transfer")])
+    rows = moveoff_rows(**_vehicle_rows(vehicle, parked), offset=offset, clearance=clearance,
+                        space_ahead=_nan(space_ahead), space_behind=_nan(space_behind), kerb=_nan(kerb),
+                        length=_nan(length), curve=_curve_code(curve))
+    values = _row(rows)
+    limits = tuple(rows.limits_of(0))
+    chosen = get_curve(str(values["curve"]))
+    X = float(values["length"])
+    route = Route([Leg(ParallelTransfer(chosen, X, offset), label="forward transfer")])
+    ahead = float(values["exit_gap_min"]) if space_ahead is None else space_ahead
     front = vehicle.front_reach + ahead
     kerb_side = -0.5 * vehicle.width
     obstacles = [Rect("car_ahead", front, front + parked.length, kerb_side, kerb_side + parked.width)]
+    by_name = {"car_ahead": values["clearance_ahead"]}
+    names = ["car_ahead", "car_behind", "kerb"]
     if space_behind is not None:
         rear = -vehicle.rear_overhang - space_behind
         obstacles.append(Rect("car_behind", rear - parked.length, rear, kerb_side, kerb_side + parked.width))
+        by_name["car_behind"] = values["clearance_behind"]
     if kerb is not None:
         obstacles.append(Rect("kerb", -vehicle.length - parked.length, front + parked.length + vehicle.length,
                               kerb_side - kerb - KERB_DEPTH, kerb_side - kerb))
-    clearances = _clearances(route.legs[0], vehicle, obstacles)
-    return MoveOffPlan(
-        feasible=feasible,
-        reason=reason,
-        vehicle=vehicle,
-        parked=parked,
-        curve=chosen.curve,
-        offset=offset,
-        clearance=clearance,
-        space_ahead=space_ahead,
-        space_behind=space_behind,
-        kerb=kerb,
-        chosen=chosen,
-        limits=tuple(limits),
-        route=route,
-        obstacles=tuple(obstacles),
-        clearances=clearances,
-    )
+        by_name["kerb"] = values["clearance_kerb"]
+    worst_name, worst_u = _worst(rows, names)
+    if worst_name == "kerb":
+        worst_u = 1.0 - _highest_point_u(Leg(ParallelTransfer(chosen, X, offset), reverse=True), vehicle)
+    return MoveOffPlan(vehicle, parked, values, limits, route, tuple(obstacles),
+                       Clearances(by_name, worst_name, worst_u))

@@ -92,8 +92,8 @@ FloatArray = NDArray[np.float64]
 _INF = np.inf
 #: Grid over u = x/X on which the extremes are bracketed, and golden-section steps after it:
 #: the bracket (2 grid cells) shrinks to ~1e-8 of u, i.e. well under a micrometre of length.
-SAMPLES = 48
-ITERATIONS = 32
+SAMPLES = 32
+ITERATIONS = 30
 #: Below this many rows a vectorised step costs its numpy call overhead, not its arithmetic.
 _FEW_ROWS = 64
 _GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0

@@ -62,6 +62,8 @@ KERB_DEPTH = 0.3
 TIE_TOLERANCE = 1e-3
 #: How much the exact (c = 0) and the paper's corner limits may differ before it is flagged, m.
 CORNER_TOLERANCE = 1e-3
+#: Above this many rows, rows of different curves are computed curve by curve.
+_GROUP_ROWS = 64
 #: A longer X is searched for up to this multiple of the shortest allowed one.
 _LONGEST = 2.0
 
@@ -112,6 +114,7 @@ def limits_arrays(
     clearance: ArrayLike,
     kerb: ArrayLike = np.nan,
     length: ArrayLike = np.nan,
+    contact: bool = True,
 ) -> dict[str, FloatArray]:
     """Every parking limit of one curve for rows of cases (arrays of shape (R,), broadcast).
 
@@ -122,7 +125,9 @@ def limits_arrays(
     ``start_offset_max_corner``, ``car2_front_min``, ``gap_min``,
     ``exit_gap_min``, ``space_behind_min``, ``one_move_limit``, ``body_y_max``,
     ``body_y_min``, ``road_sweep``, ``kerb_swing``, ``kerb_clearance``
-    (NaN without a kerb), ``kerb_ok``.
+    (NaN without a kerb), ``kerb_ok``. With ``contact=False`` the limit
+    without clearance is not computed (``start_offset_max_contact`` is NaN
+    where the clearance is positive): see :func:`contact_limits`.
     """
     curve_rows = () if isinstance(curve, (str, Curve)) else np.shape(curve)
     values = [np.atleast_1d(np.asarray(v, dtype=float)) for v in
@@ -130,6 +135,20 @@ def limits_arrays(
     shape = np.broadcast_shapes(curve_rows, *(v.shape for v in values))
     L, TF, TB, W, phi, Wp, Y, c, kerb, length = (np.array(np.broadcast_to(v, shape)) for v in values)
     codes = curve_codes(curve, shape[0])
+    present = np.unique(codes)
+    if present.size > 1 and shape[0] > _GROUP_ROWS:
+        # many rows of several curves: one pass per curve is cheaper than evaluating every curve everywhere
+        out: dict[str, FloatArray] = {}
+        for k in present:
+            rows = np.nonzero(codes == k)[0]
+            part = limits_arrays(int(k), wheelbase=L[rows], front_overhang=TF[rows], rear_overhang=TB[rows],
+                                 width=W[rows], max_steer=phi[rows], parked_width=Wp[rows], offset=Y[rows],
+                                 clearance=c[rows], kerb=kerb[rows], length=length[rows], contact=contact)
+            for key, values in part.items():
+                if key not in out:
+                    out[key] = np.empty(shape, dtype=values.dtype)
+                out[key][rows] = values
+        return out
     x_min = _per_curve(codes, lambda cv, l, y, p: x_min_array(cv, l, y, p)[0], L, Y, phi)
     auto = np.isnan(length)
     X = np.where(auto, x_min, length)
@@ -139,8 +158,8 @@ def limits_arrays(
 
     everything = slice(None)
     rows_in = L.shape[0]
-    contact = None
-    if rows_in <= 32 and np.any(c > 0):
+    want_contact, contact = contact, None
+    if contact and rows_in <= 32 and np.any(c > 0):
         # few rows: the limits without clearance (for the corner comparison) ride along as extra rows
         both = np.concatenate([np.arange(rows_in), np.arange(rows_in)])
         lim = geometry(both, np.concatenate([X, X])).limits(np.concatenate([c, np.zeros_like(c)]))
@@ -187,7 +206,7 @@ def limits_arrays(
     else:
         contact = np.where(c > 0, contact, out["start_offset_max"])
     if redo.size:
-        contact[redo] = geometry(redo, X[redo]).start_offset_max(0.0)[0]
+        contact[redo] = geometry(redo, X[redo]).start_offset_max(0.0)[0] if want_contact else np.nan
 
     peak = np.arctan(L * _per_curve(codes, lambda cv, r: cv.peak_curvature_scaled(r), Y / X) / Y)
     out.update(
@@ -205,6 +224,14 @@ def limits_arrays(
     )
     out["kerb_ok"] = ~has_kerb | (out["kerb_clearance"] >= c - 1e-12)
     return out
+
+
+def contact_limits(codes: ArrayLike, length: ArrayLike, offset: ArrayLike, wheelbase: ArrayLike,
+                   front_overhang: ArrayLike, rear_overhang: ArrayLike, width: ArrayLike,
+                   parked_width: ArrayLike) -> FloatArray:
+    """Δx1_max without clearance (the exact counterpart of the paper's corner test), for rows."""
+    return TransferGeometry(codes, length, offset, wheelbase, front_overhang, rear_overhang, width,
+                            parked_width).start_offset_max(0.0)[0]
 
 
 def _limits_dict(lim) -> dict[str, FloatArray]:
@@ -396,8 +423,8 @@ def _select(pair_row: NDArray[np.int_], rows: int, usable: NDArray[np.bool_], ke
     return order[np.unique(pair_row[order], return_index=True)[1]]
 
 
-def _clearance_rows(geometry: TransferGeometry, boxes: FloatArray, samples: int = 49,
-                    iterations: int = 40) -> tuple[FloatArray, FloatArray]:
+def _clearance_rows(geometry: TransferGeometry, boxes: FloatArray, samples: int = 33,
+                    iterations: int = 36) -> tuple[FloatArray, FloatArray]:
     """Signed distance from the body to boxes (R, K, 4: x_min, x_max, y_min, y_max), minimised over the path.
 
     Returns (distance, u) of shape (R, K). The distance is continuous along
@@ -465,6 +492,17 @@ def _as_rows(**values: ArrayLike) -> dict[str, FloatArray]:
     return {k: np.array(np.broadcast_to(a, shape)) for k, a in zip(values, arrays)}
 
 
+def _fill_contact(lim: dict[str, FloatArray], chosen: NDArray[np.int_], pair_code: NDArray[np.int_],
+                  v: dict[str, FloatArray], pair_row: NDArray[np.int_]) -> None:
+    """The limit without clearance for the chosen pairs only (many rows: the others are not reported)."""
+    need = chosen[np.isnan(lim["start_offset_max_contact"][chosen])]
+    if need.size:
+        rows = pair_row[need]
+        lim["start_offset_max_contact"][need] = contact_limits(
+            pair_code[need], lim["length"][need], v["Y"][rows], v["L"][rows], v["TF"][rows], v["TB"][rows],
+            v["W"][rows], v["Wp"][rows])
+
+
 def _steer_reason(name: str, length: float, peak: float, limit: float, x_min: float) -> str:
     return (f"the {name} transfer of length {length:.2f} m needs {math.degrees(peak):.1f}° of steering; "
             f"the limit is {math.degrees(limit):g}° (X_min = {x_min:.2f} m)")
@@ -504,14 +542,17 @@ def park_rows(
     R = v["L"].size
     codes = v["curve"].astype(np.int_)
     pair_row, pair_code = _pairs(codes)
+    every_contact = R <= _GROUP_ROWS  # one case, or a few: every curve's contact limit, for the table
     lim = limits_arrays(pair_code, wheelbase=v["L"][pair_row], front_overhang=v["TF"][pair_row],
                         rear_overhang=v["TB"][pair_row], width=v["W"][pair_row], max_steer=v["phi"][pair_row],
                         parked_width=v["Wp"][pair_row], offset=v["Y"][pair_row], clearance=v["c"][pair_row],
-                        kerb=v["kerb"][pair_row], length=v["length"][pair_row])
+                        kerb=v["kerb"][pair_row], length=v["length"][pair_row], contact=every_contact)
     somewhere = lim["steer_ok"] & lim["kerb_ok"]
     fits = somewhere & (v["gap"][pair_row] >= lim["gap_min"] - 1e-9)
     continuous = np.array([CURVE_CODES[k].continuous_steering for k in pair_code], dtype=bool)
     chosen = _select(pair_row, R, fits, lim["gap_min"], continuous)
+    if not every_contact:
+        _fill_contact(lim, chosen, pair_code, v, pair_row)
     pick = {k: a[chosen] for k, a in lim.items()}
     gap, c, start = v["gap"], v["c"], v["start"]
     low, high = pick["car2_front_min"] - gap, pick["start_offset_max"]
@@ -616,16 +657,19 @@ def moveoff_rows(
     R = v["L"].size
     codes = v["curve"].astype(np.int_)
     pair_row, pair_code = _pairs(codes)
+    every_contact = R <= _GROUP_ROWS
     lim = limits_arrays(pair_code, wheelbase=v["L"][pair_row], front_overhang=v["TF"][pair_row],
                         rear_overhang=v["TB"][pair_row], width=v["W"][pair_row], max_steer=v["phi"][pair_row],
                         parked_width=v["Wp"][pair_row], offset=v["Y"][pair_row], clearance=v["c"][pair_row],
-                        kerb=v["kerb"][pair_row], length=v["length"][pair_row])
+                        kerb=v["kerb"][pair_row], length=v["length"][pair_row], contact=every_contact)
     D, B = v["D"][pair_row], v["B"][pair_row]
     somewhere = lim["steer_ok"] & lim["kerb_ok"]
     fits = (somewhere & (np.isnan(D) | (D >= lim["exit_gap_min"] - 1e-9))
             & (np.isnan(B) | (B >= lim["space_behind_min"] - 1e-9)))
     continuous = np.array([CURVE_CODES[k].continuous_steering for k in pair_code], dtype=bool)
     chosen = _select(pair_row, R, fits, lim["exit_gap_min"], continuous)
+    if not every_contact:
+        _fill_contact(lim, chosen, pair_code, v, pair_row)
     pick = {k: a[chosen] for k, a in lim.items()}
     D, B, c = v["D"], v["B"], v["c"]
     ok_ahead = np.isnan(D) | (D >= pick["exit_gap_min"] - 1e-9)

@@ -424,7 +424,7 @@ def _select(pair_row: NDArray[np.int_], rows: int, usable: NDArray[np.bool_], ke
 
 
 def _clearance_rows(geometry: TransferGeometry, boxes: FloatArray, samples: int = 33,
-                    iterations: int = 36) -> tuple[FloatArray, FloatArray]:
+                    iterations: int = 30) -> tuple[FloatArray, FloatArray]:
     """Signed distance from the body to boxes (R, K, 4: x_min, x_max, y_min, y_max), minimised over the path.
 
     Returns (distance, u) of shape (R, K). The distance is continuous along
@@ -439,6 +439,14 @@ def _clearance_rows(geometry: TransferGeometry, boxes: FloatArray, samples: int 
             x, y, -cos, -sin, front, rear, half,  # the front points against the travel: heading θ + π
             bounds[..., 0], bounds[..., 1], bounds[..., 2], bounds[..., 3])
 
+    present = np.unique(geometry.codes)
+    if present.size > 1 and geometry.rows > _GROUP_ROWS:  # one curve at a time: see limits_arrays
+        values = np.empty(boxes.shape[:2])
+        where = np.empty(boxes.shape[:2])
+        for k in present:
+            rows = np.nonzero(geometry.codes == k)[0]
+            values[rows], where[rows] = _clearance_rows(geometry.take(rows), boxes[rows], samples, iterations)
+        return values, where
     grid = np.linspace(0.0, 1.0, samples)
     u = np.broadcast_to(grid[None, :, None], (geometry.rows, samples, boxes.shape[1]))
     values = distance(u, boxes[:, None, :, :])  # (R, M, K)

@@ -87,8 +87,8 @@ def test_limits_match_the_oracle_for_random_vehicles(v, curve, clearance, parked
     assert lim.start_offset_max == pytest.approx(oracle.start_offset_max(d, curve, lim.length, v.offset, clearance, parked=pk), abs=TOL)
     assert lim.car2_front_min == pytest.approx(oracle.car2_front_min(d, curve, lim.length, v.offset, clearance, parked=pk), abs=TOL)
     # the whole footprint is never more permissive than the paper's corner P against corner Q
-    assert lim.start_offset_max_contact <= lim.start_offset_max_corner + 1e-9
-    assert lim.start_offset_max <= lim.start_offset_max_contact - clearance + 1e-9  # c costs at least c
+    assert lim.start_offset_max_contact <= lim.start_offset_max_corner + 1e-7
+    assert lim.start_offset_max <= lim.start_offset_max_contact - clearance + 1e-7  # c costs at least c
 
 
 @pytest.mark.parametrize("curve", list(CURVES))

@@ -1,0 +1,696 @@
+"""Trajectories: time along a planned route, and the control inputs u1, u2 (paper §2, eq. 7).
+
+A route fixes the *path*; a trajectory adds the time course along it (eq. 7,
+x = x(t), y = f(x(t))). From the speed profile v(s) along the distance
+travelled s follow the two inputs of the car-like robot (§2):
+
+* u1 = ±v, the signed speed of the rear-axle midpoint (negative in reverse);
+* u2 = dφ/dt = (dφ/ds)·v, the steering rate, with dφ/ds exact from y''' (eq. 3-5).
+
+Speed profile
+-------------
+Along each stretch driven without stopping (a *segment*: consecutive legs in
+the same gear whose steering is continuous at the joins) the speed is the
+largest that keeps to
+
+* the speed limit ``speed`` (the cruise speed);
+* the acceleration limit ``accel`` (the same for braking), the speed at each
+  end of the segment being fixed: 0 where the vehicle stops, ``start_speed``
+  / ``end_speed`` at the ends of the route;
+* the steering-rate limit ``steer_rate``: |u2| = v·|dφ/ds| ≤ rate, i.e. the
+  speed ceiling v ≤ rate / |dφ/ds|, which slows the vehicle where the steering
+  changes quickly along the path.
+
+That largest profile is the minimum of a forward pass (accelerating from each
+ceiling) and a backward pass (braking into each ceiling), both exact and
+vectorised: v_i² = min_j (c_j² + 2a·|s_i − s_j|) over the ceilings c_j, a
+running minimum. Between samples the acceleration is taken as constant, so
+the time of an interval is Δt = 2Δs / (v_i + v_{i+1}) (exact where a limit
+binds). Without an acceleration limit the speed follows the ceilings and
+jumps at the ends of a segment.
+
+Standstill phases
+-----------------
+The steering can change without moving only at standstill (§2, eq. 8). A
+trajectory therefore contains an explicit standstill phase, turning the wheels
+at the rate limit (or instantly without one),
+
+* at the start of a route begun at rest, from ``start_steer`` (default 0: the
+  wheels straight) to the steering the path needs there (non-zero for the
+  cubic and cosine curves of eq. 8);
+* between two segments: at every change of gear (the speed passes through 0),
+  and wherever the steering of two legs differs at their join;
+* at the end of a route ended at rest, back to ``end_steer`` (default 0).
+
+A route begun or ended in motion whose steering differs from ``start_steer`` /
+``end_steer`` there cannot be driven: the trajectory still contains the
+instantaneous change (two rows at the same time) and records it in
+:attr:`Trajectory.steer_jumps`, for the caller to declare the plan infeasible.
+
+Rows
+----
+Each row is the state at time t and the instantaneous inputs there. Where
+one phase ends and the next begins the row is repeated with the same t and
+state, showing the one-sided values (speed jumps without an acceleration
+limit; the steering rate jumps between a standstill phase and driving; an
+instantaneous steering change shows as two rows of different steering, the
+rate column holding ±inf). The heading is that of the vehicle's front,
+continuous (unwrapped) and starting in (−180°, 180°].
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ffplan.errors import FieldError
+from ffplan.route import Leg, LegSamples, Route, wrap_angle
+from ffplan.vehicle import Vehicle
+
+__all__ = [
+    "GEAR_NAMES",
+    "COLUMNS",
+    "DEFAULT_STEP",
+    "DEFAULT_MAX_STEER_STEP",
+    "DEFAULT_MAX_TIME_STEP",
+    "SteerJump",
+    "Trajectory",
+    "plan_trajectory",
+    "empty_summary",
+]
+
+FloatArray = NDArray[np.float64]
+
+#: Gear codes of :attr:`Trajectory.gear` and their names in the CSV.
+GEAR_NAMES = {1: "forward", -1: "reverse", 0: "standstill"}
+#: The CSV columns of :meth:`Trajectory.columns`, in order.
+COLUMNS = ("t", "s", "x", "y", "heading_deg", "steer_deg", "speed", "steer_rate_deg_s", "gear")
+#: Default sample spacing along the path, m.
+DEFAULT_STEP = 0.05
+#: Default largest steering change between two samples, radians (0.25°).
+DEFAULT_MAX_STEER_STEP = math.radians(0.25)
+#: Default largest time between two samples while driving, s (refines slow starts from rest).
+DEFAULT_MAX_TIME_STEP = 0.05
+
+#: Steering angles closer than this are the same (rad): no standstill phase is needed.
+_STEER_TOL = 1e-9
+#: Relative tolerance for "the speed was lowered by the steering-rate ceiling".
+_SLOW_TOL = 1e-9
+
+
+@dataclass(frozen=True, slots=True)
+class SteerJump:
+    """An instantaneous steering change while moving (not drivable), at the start or end of a route.
+
+    Attributes
+    ----------
+    t, s : float
+        Time (s) and distance travelled (m) where it happens.
+    steer_from, steer_to : float
+        Steering before and after, radians.
+    """
+
+    t: float
+    s: float
+    steer_from: float
+    steer_to: float
+
+    @property
+    def size_deg(self) -> float:
+        """|φ_to − φ_from|, degrees."""
+        return abs(math.degrees(self.steer_to - self.steer_from))
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A route with time: samples of the state and the inputs (arrays of shape (n,)).
+
+    Attributes
+    ----------
+    t : ndarray
+        Time from the start, s (non-decreasing; repeated at phase boundaries).
+    s : ndarray
+        Distance travelled by the rear-axle midpoint, m (non-decreasing).
+    x, y : ndarray
+        Rear-axle midpoint, m.
+    heading : ndarray
+        Direction the front points, radians, continuous.
+    steer : ndarray
+        Steering angle φ, radians, positive to the vehicle's left.
+    speed : ndarray
+        u1, signed speed, m/s (negative in reverse).
+    steer_rate : ndarray
+        u2 = dφ/dt, rad/s (±inf for an instantaneous change).
+    curvature : ndarray
+        Path curvature κ with respect to the direction of travel, 1/m.
+    gear : ndarray of int
+        +1 forward, −1 reverse, 0 a standstill phase (see :data:`GEAR_NAMES`).
+    wheelbase : float
+        L, m.
+    speed_limit : float
+        Cruise speed limit, m/s.
+    accel_limit : float or None
+        Acceleration limit, m/s² (None: instantaneous speed changes).
+    steer_rate_limit : float or None
+        Steering-rate limit, rad/s (None: unlimited).
+    slowed_for_steer_rate : bool
+        True when the steering-rate ceiling lowered the speed somewhere.
+    time_added_for_steer_rate : float
+        How much longer the trajectory takes because of that, s.
+    standstill_time : float
+        Total time of the standstill phases (turning the wheels at rest), s.
+    standstill_phases : int
+        Number of standstill phases (including instantaneous ones).
+    gear_changes : int
+        Number of changes between forward and reverse.
+    steer_jumps : tuple of SteerJump
+        Instantaneous steering changes while moving (not drivable).
+    warnings : tuple of str
+        Limits that could not be kept (a start or end speed too high for them).
+    """
+
+    t: FloatArray
+    s: FloatArray
+    x: FloatArray
+    y: FloatArray
+    heading: FloatArray
+    steer: FloatArray
+    speed: FloatArray
+    steer_rate: FloatArray
+    curvature: FloatArray
+    gear: NDArray[np.int_]
+    wheelbase: float
+    speed_limit: float
+    accel_limit: float | None
+    steer_rate_limit: float | None
+    slowed_for_steer_rate: bool
+    time_added_for_steer_rate: float
+    standstill_time: float
+    standstill_phases: int
+    gear_changes: int
+    steer_jumps: tuple[SteerJump, ...] = field(default=())
+    warnings: tuple[str, ...] = field(default=())
+
+    @property
+    def duration(self) -> float:
+        """Total time, s."""
+        return float(self.t[-1]) if self.t.size else 0.0
+
+    @property
+    def lateral_accel(self) -> FloatArray:
+        """v²·κ at each row, m/s² (signed: positive to the left of the direction of travel)."""
+        return self.speed**2 * self.curvature
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """The CSV columns, in the order of :data:`COLUMNS` (degrees, m/s, deg/s; gear by name)."""
+        names = np.array([GEAR_NAMES[g] for g in (-1, 0, 1)])
+        return {
+            "t": self.t,
+            "s": self.s,
+            "x": self.x,
+            "y": self.y,
+            "heading_deg": np.degrees(self.heading),
+            "steer_deg": np.degrees(self.steer),
+            "speed": self.speed,
+            "steer_rate_deg_s": np.degrees(self.steer_rate),
+            "gear": names[self.gear + 1],
+        }
+
+    def summary(self) -> dict[str, object]:
+        """Figures of the trajectory for a command's JSON object (SI units, degrees).
+
+        Keys: ``duration`` (s), ``driven_distance`` (m), ``peak_speed`` (m/s,
+        unsigned), ``peak_accel`` (m/s², |dv/dt| while driving),
+        ``peak_steer_rate_deg_s`` (largest finite |u2|; instantaneous changes
+        are excluded), ``peak_lateral_accel`` (m/s², max v²·|κ|),
+        ``standstill_time`` (s), ``standstill_phases``, ``gear_changes``,
+        ``slowed_for_steer_rate``, ``time_added_for_steer_rate`` (s),
+        ``steer_jump_in_motion_deg`` (largest instantaneous change while moving,
+        0 when none), ``speed_limit``, ``accel_limit``, ``steer_rate_limit_deg_s``
+        (null: no limit), ``motion_warnings`` (list of text).
+        """
+        rate = np.abs(self.steer_rate)
+        finite = rate[np.isfinite(rate)]
+        moving = self.gear != 0
+        dt = np.diff(self.t)
+        dv = np.abs(np.diff(np.abs(self.speed)))
+        both_moving = moving[1:] & moving[:-1] & (dt > 0)
+        peak_accel = float(np.max(dv[both_moving] / dt[both_moving])) if np.any(both_moving) else 0.0
+        return {
+            "duration": self.duration,
+            "driven_distance": float(self.s[-1]) if self.s.size else 0.0,
+            "peak_speed": float(np.max(np.abs(self.speed))) if self.speed.size else 0.0,
+            "peak_accel": peak_accel,
+            "peak_steer_rate_deg_s": math.degrees(float(finite.max())) if finite.size else 0.0,
+            "peak_lateral_accel": float(np.max(np.abs(self.lateral_accel))) if self.speed.size else 0.0,
+            "standstill_time": self.standstill_time,
+            "standstill_phases": self.standstill_phases,
+            "gear_changes": self.gear_changes,
+            "slowed_for_steer_rate": self.slowed_for_steer_rate,
+            "time_added_for_steer_rate": self.time_added_for_steer_rate,
+            "steer_jump_in_motion_deg": max((j.size_deg for j in self.steer_jumps), default=0.0),
+            "speed_limit": self.speed_limit,
+            "accel_limit": self.accel_limit,
+            "steer_rate_limit_deg_s": (
+                None if self.steer_rate_limit is None else round(math.degrees(self.steer_rate_limit), 10)
+            ),
+            "motion_warnings": list(self.warnings),
+        }
+
+
+def empty_summary(
+    *, speed: float, accel: float | None, steer_rate: float | None, standstill_time: float = 0.0
+) -> dict[str, object]:
+    """The :meth:`Trajectory.summary` of a plan that drives nowhere (same keys, zeros)."""
+    return {
+        "duration": standstill_time,
+        "driven_distance": 0.0,
+        "peak_speed": 0.0,
+        "peak_accel": 0.0,
+        "peak_steer_rate_deg_s": 0.0 if steer_rate is None or standstill_time == 0 else math.degrees(steer_rate),
+        "peak_lateral_accel": 0.0,
+        "standstill_time": standstill_time,
+        "standstill_phases": 1 if standstill_time > 0 else 0,
+        "gear_changes": 0,
+        "slowed_for_steer_rate": False,
+        "time_added_for_steer_rate": 0.0,
+        "steer_jump_in_motion_deg": 0.0,
+        "speed_limit": speed,
+        "accel_limit": accel,
+        "steer_rate_limit_deg_s": None if steer_rate is None else round(math.degrees(steer_rate), 10),
+        "motion_warnings": [],
+    }
+
+
+# --------------------------------------------------------------------------- checks
+
+
+def _positive(value: float, name: str, unit: str) -> float:
+    number = float(value)
+    if not math.isfinite(number) or number <= 0.0:
+        raise FieldError(name, f"must be a positive finite number of {unit}, got {value!r}")
+    return number
+
+
+def _limit(value: float | None, name: str, unit: str) -> float | None:
+    """A positive limit; None or +inf mean no limit."""
+    if value is None:
+        return None
+    number = float(value)
+    if number == math.inf:
+        return None
+    return _positive(number, name, unit)
+
+
+# --------------------------------------------------------------------------- sampling
+
+
+def _subdivide(leg: Leg, wheelbase: float, part: LegSamples, pieces: NDArray[np.int_]) -> LegSamples:
+    """Resample ``part`` with interval i of its frame-x grid cut into ``pieces[i]`` equal pieces."""
+    if np.all(pieces <= 1):
+        return part
+    xf = part.x_frame
+    pieces = np.maximum(pieces, 1)
+    interval = np.repeat(np.arange(pieces.size), pieces)
+    first = np.repeat(np.cumsum(pieces) - pieces, pieces)
+    fraction = (np.arange(interval.size) - first) / pieces[interval]
+    fine = np.append(xf[interval] + np.diff(xf)[interval] * fraction, xf[-1])
+    return leg.sample(wheelbase, x_frame=fine)
+
+
+def _sample_leg(leg: Leg, wheelbase: float, step: float, max_steer_step: float) -> LegSamples:
+    """Samples every ``step`` m of frame x, subdivided where the steering changes by more than ``max_steer_step``."""
+    coarse = leg.sample(wheelbase, step=step)
+    pieces = np.ceil(np.abs(np.diff(coarse.steer)) / max_steer_step).astype(int)
+    return _subdivide(leg, wheelbase, coarse, pieces)
+
+
+# --------------------------------------------------------------------------- speed profile
+
+
+@dataclass
+class _Segment:
+    """Samples of legs driven without stopping, concatenated (joins repeated)."""
+
+    parts: list[int]  # indices of the legs' samples in this segment
+    sizes: list[int]  # their sample counts
+    s: FloatArray  # distance from the segment's start
+    x: FloatArray
+    y: FloatArray
+    heading: FloatArray
+    steer: FloatArray
+    dsteer_ds: FloatArray
+    curvature: FloatArray
+    direction: int
+
+
+def _segments(parts: list[LegSamples]) -> list[_Segment]:
+    groups: list[list[int]] = []
+    for index, part in enumerate(parts):
+        if groups:
+            last = parts[groups[-1][-1]]
+            same_gear = last.direction == part.direction
+            continuous = abs(float(last.steer[-1]) - float(part.steer[0])) <= _STEER_TOL
+            if same_gear and continuous:
+                groups[-1].append(index)
+                continue
+        groups.append([index])
+    segments = []
+    for group in groups:
+        members = [parts[i] for i in group]
+        offsets = np.cumsum([0.0] + [p.s[-1] for p in members[:-1]])
+
+        def cat(name: str) -> FloatArray:
+            return np.concatenate([getattr(p, name) for p in members])
+
+        segments.append(
+            _Segment(
+                parts=group,
+                sizes=[p.s.size for p in members],
+                s=np.concatenate([p.s + o for p, o in zip(members, offsets)]),
+                x=cat("x"),
+                y=cat("y"),
+                heading=cat("heading"),
+                steer=cat("steer"),
+                dsteer_ds=cat("dsteer_ds"),
+                curvature=cat("curvature"),
+                direction=members[0].direction,
+            )
+        )
+    return segments
+
+
+def _profile(s: FloatArray, ceiling: FloatArray, accel: float | None, v_begin: float, v_end: float) -> FloatArray:
+    """The largest speed profile under ``ceiling`` with |dv/dt| ≤ accel, from ``v_begin`` to ``v_end``.
+
+    With an acceleration limit, v_i² = min_j (c_j² + 2a·|s_i − s_j|) over the
+    ceilings c_j (the end speeds being the ceilings of the end samples): the
+    forward and backward passes as two running minima. The end speeds stay
+    fixed even where the limits cannot keep them (the caller warns). Without
+    one, the speed follows the ceilings; an end at rest is then left to the
+    standstill row beside it (the speed jumps there).
+    """
+    cap = np.array(ceiling, dtype=float)
+    if accel is None:
+        if v_begin > 0.0:
+            cap[0] = v_begin
+        if v_end > 0.0:
+            cap[-1] = v_end
+        return cap
+    w = cap * cap
+    w[0] = v_begin * v_begin
+    w[-1] = v_end * v_end
+    two_a_s = 2.0 * accel * s
+    forward = np.minimum.accumulate(w - two_a_s) + two_a_s
+    backward = np.minimum.accumulate((w + two_a_s)[::-1])[::-1] - two_a_s
+    v2 = np.minimum(forward, backward)
+    v2[0] = v_begin * v_begin
+    v2[-1] = v_end * v_end
+    return np.sqrt(np.maximum(v2, 0.0))
+
+
+def _times(s: FloatArray, v: FloatArray) -> FloatArray:
+    """Time at each sample from t = 0, the acceleration constant between samples: Δt = 2Δs/(v_i + v_{i+1})."""
+    ds = np.diff(s)
+    mean = v[:-1] + v[1:]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        dt = np.where(ds > 0.0, 2.0 * ds / mean, 0.0)
+    if not np.all(np.isfinite(dt)):
+        raise ValueError("the speed profile stops inside a segment (a zero speed ceiling)")
+    return np.concatenate([[0.0], np.cumsum(dt)])
+
+
+@dataclass
+class _Drive:
+    """The speed profile of one segment."""
+
+    v: FloatArray
+    t: FloatArray
+    rate_cap: FloatArray
+    slowed: bool
+    time_added: float
+
+
+def _drive(seg: _Segment, speed: float, accel: float | None, steer_rate: float | None,
+           v_begin: float, v_end: float) -> _Drive:
+    cruise = np.full(seg.s.size, speed)
+    if steer_rate is None:
+        rate_cap = np.full(seg.s.size, np.inf)
+    else:
+        with np.errstate(divide="ignore"):
+            rate_cap = steer_rate / np.abs(seg.dsteer_ds)
+    v = _profile(seg.s, np.minimum(cruise, rate_cap), accel, v_begin, v_end)
+    v_free = _profile(seg.s, cruise, accel, v_begin, v_end)
+    t = _times(seg.s, v)
+    slowed = bool(np.any(v < v_free * (1.0 - _SLOW_TOL) - 1e-12))
+    return _Drive(v, t, rate_cap, slowed, float(t[-1] - _times(seg.s, v_free)[-1]))
+
+
+# --------------------------------------------------------------------------- planning
+
+
+def plan_trajectory(
+    route: Route,
+    vehicle: Vehicle,
+    *,
+    speed: float,
+    accel: float | None = None,
+    steer_rate: float | None = None,
+    start_speed: float = 0.0,
+    end_speed: float = 0.0,
+    start_steer: float = 0.0,
+    end_steer: float = 0.0,
+    step: float = DEFAULT_STEP,
+    max_steer_step: float = DEFAULT_MAX_STEER_STEP,
+    max_time_step: float = DEFAULT_MAX_TIME_STEP,
+) -> Trajectory:
+    """Time along ``route``: speed profile, standstill phases and control inputs (eq. 7).
+
+    Parameters
+    ----------
+    route : Route
+        The legs to drive.
+    vehicle : Vehicle
+        Supplies the wheelbase L.
+    speed : float
+        Speed limit (cruise speed), m/s, > 0.
+    accel : float or None
+        Acceleration (and braking) limit, m/s²; None or inf: instantaneous changes.
+    steer_rate : float or None
+        Steering-rate limit |dφ/dt|, rad/s; None or inf: unlimited (standstill
+        steering changes then take no time).
+    start_speed, end_speed : float
+        Speed at the start and end of the route, m/s, in [0, speed]; 0 starts
+        (ends) at rest, with a standstill phase to set the steering.
+    start_steer, end_steer : float
+        Steering before the start and after the end, radians (default 0: the
+        wheels straight), reached in the standstill phases at rest.
+    step : float
+        Sample spacing along each leg's own x axis, m.
+    max_steer_step : float
+        Largest steering change between consecutive samples, radians.
+    max_time_step : float
+        Largest time between consecutive samples while driving, s. The spacing
+        is refined below ``step`` where either bound would be exceeded, so that
+        the rows, read as inputs interpolated linearly in time, reproduce the
+        path (slow starts from rest, quick steering).
+
+    Returns
+    -------
+    Trajectory
+
+    Raises
+    ------
+    FieldError
+        For a limit that is not a positive number, or a start/end speed
+        outside [0, speed].
+    """
+    speed = _positive(speed, "speed", "m/s")
+    accel = _limit(accel, "accel", "m/s²")
+    steer_rate = _limit(steer_rate, "steer_rate", "rad/s")
+    step = _positive(step, "step", "m")
+    max_steer_step = _positive(max_steer_step, "max_steer_step", "radians")
+    max_time_step = _positive(max_time_step, "max_time_step", "s")
+    for name, value in (("start_speed", start_speed), ("end_speed", end_speed)):
+        if not math.isfinite(value) or not 0.0 <= value <= speed * (1 + 1e-12):
+            raise FieldError(name, f"must be between 0 and the speed limit {speed:g} m/s, got {value!r}")
+    start_speed = min(float(start_speed), speed)
+    end_speed = min(float(end_speed), speed)
+    wheelbase = vehicle.wheelbase
+
+    legs = [leg for leg in route.legs if leg.shape.x_end - leg.shape.x_start > 0.0]
+    parts = [_sample_leg(leg, wheelbase, step, max_steer_step) for leg in legs]
+
+    def ends(index: int, count: int) -> tuple[float, float]:
+        return (start_speed if index == 0 else 0.0), (end_speed if index == count - 1 else 0.0)
+
+    def plan(parts: list[LegSamples]) -> tuple[list[_Segment], list[_Drive]]:
+        segments = _segments(parts)
+        drives = [_drive(seg, speed, accel, steer_rate, *ends(i, len(segments))) for i, seg in enumerate(segments)]
+        return segments, drives
+
+    segments, drives = plan(parts)
+    # second pass: finer samples where the first took longer than max_time_step between two
+    refined = False
+    for seg, drive in zip(segments, drives):
+        dt = np.diff(drive.t)
+        start = 0
+        for index, size in zip(seg.parts, seg.sizes):
+            pieces = np.ceil(dt[start : start + size - 1] / max_time_step).astype(int)
+            if np.any(pieces > 1):
+                parts[index] = _subdivide(legs[index], wheelbase, parts[index], pieces)
+                refined = True
+            start += size
+    if refined:
+        segments, drives = plan(parts)
+
+    rows: list[dict[str, FloatArray]] = []
+    warnings: list[str] = []
+    jumps: list[SteerJump] = []
+    clock = 0.0
+    distance = 0.0
+    standstill_time = 0.0
+    standstill_phases = 0
+    if segments:
+        last = None  # (x, y, heading, steer, curvature) at the end of the previous phase
+    else:
+        pose = route.start_pose
+        last = (pose.x, pose.y, pose.heading, start_steer, 0.0)
+
+    def standstill(state: tuple[float, float, float, float, float], steer_to: float) -> None:
+        nonlocal clock, standstill_time, standstill_phases
+        x, y, heading, steer_from, kappa = state
+        change = steer_to - steer_from
+        standstill_phases += 1
+        if abs(change) <= _STEER_TOL:
+            duration, rate = 0.0, 0.0
+            steers = np.array([steer_from])
+        else:
+            duration = 0.0 if steer_rate is None else abs(change) / steer_rate
+            rate = math.copysign(math.inf if steer_rate is None else steer_rate, change)
+            steers = np.array([steer_from, steer_to])
+        n = steers.size
+        rows.append(
+            {
+                "t": clock + np.array([0.0, duration][:n]),
+                "s": np.full(n, distance),
+                "x": np.full(n, x),
+                "y": np.full(n, y),
+                "heading": np.full(n, heading),
+                "steer": steers,
+                "speed": np.zeros(n),
+                "steer_rate": np.full(n, rate),
+                "curvature": np.full(n, kappa),
+                "gear": np.zeros(n, dtype=int),
+            }
+        )
+        clock += duration
+        standstill_time += duration
+
+    for index, (seg, drive) in enumerate(zip(segments, drives)):
+        first, final = index == 0, index == len(segments) - 1
+        v_begin, v_end = ends(index, len(segments))
+        # standstill before driving: at the start at rest, or between segments
+        if first and v_begin == 0.0:
+            standstill((float(seg.x[0]), float(seg.y[0]), float(seg.heading[0]), start_steer, float(seg.curvature[0])),
+                       float(seg.steer[0]))
+        elif not first:
+            assert last is not None
+            standstill(last, float(seg.steer[0]))
+        warnings.extend(_warnings(seg, drive, accel, steer_rate, v_begin, v_end))
+        # an instantaneous steering change at an end driven in motion
+        if v_begin > 0.0 and abs(float(seg.steer[0]) - start_steer) > _STEER_TOL:
+            jumps.append(SteerJump(clock, distance, start_steer, float(seg.steer[0])))
+            rows.append(_row(clock, distance, seg, 0, start_steer, v_begin, float(seg.steer[0]) - start_steer))
+        rows.append(
+            {
+                "t": clock + drive.t,
+                "s": distance + seg.s,
+                "x": seg.x,
+                "y": seg.y,
+                "heading": seg.heading,
+                "steer": seg.steer,
+                "speed": seg.direction * drive.v + 0.0,  # + 0.0: no negative zeros
+                "steer_rate": seg.dsteer_ds * drive.v,
+                "curvature": seg.curvature,
+                "gear": np.full(seg.s.size, seg.direction, dtype=int),
+            }
+        )
+        clock += float(drive.t[-1])
+        distance += float(seg.s[-1])
+        if v_end > 0.0 and abs(float(seg.steer[-1]) - end_steer) > _STEER_TOL:
+            jumps.append(SteerJump(clock, distance, float(seg.steer[-1]), end_steer))
+            rows.append(_row(clock, distance, seg, -1, end_steer, v_end, end_steer - float(seg.steer[-1])))
+        last = (float(seg.x[-1]), float(seg.y[-1]), float(seg.heading[-1]), float(seg.steer[-1]),
+                float(seg.curvature[-1]))
+    if end_speed == 0.0 or not segments:
+        assert last is not None
+        standstill(last, end_steer)
+
+    cat = {key: np.concatenate([r[key] for r in rows]) for key in rows[0]}
+    heading = np.unwrap(cat["heading"])
+    heading = heading - (heading[0] - float(wrap_angle(heading[0])))
+    directions = [seg.direction for seg in segments]
+    return Trajectory(
+        t=cat["t"],
+        s=cat["s"],
+        x=cat["x"],
+        y=cat["y"],
+        heading=heading,
+        steer=cat["steer"],
+        speed=cat["speed"],
+        steer_rate=cat["steer_rate"],
+        curvature=cat["curvature"],
+        gear=cat["gear"].astype(int),
+        wheelbase=wheelbase,
+        speed_limit=speed,
+        accel_limit=accel,
+        steer_rate_limit=steer_rate,
+        slowed_for_steer_rate=any(d.slowed for d in drives),
+        time_added_for_steer_rate=max(sum(d.time_added for d in drives), 0.0),
+        standstill_time=standstill_time,
+        standstill_phases=standstill_phases,
+        gear_changes=sum(1 for a, b in zip(directions, directions[1:]) if a != b),
+        steer_jumps=tuple(jumps),
+        warnings=tuple(warnings),
+    )
+
+
+def _warnings(seg: _Segment, drive: _Drive, accel: float | None, steer_rate: float | None,
+              v_begin: float, v_end: float) -> list[str]:
+    """The limits a segment with fixed end speeds in motion could not keep."""
+    found = []
+    for where, v_fixed, cap in (("start", v_begin, drive.rate_cap[0]), ("end", v_end, drive.rate_cap[-1])):
+        if v_fixed > 0.0 and steer_rate is not None and cap < v_fixed * (1.0 - 1e-9):
+            found.append(
+                f"the {where} speed {v_fixed:.2f} m/s exceeds the {cap:.2f} m/s at which the steering-rate "
+                f"limit {math.degrees(steer_rate):g}°/s is kept at the {where} of the path"
+            )
+    if accel is not None and seg.s.size > 1:
+        ds = np.diff(seg.s)
+        dv2 = np.diff(drive.v**2)
+        if np.any(np.abs(dv2[ds > 0]) > 2.0 * accel * ds[ds > 0] * (1.0 + 1e-6) + 1e-12):
+            found.append(
+                f"the acceleration limit {accel:g} m/s² cannot be kept between the start and end speeds "
+                f"{v_begin:.2f} and {v_end:.2f} m/s over {seg.s[-1]:.2f} m"
+            )
+    return found
+
+
+def _row(t: float, s: float, seg: _Segment, i: int, steer: float, v: float, change: float) -> dict[str, FloatArray]:
+    """One row at sample ``i`` of ``seg`` with another steering: the far side of an instantaneous change."""
+    return {
+        "t": np.array([t]),
+        "s": np.array([s]),
+        "x": np.array([seg.x[i]]),
+        "y": np.array([seg.y[i]]),
+        "heading": np.array([seg.heading[i]]),
+        "steer": np.array([steer]),
+        "speed": np.array([seg.direction * v]),
+        "steer_rate": np.array([math.copysign(math.inf, change)]),
+        "curvature": np.array([seg.curvature[i]]),
+        "gear": np.array([seg.direction]),
+    }

@@ -189,6 +189,7 @@ def test_gear_change_passes_through_rest_and_signs_the_speed():
     assert forward.max() < reverse.min()
     between = names[forward.max() + 1 : reverse.min()]
     assert set(between) == {"standstill"}
+    assert set(tr.leg[forward]) == {0} and set(tr.leg[reverse]) == {1}  # rows know their leg
     assert np.all(tr.speed[forward] >= 0) and np.all(tr.speed[reverse] <= 0) and tr.speed[reverse].min() < 0
     # the front keeps pointing +x while reversing along −x: heading is the front's, not the travel direction
     assert np.all(np.abs(np.degrees(tr.heading[reverse])) < 90.0)

@@ -148,6 +148,9 @@ class Trajectory:
         Path curvature κ with respect to the direction of travel, 1/m.
     gear : ndarray of int
         +1 forward, −1 reverse, 0 a standstill phase (see :data:`GEAR_NAMES`).
+    leg : ndarray of int
+        Index in ``route.legs`` of the leg each row belongs to (a standstill
+        phase: of the leg driven next, or of the last leg at the end).
     wheelbase : float
         L, m.
     speed_limit : float
@@ -182,6 +185,7 @@ class Trajectory:
     steer_rate: FloatArray
     curvature: FloatArray
     gear: NDArray[np.int_]
+    leg: NDArray[np.int_]
     wheelbase: float
     speed_limit: float
     accel_limit: float | None
@@ -521,7 +525,8 @@ def plan_trajectory(
     end_speed = min(float(end_speed), speed)
     wheelbase = vehicle.wheelbase
 
-    legs = [leg for leg in route.legs if leg.shape.x_end - leg.shape.x_start > 0.0]
+    driven = [i for i, leg in enumerate(route.legs) if leg.shape.x_end - leg.shape.x_start > 0.0]
+    legs = [route.legs[i] for i in driven]
     parts = [_sample_leg(leg, wheelbase, step, max_steer_step) for leg in legs]
 
     def ends(index: int, count: int) -> tuple[float, float]:
@@ -560,7 +565,7 @@ def plan_trajectory(
         pose = route.start_pose
         last = (pose.x, pose.y, pose.heading, start_steer, 0.0)
 
-    def standstill(state: tuple[float, float, float, float, float], steer_to: float) -> None:
+    def standstill(state: tuple[float, float, float, float, float], steer_to: float, leg: int) -> None:
         nonlocal clock, standstill_time, standstill_phases
         x, y, heading, steer_from, kappa = state
         change = steer_to - steer_from
@@ -585,26 +590,29 @@ def plan_trajectory(
                 "steer_rate": np.full(n, rate),
                 "curvature": np.full(n, kappa),
                 "gear": np.zeros(n, dtype=int),
+                "leg": np.full(n, leg),
             }
         )
         clock += duration
         standstill_time += duration
 
     for index, (seg, drive) in enumerate(zip(segments, drives)):
-        first, final = index == 0, index == len(segments) - 1
+        first = index == 0
         v_begin, v_end = ends(index, len(segments))
+        first_leg, final_leg = driven[seg.parts[0]], driven[seg.parts[-1]]
         # standstill before driving: at the start at rest, or between segments
         if first and v_begin == 0.0:
             standstill((float(seg.x[0]), float(seg.y[0]), float(seg.heading[0]), start_steer, float(seg.curvature[0])),
-                       float(seg.steer[0]))
+                       float(seg.steer[0]), first_leg)
         elif not first:
             assert last is not None
-            standstill(last, float(seg.steer[0]))
+            standstill(last, float(seg.steer[0]), first_leg)
         warnings.extend(_warnings(seg, drive, accel, steer_rate, v_begin, v_end))
         # an instantaneous steering change at an end driven in motion
         if v_begin > 0.0 and abs(float(seg.steer[0]) - start_steer) > _STEER_TOL:
             jumps.append(SteerJump(clock, distance, start_steer, float(seg.steer[0])))
-            rows.append(_row(clock, distance, seg, 0, start_steer, v_begin, float(seg.steer[0]) - start_steer))
+            rows.append(_row(clock, distance, seg, 0, start_steer, v_begin, float(seg.steer[0]) - start_steer,
+                             first_leg))
         rows.append(
             {
                 "t": clock + drive.t,
@@ -617,18 +625,20 @@ def plan_trajectory(
                 "steer_rate": seg.dsteer_ds * drive.v,
                 "curvature": seg.curvature,
                 "gear": np.full(seg.s.size, seg.direction, dtype=int),
+                "leg": np.repeat([driven[i] for i in seg.parts], seg.sizes),
             }
         )
         clock += float(drive.t[-1])
         distance += float(seg.s[-1])
         if v_end > 0.0 and abs(float(seg.steer[-1]) - end_steer) > _STEER_TOL:
             jumps.append(SteerJump(clock, distance, float(seg.steer[-1]), end_steer))
-            rows.append(_row(clock, distance, seg, -1, end_steer, v_end, end_steer - float(seg.steer[-1])))
+            rows.append(_row(clock, distance, seg, -1, end_steer, v_end, end_steer - float(seg.steer[-1]),
+                             final_leg))
         last = (float(seg.x[-1]), float(seg.y[-1]), float(seg.heading[-1]), float(seg.steer[-1]),
                 float(seg.curvature[-1]))
     if end_speed == 0.0 or not segments:
         assert last is not None
-        standstill(last, end_steer)
+        standstill(last, end_steer, driven[-1] if driven else len(route.legs) - 1)
 
     cat = {key: np.concatenate([r[key] for r in rows]) for key in rows[0]}
     heading = np.unwrap(cat["heading"])
@@ -645,6 +655,7 @@ def plan_trajectory(
         steer_rate=cat["steer_rate"],
         curvature=cat["curvature"],
         gear=cat["gear"].astype(int),
+        leg=cat["leg"].astype(int),
         wheelbase=wheelbase,
         speed_limit=speed,
         accel_limit=accel,
@@ -680,7 +691,8 @@ def _warnings(seg: _Segment, drive: _Drive, accel: float | None, steer_rate: flo
     return found
 
 
-def _row(t: float, s: float, seg: _Segment, i: int, steer: float, v: float, change: float) -> dict[str, FloatArray]:
+def _row(t: float, s: float, seg: _Segment, i: int, steer: float, v: float, change: float,
+         leg: int) -> dict[str, FloatArray]:
     """One row at sample ``i`` of ``seg`` with another steering: the far side of an instantaneous change."""
     return {
         "t": np.array([t]),
@@ -693,4 +705,5 @@ def _row(t: float, s: float, seg: _Segment, i: int, steer: float, v: float, chan
         "steer_rate": np.array([math.copysign(math.inf, change)]),
         "curvature": np.array([seg.curvature[i]]),
         "gear": np.array([seg.direction]),
+        "leg": np.array([leg]),
     }

@@ -12,5 +12,6 @@ one Typer ``app``; none of them plans anything itself. Exit codes:
 
 from ffplan.cli.app import app, main
 from ffplan.cli import core  # noqa: F401  (registers the commands)
+from ffplan.cli import manoeuvres  # noqa: F401  (registers lanechange, overtake, shift, connect)
 
 __all__ = ["app", "main"]

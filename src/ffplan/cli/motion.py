@@ -1,0 +1,234 @@
+"""Command-line options and helpers for trajectories (paper §2, eq. 7), shared by every manoeuvre.
+
+Options, in command-line units::
+
+    --speed V            speed limit along the path (cruise speed), m/s
+    --accel A            acceleration and braking limit, m/s² ('inf': instantaneous)
+    --steer-rate R       steering-rate limit of the road wheels, deg/s ('inf': none)
+    --trajectory FILE    write the trajectory as CSV
+
+Defaults for manoeuvres from rest (parking, moving off, shift, connect):
+
+* ``--speed 1.0`` m/s (3.6 km/h): walking pace, the speed of a careful
+  parking manoeuvre (automated parking systems stay below about 2 m/s);
+* ``--accel 0.5`` m/s²: gentle, below the 1-2 m/s² passengers find comfortable,
+  so that starting and stopping take about 2 s each;
+* ``--steer-rate 30`` deg/s at the road wheels: about 450 deg/s at the steering
+  wheel with a 15:1 steering ratio, a brisk driver or a power-steering
+  actuator; turning the wheels from lock to lock (80°) takes 2.7 s.
+
+Use::
+
+    summary = motion_report(route, vehicle, speed, accel, steer_rate, trajectory_path)
+    rows = motion_rows(summary)        # (quantity, value, unit) for a table
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Annotated, Any, Optional
+
+import typer
+
+__all__ = [
+    "DEFAULT_SPEED",
+    "DEFAULT_ACCEL",
+    "DEFAULT_STEER_RATE_DEG_S",
+    "SpeedOpt",
+    "AccelOpt",
+    "SteerRateOpt",
+    "TrajectoryOpt",
+    "speed_value",
+    "limit_value",
+    "output_file",
+    "limits",
+    "motion_report",
+    "write_trajectory",
+    "motion_rows",
+    "motion_table",
+]
+
+#: Default speed limit for manoeuvres from rest, m/s.
+DEFAULT_SPEED = 1.0
+#: Default acceleration limit, m/s².
+DEFAULT_ACCEL = 0.5
+#: Default steering-rate limit of the road wheels, deg/s.
+DEFAULT_STEER_RATE_DEG_S = 30.0
+
+
+def speed_value(value: Optional[float]) -> Optional[float]:
+    """Callback: a speed in m/s, positive and finite."""
+    if value is None:
+        return None
+    if not math.isfinite(value) or value <= 0.0:
+        raise typer.BadParameter(f"must be a positive finite speed in m/s, got {value!r}")
+    return value
+
+
+def limit_value(unit: str):
+    """A callback for a positive limit in ``unit``, or inf for none."""
+
+    def check(value: Optional[float]) -> Optional[float]:
+        if value is None:
+            return None
+        if math.isnan(value) or value <= 0.0:
+            raise typer.BadParameter(f"must be a positive number of {unit}, or inf for no limit, got {value!r}")
+        return value
+
+    return check
+
+
+def output_file(value: Optional[Path]) -> Optional[Path]:
+    """Callback: a file to write: not a directory, in a directory that exists."""
+    if value is None:
+        return None
+    if value.is_dir():
+        raise typer.BadParameter(f"'{value}' is a directory; give a file name")
+    parent = value.parent if str(value.parent) else Path(".")
+    if not parent.is_dir():
+        raise typer.BadParameter(f"the directory '{parent}' of '{value}' does not exist")
+    return value
+
+
+SpeedOpt = Annotated[
+    float,
+    typer.Option(
+        "--speed",
+        metavar="V",
+        callback=speed_value,
+        help="Speed limit along the path (the cruise speed), m/s. 1 m/s is walking pace, a careful parking speed.",
+    ),
+]
+AccelOpt = Annotated[
+    float,
+    typer.Option(
+        "--accel",
+        metavar="A",
+        callback=limit_value("m/s²"),
+        help=(
+            "Acceleration and braking limit, m/s²; inf for instantaneous speed changes. "
+            "0.5 m/s² is gentle (passengers find up to 1-2 m/s² comfortable)."
+        ),
+    ),
+]
+SteerRateOpt = Annotated[
+    float,
+    typer.Option(
+        "--steer-rate",
+        metavar="DEG_S",
+        callback=limit_value("deg/s"),
+        help=(
+            "Steering-rate limit of the road wheels, deg/s; inf for none. Steering set at standstill "
+            "turns at this rate, and the vehicle slows where it would be exceeded. 30 deg/s at the "
+            "wheels is about 450 deg/s at the steering wheel (15:1 ratio), a brisk driver."
+        ),
+    ),
+]
+TrajectoryOpt = Annotated[
+    Optional[Path],
+    typer.Option(
+        "--trajectory",
+        metavar="FILE.csv",
+        callback=output_file,
+        help=(
+            "Write the trajectory as CSV: t (s), s (m), x (m), y (m), heading_deg, steer_deg, "
+            "speed (m/s, negative in reverse), steer_rate_deg_s, gear (forward/reverse/standstill)."
+        ),
+    ),
+]
+
+
+def limits(accel: float | None, steer_rate_deg_s: float | None) -> tuple[float | None, float | None]:
+    """Command-line limits (m/s², deg/s; inf or None: none) → core limits (m/s², rad/s or None)."""
+    a = None if accel is None or math.isinf(accel) else float(accel)
+    r = None if steer_rate_deg_s is None or math.isinf(steer_rate_deg_s) else math.radians(steer_rate_deg_s)
+    return a, r
+
+
+def write_trajectory(trajectory: Any, path: Path | str | None) -> None:
+    """Write ``trajectory.columns()`` as CSV to ``path`` (atomically); nothing when ``path`` is None."""
+    if path is None:
+        return
+    from ffplan.output import write_csv
+
+    write_csv(trajectory.columns(), path)
+
+
+def motion_report(
+    route: Any,
+    vehicle: Any,
+    speed: float,
+    accel: float | None,
+    steer_rate: float | None,
+    trajectory_path: Path | str | None = None,
+    **kw: Any,
+) -> dict[str, object]:
+    """Plan the trajectory along ``route``, write it when asked, and return its summary.
+
+    Parameters
+    ----------
+    route : ffplan.route.Route
+    vehicle : ffplan.vehicle.Vehicle
+    speed : float
+        m/s (the ``--speed`` value).
+    accel : float or None
+        m/s² as given by ``--accel`` (inf or None: instantaneous).
+    steer_rate : float or None
+        **deg/s** as given by ``--steer-rate`` (inf or None: no limit).
+    trajectory_path : path or None
+        The ``--trajectory`` file.
+    **kw
+        Passed to :func:`ffplan.trajectory.plan_trajectory` (``start_speed``,
+        ``end_speed``, ``start_steer``, ``end_steer``, ``step``).
+
+    Returns
+    -------
+    dict
+        :meth:`ffplan.trajectory.Trajectory.summary`, to merge into the command's JSON.
+    """
+    from ffplan.trajectory import plan_trajectory
+
+    a, r = limits(accel, steer_rate)
+    trajectory = plan_trajectory(route, vehicle, speed=speed, accel=a, steer_rate=r, **kw)
+    write_trajectory(trajectory, trajectory_path)
+    return trajectory.summary()
+
+
+def motion_rows(summary: dict[str, object]) -> list[tuple[str, str, str]]:
+    """Table rows (quantity, value, unit) for a trajectory summary."""
+    from ffplan.output import fmt
+
+    slowed = "no"
+    if summary.get("slowed_for_steer_rate"):
+        slowed = f"yes, +{float(summary.get('time_added_for_steer_rate') or 0.0):.2f} s"
+    rows = [
+        ("duration", fmt(summary["duration"], 2), "s"),
+        ("distance driven", fmt(summary.get("driven_distance"), 2), "m"),
+        ("peak speed", fmt(summary["peak_speed"], 2), "m/s"),
+        ("peak steering rate", fmt(summary["peak_steer_rate_deg_s"], 1), "deg/s"),
+        ("peak lateral acceleration", fmt(summary["peak_lateral_accel"], 2), "m/s²"),
+        ("standstill steering time", fmt(summary["standstill_time"], 2), "s"),
+        ("slowed for steering rate", slowed, ""),
+    ]
+    jump = float(summary.get("steer_jump_in_motion_deg") or 0.0)
+    if jump > 0.0:
+        rows.append(("steering jump while moving", fmt(jump, 2), "deg (not drivable)"))
+    for warning in summary.get("motion_warnings") or []:
+        rows.append(("warning", str(warning), ""))
+    return rows
+
+
+def motion_table(summary: dict[str, object], title: str = "Trajectory"):  # -> rich.table.Table
+    """A rich table of :func:`motion_rows`."""
+    from ffplan.output import table
+
+    limit = summary.get("steer_rate_limit_deg_s")
+    accel = summary.get("accel_limit")
+    caption = (
+        f"limits: speed {summary.get('speed_limit')} m/s, acceleration "
+        f"{'none' if accel is None else f'{accel:g} m/s²'}, steering rate "
+        f"{'none' if limit is None else f'{float(limit):g} deg/s'}"
+    )
+    return table(title, [("quantity", "left"), "value", ("unit", "left")], [list(r) for r in motion_rows(summary)],
+                 caption=caption)

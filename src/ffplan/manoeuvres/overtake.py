@@ -163,7 +163,18 @@ class _Template:
             return float(values[i])
         fine = np.linspace(grid[max(i - 1, 0)], grid[min(i + 1, _GRID - 1)], _FINE)
         refined = _threshold(self.quads(fine), length, width, margin, ahead)
-        return float(np.max(refined) if ahead else np.min(refined))
+        sign = 1.0 if ahead else -1.0
+        values = sign * refined
+        j = int(np.argmax(values))
+        best = float(values[j])
+        if 0 < j < _FINE - 1 and np.all(np.isfinite(values[j - 1 : j + 2])):
+            # the vertex of the parabola through the three best samples: the peak between them
+            # (where the critical feature changes, a kink, it over-estimates: the safe side)
+            a, b, c = values[j - 1], values[j], values[j + 1]
+            curvature = a - 2.0 * b + c
+            if curvature < 0.0:
+                best = max(best, float(b - 0.125 * (c - a) ** 2 / curvature))
+        return sign * best
 
 
 # --------------------------------------------------------------------------- the plan

@@ -302,7 +302,8 @@ def shift_figure(plan: Any):
         (rear_limit, reach_behind, f"end of the space behind ({plan.space_behind:g} m)"),
     ):
         bad = abs(reach) > abs(limit) + 1e-9 and (reach - limit) * (1 if limit > 0 else -1) > 1e-9
-        ax.axvline(limit, color=_BAD if bad else "k", linewidth=1.4, label=name + (" — overrun" if bad else ""))
+        ax.axvline(limit, color=_BAD if bad else "k", linewidth=1.4, linestyle="-" if limit > 0 else "--",
+                   label=name + (" — overrun" if bad else ""))
         if bad:
             ax.axvspan(min(limit, reach), max(limit, reach), color=_BAD, alpha=0.25)
     ys = [0.0, plan.offset, y3]

@@ -92,10 +92,16 @@ def _root_in_log(func, guess: float, rtol: float = 1e-10) -> float:
     """
     lo, hi = math.log(guess), math.log(guess)
     f_lo = f_hi = func(guess)
-    while f_lo <= 0.0:  # the guess may be past the root: step down
+    for _ in range(200):  # the guess may be past the root: step down (by factors of e)
+        if f_lo > 0.0:
+            break
         lo -= 1.0
         f_lo = func(math.exp(lo))
-    while f_hi > 0.0:
+    else:
+        return guess  # the rate is within the limit at any length: it never governs
+    for _ in range(200):
+        if f_hi <= 0.0:
+            break
         hi += 1.0
         f_hi = func(math.exp(hi))
     side = 0

@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 from ffplan.footprint import Rect, body_corners, signed_distance
 from ffplan.manoeuvres.overtake import plan_overtake
@@ -122,3 +124,48 @@ def test_an_offset_too_small_for_the_clearance_is_infeasible_with_the_offset_nee
     assert not plan.feasible
     assert f"{gap:.2f} m beside the obstacle" in plan.reason and "at least 2.10 m" in plan.reason
     assert plan.min_clearance == pytest.approx(gap, abs=1e-6)  # laid out as close as it can get
+
+
+def test_a_body_clear_of_the_obstacles_band_at_its_centre_is_still_checked_at_its_corners():
+    # found by random testing: near the end of the pull-out the truck's rear corner, not its centre,
+    # comes nearest to a short obstacle; the start must account for it
+    plan = plan_overtake(TRUCK, obstacle_length=3.4771, offset=4.0476, speed=14.5113, clearance=1.00269,
+                         gap_ahead=8.94)
+    clearance, _, _ = clearance_rows(plan)
+    assert clearance.min() >= 1.00269 - 1e-6
+    assert plan.min_clearance == pytest.approx(1.00269, abs=1e-6)
+
+
+@settings(max_examples=12)
+@given(
+    name=st.sampled_from(["car", "truck", "robot"]),
+    length=st.floats(0.5, 20.0),
+    width=st.floats(0.5, 3.0),
+    offset=st.floats(3.0, 6.0),
+    speed=st.floats(2.0, 40.0),
+    share=st.sampled_from([0.0, 0.3, 0.9]),
+    margin=st.floats(0.0, 0.5),
+)
+def test_random_overtakes_keep_exactly_the_clearance(name, length, width, offset, speed, share, margin):
+    vehicle = resolve_vehicle(name)
+    plan = plan_overtake(vehicle, obstacle_length=length, obstacle_width=width, offset=offset, speed=speed,
+                         obstacle_speed=share * speed, clearance=margin)
+    assume(plan.feasible)
+    clearance, _, _ = clearance_rows(plan)
+    assert clearance.min() >= margin - 1e-6
+    assert plan.min_clearance == pytest.approx(margin, abs=1e-6)  # tight: the latest start touches it
+
+
+def test_the_return_keeps_the_clearance_when_the_obstacle_nearly_keeps_pace():
+    # found by random testing: at 0.2 m/s relative speed the obstacle catches up during the return,
+    # which then, not the gap ahead, decides where the return may begin
+    robot = resolve_vehicle("robot")
+    plan = plan_overtake(robot, obstacle_length=1.0, obstacle_width=1.0, offset=6.0, speed=2.0,
+                         obstacle_speed=1.8, clearance=0.3)
+    assert plan.feasible
+    assert plan.return_gap > plan.gap_ahead  # the gap alone would have let it return earlier
+    clearance, _, _ = clearance_rows(plan)
+    tr = plan.trajectory
+    on_return = tr.leg[tr.gear != 0] == len(plan.route.legs) - 1
+    assert clearance.min() >= 0.3 - 1e-6
+    assert clearance[on_return].min() == pytest.approx(0.3, abs=2e-3)  # touched on the return itself (rows 5 cm apart)

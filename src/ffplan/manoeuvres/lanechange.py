@@ -98,7 +98,7 @@ def _root_in_log(func, guess: float, rtol: float = 1e-10) -> float:
         lo -= 1.0
         f_lo = func(math.exp(lo))
     else:
-        return guess  # the rate is within the limit at any length: it never governs
+        return math.exp(lo)  # within the limit at any length tried: it never governs
     for _ in range(200):
         if f_hi <= 0.0:
             break

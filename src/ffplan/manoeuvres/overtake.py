@@ -73,8 +73,12 @@ DEFAULT_CLEARANCE = 0.5
 #: Gap between the obstacle's front edge and the vehicle's rear bumper before the return begins, m.
 DEFAULT_GAP_AHEAD = 1.0
 
-_GRID = 201  # samples of a transfer for the threshold search
-_FINE = 81  # samples in the refinement around the critical sample
+_GRID = 201  # fewest samples of a transfer for the threshold search
+_GRID_MAX = 1601  # most samples
+_COARSE_SPACING = 0.25  # m: the largest spacing of the search grid
+_FINE = 21  # samples of each zoom round: the bracket shrinks tenfold
+_ZOOMS = 6  # rounds: from 0.5 m to 0.5 µm
+_CANDIDATES = 2  # local maxima refined
 _BISECTIONS = 34  # a bracket of tens of metres down to about a nanometre
 
 
@@ -97,10 +101,10 @@ def _threshold(quads: np.ndarray, length: float, width: float, margin: float, ah
     ``ahead``, the smallest e for which it lies ahead of the body with the
     signed distance ≥ ``margin`` (for every larger e too); otherwise the largest
     e for which it lies behind. −inf (ahead) or +inf (behind) when the body
-    is clear of the obstacle's lane band whatever e is. Bisection on e, all
-    quads at once: the signed distance between convex sets along a line of
-    translation is convex, so {e: distance < margin} is one interval, which
-    contains the position where the centres are abreast.
+    is clear of the obstacle's lane band by the margin whatever e is. Bisection
+    on e, all quads at once: the signed distance between convex sets along a
+    line of translation is convex, so {e: distance < margin} is one interval;
+    the bisection starts from a position inside it.
     """
     xs = quads[..., 0]
     band = Rect("obstacle", 0.0, length, -0.5 * width, 0.5 * width)
@@ -111,8 +115,14 @@ def _threshold(quads: np.ndarray, length: float, width: float, margin: float, ah
         shifted[..., 0] -= e[:, None]
         return signed_distance(shifted, band)
 
-    inside = 0.5 * (xs.min(axis=1) + xs.max(axis=1)) - 0.5 * length  # centres abreast
-    blocked = distance(quads, inside) < margin
+    # a position inside {e: distance < margin} when there is one: the body's centre abreast of the
+    # obstacle's (overlapping bands), or one of its corners (a body clear of the band is nearest to
+    # it at a corner, and the obstacle covering that corner's x is at that nearest distance)
+    candidates = np.concatenate([0.5 * (xs.min(axis=1) + xs.max(axis=1))[:, None], xs], axis=1) - 0.5 * length
+    nearest = np.stack([distance(quads, candidates[:, k]) for k in range(candidates.shape[1])], axis=1)
+    pick = np.argmin(nearest, axis=1)
+    inside = candidates[np.arange(xs.shape[0]), pick]
+    blocked = nearest[np.arange(xs.shape[0]), pick] < margin
     if not np.any(blocked):
         return result
     q, xq, inside = quads[blocked], xs[blocked], inside[blocked]
@@ -128,7 +138,7 @@ def _threshold(quads: np.ndarray, length: float, width: float, margin: float, ah
 
 @dataclass(frozen=True)
 class _Template:
-    """A transfer's body poses in the obstacle's frame, the leg starting at x = 0 and time 0."""
+    """A transfer's body poses in the obstacle's frame, the leg starting at x = 0 (and its own y) at time 0."""
 
     leg: Leg
     xf_s: tuple[np.ndarray, np.ndarray]  # a dense table of frame x and arc length, for s(x)
@@ -137,8 +147,10 @@ class _Template:
     obstacle_speed: float
 
     @classmethod
-    def of(cls, transfer: ParallelTransfer, vehicle: Vehicle, speed: float, obstacle_speed: float) -> "_Template":
-        leg = Leg(transfer)
+    def of(cls, transfer: ParallelTransfer, vehicle: Vehicle, speed: float, obstacle_speed: float,
+           y0: float = 0.0) -> "_Template":
+        """The transfer starting at (0, ``y0``): along x the leg is placed later, across it is where it is."""
+        leg = Leg(transfer, origin=(0.0, y0))
         table = leg.sample(1.0, count=2049)
         return cls(leg, (table.x_frame, table.s), vehicle, speed, obstacle_speed)
 
@@ -153,27 +165,35 @@ class _Template:
         return body_corners(self.vehicle, x_rel, samples.y, samples.heading)
 
     def extreme_threshold(self, length: float, width: float, margin: float, ahead: bool) -> float:
-        """max (ahead) or min (behind) over the transfer of :func:`_threshold`, refined around the critical pose."""
+        """max (ahead) or min (behind) over the transfer of :func:`_threshold`.
+
+        A grid at most 0.25 m apart brackets the local extrema; around the best
+        few, the bracket is narrowed by zooming: each round samples it afresh
+        and keeps the two cells beside the best sample, a factor of ten per
+        round. Peaks can be sharp (where the critical contact moves from a
+        corner to an edge, rounded only by the margin), so no smoothness is
+        assumed.
+        """
         end = self.leg.shape.x_end
-        grid = np.linspace(0.0, end, _GRID)
-        values = _threshold(self.quads(grid), length, width, margin, ahead)
-        pick = np.argmax if ahead else np.argmin
-        i = int(pick(values))
-        if not np.isfinite(values[i]):
-            return float(values[i])
-        fine = np.linspace(grid[max(i - 1, 0)], grid[min(i + 1, _GRID - 1)], _FINE)
-        refined = _threshold(self.quads(fine), length, width, margin, ahead)
+        count = int(np.clip(math.ceil(end / _COARSE_SPACING) + 1, _GRID, _GRID_MAX))
+        grid = np.linspace(0.0, end, count)
         sign = 1.0 if ahead else -1.0
-        values = sign * refined
-        j = int(np.argmax(values))
-        best = float(values[j])
-        if 0 < j < _FINE - 1 and np.all(np.isfinite(values[j - 1 : j + 2])):
-            # the vertex of the parabola through the three best samples: the peak between them
-            # (where the critical feature changes, a kink, it over-estimates: the safe side)
-            a, b, c = values[j - 1], values[j], values[j + 1]
-            curvature = a - 2.0 * b + c
-            if curvature < 0.0:
-                best = max(best, float(b - 0.125 * (c - a) ** 2 / curvature))
+        values = sign * _threshold(self.quads(grid), length, width, margin, ahead)
+        if not np.any(np.isfinite(values)):
+            return float(sign * values[0])
+        # local maxima of the coarse samples, best first
+        padded = np.concatenate([[-np.inf], values, [-np.inf]])
+        peaks = np.flatnonzero((values >= padded[:-2]) & (values >= padded[2:]) & np.isfinite(values))
+        peaks = peaks[np.argsort(values[peaks])[::-1][:_CANDIDATES]]
+        best = float(values[peaks[0]])
+        for i in peaks:
+            lo, hi = grid[max(i - 1, 0)], grid[min(i + 1, count - 1)]
+            for _ in range(_ZOOMS):
+                fine = np.linspace(lo, hi, _FINE)
+                refined = sign * _threshold(self.quads(fine), length, width, margin, ahead)
+                j = int(np.argmax(refined))
+                best = max(best, float(refined[j]))
+                lo, hi = fine[max(j - 1, 0)], fine[min(j + 1, _FINE - 1)]
         return sign * best
 
 
@@ -453,7 +473,7 @@ def plan_overtake(
             start_distance = vehicle.front_reach + margin
     if start_distance is not None and obstacle_speed < speed:
         s_out = pull_out.xf_s[1][-1]
-        returning = _Template.of(back, vehicle, speed, obstacle_speed)
+        returning = _Template.of(back, vehicle, speed, obstacle_speed, y0=offset)
         behind = returning.extreme_threshold(obstacle_length, obstacle_width, margin, ahead=False)
         need_clear = -behind  # the return must begin at least this far past the obstacle's rear edge
         need_gap = obstacle_length + gap_ahead + vehicle.rear_overhang
@@ -501,6 +521,12 @@ def plan_overtake(
             t_return = float(np.interp(s_start - legs[-1].arc_length(), s_row, t_row))
             return_gap = (x + straight) - vehicle.rear_overhang - (rear_edge(t_return) + obstacle_length)
             end_gap = (2 * x + straight) - vehicle.rear_overhang - (rear_edge(trajectory.duration) + obstacle_length)
+    if not reasons and min_clear is not None and min_clear < clearance - 1e-6:
+        # the layout is designed to keep the clearance; the trajectory is the judge
+        reasons.append(
+            f"the body comes within {min_clear:.3f} m of the obstacle on the {min_leg}, "
+            f"{clearance - min_clear:.3f} m less than the clearance {clearance:.2f} m"
+        )
     feasible = not reasons
     return OvertakePlan(
         vehicle=vehicle,

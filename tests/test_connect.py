@@ -116,6 +116,14 @@ def test_too_much_steering_is_reported_in_numbers():
     peak = math.degrees(np.abs(dense.steer).max())
     assert plan.legs[0].peak_steer == pytest.approx(math.radians(peak), rel=1e-6)
     assert f"needs {peak:.2f}° of steering" in plan.reason and "limit of car is 40°" in plan.reason
+    # not drivable at any speed: no trajectory, and its figures are null
+    assert plan.trajectory is None and plan.as_dict()["duration"] is None
+
+
+def test_near_a_half_turn_on_the_spot_two_legs_are_refused_rather_than_absurd():
+    plan = plan_connect(CAR, start=C("0.6,1.08,5.6,20.5"), goal=C("0.6,1.08,-165,-2"))
+    assert not plan.feasible and not plan.legs
+    assert "plan it in more legs" in plan.reason and "85.3° from its chord" in plan.reason
 
 
 @pytest.mark.parametrize("reverse", [False, True])

@@ -80,6 +80,7 @@ __all__ = [
     "Trajectory",
     "plan_trajectory",
     "empty_summary",
+    "unavailable_summary",
 ]
 
 FloatArray = NDArray[np.float64]
@@ -287,6 +288,18 @@ def empty_summary(
         "steer_rate_limit_deg_s": None if steer_rate is None else round(math.degrees(steer_rate), 10),
         "motion_warnings": [],
     }
+
+
+def unavailable_summary(*, speed: float, accel: float | None, steer_rate: float | None) -> dict[str, object]:
+    """The :meth:`Trajectory.summary` keys for a path that cannot be driven: the limits, and nulls."""
+    summary: dict[str, object] = {key: None for key in empty_summary(speed=speed, accel=accel, steer_rate=steer_rate)}
+    summary.update(
+        speed_limit=speed,
+        accel_limit=accel,
+        steer_rate_limit_deg_s=None if steer_rate is None else round(math.degrees(steer_rate), 10),
+        motion_warnings=["not driven: the path needs more steering than the vehicle has"],
+    )
+    return summary
 
 
 # --------------------------------------------------------------------------- checks

@@ -37,7 +37,7 @@ from numpy.typing import ArrayLike, NDArray
 from ffplan.errors import FieldError
 from ffplan.footprint import minimize_along
 from ffplan.route import Leg, Pose, Route, wrap_angle
-from ffplan.trajectory import DEFAULT_STEP, Trajectory, empty_summary, plan_trajectory
+from ffplan.trajectory import DEFAULT_STEP, Trajectory, empty_summary, plan_trajectory, unavailable_summary
 from ffplan.vehicle import Vehicle
 
 __all__ = [
@@ -54,6 +54,8 @@ FloatArray = NDArray[np.float64]
 
 #: Positions closer than this are the same point, m.
 COINCIDENT = 1e-6
+#: The longest excursion to a transitional configuration tried, in vehicle lengths.
+_LONGEST_EXCURSION = 100.0
 #: A travel direction at least this close to 90° from the chord cannot be fitted, radians.
 _RIGHT_ANGLE_TOL = 1e-9
 
@@ -279,8 +281,11 @@ class ConnectPlan:
     legs : tuple of ConnectLeg
         Empty when there is no path (or nothing to drive).
     trajectory : Trajectory or None
+        None when nothing is driven, and when the path needs more steering
+        than the vehicle has (it cannot be driven at any speed).
     summary : dict
-        The trajectory's summary (zeros when nothing is driven).
+        The trajectory's summary (zeros when nothing is driven, nulls when it
+        cannot be driven).
     feasible : bool
     reason : str
     """
@@ -437,15 +442,6 @@ def plan_connect(
 
     def finish(legs: list[ConnectLeg], transitional: Pose | None, angles, reason: str = "") -> ConnectPlan:
         trajectory = None
-        if legs:
-            route = Route([c.leg for c in legs])
-            trajectory = plan_trajectory(route, vehicle, speed=speed, accel=accel, steer_rate=steer_rate,
-                                         start_steer=start_steer, end_steer=goal_steer, step=step)
-            summary = trajectory.summary()
-        else:
-            turn = abs(goal_steer - start_steer)
-            summary = empty_summary(speed=speed, accel=accel, steer_rate=steer_rate,
-                                    standstill_time=0.0 if steer_rate is None else turn / steer_rate)
         if not reason and legs:
             worst = max(legs, key=lambda c: c.peak_steer)
             if worst.peak_steer > vehicle.max_steer * (1 + 1e-9):
@@ -454,6 +450,20 @@ def plan_connect(
                     f"({worst.peak_at[0]:.2f}, {worst.peak_at[1]:.2f}) m; the limit of {vehicle.name} is "
                     f"{vehicle.max_steer_deg:g}°"
                 )
+        if legs and not reason:
+            route = Route([c.leg for c in legs])
+            trajectory = plan_trajectory(route, vehicle, speed=speed, accel=accel, steer_rate=steer_rate,
+                                         start_steer=start_steer, end_steer=goal_steer, step=step)
+            summary = trajectory.summary()
+        elif legs:
+            # a path needing more steering than the vehicle has cannot be driven at any speed (§4.2)
+            summary = unavailable_summary(speed=speed, accel=accel, steer_rate=steer_rate)
+        else:
+            turn = abs(goal_steer - start_steer) if not reason else 0.0
+            summary = empty_summary(speed=speed, accel=accel, steer_rate=steer_rate,
+                                    standstill_time=0.0 if steer_rate is None else turn / steer_rate)
+            if reason:
+                summary = unavailable_summary(speed=speed, accel=accel, steer_rate=steer_rate)
         return ConnectPlan(vehicle, start, goal, curve, reverse, chord, chord_heading, angles[0], angles[1],
                            transitional, tuple(legs), trajectory, summary, not reason, reason)
 
@@ -516,16 +526,30 @@ def plan_connect(
 
     # the shortest excursion within the steering limit (peak steering falls as it lengthens)
     lo, hi = 1e-3 * vehicle.wheelbase, vehicle.r_min
-    for _ in range(30):
-        if excess(hi) <= 0.0:
-            break
+    longest = _LONGEST_EXCURSION * vehicle.length
+    while excess(hi) > 0.0 and hi < longest:
         lo, hi = hi, 2.0 * hi
-    if excess(hi) <= 0.0:
-        while hi - lo > 1e-7 * hi:  # 0.1 µm per metre is far finer than the vehicle is known
-            mid = math.sqrt(lo * hi)
-            if excess(mid) > 0.0:
-                lo = mid
-            else:
-                hi = mid
+    if excess(hi) > 0.0:
+        reason = (
+            f"turning {abs(math.degrees(turn)):.1f}° on the spot through a transitional configuration would "
+            f"need an excursion longer than {longest:.0f} m to stay within the steering limit "
+            f"{vehicle.max_steer_deg:g}° (each leg turns {abs(math.degrees(turn)) / 2:.1f}°); plan it in more legs"
+        )
+        return finish([], None, (-0.5 * turn, 0.5 * turn), reason)
+    while hi - lo > 1e-7 * hi:  # 0.1 µm per metre is far finer than the vehicle is known
+        mid = math.sqrt(lo * hi)
+        if excess(mid) > 0.0:
+            lo = mid
+        else:
+            hi = mid
     legs, transitional = layout(hi)
+    driven = sum(c.leg.arc_length() for c in legs)
+    if driven > 2.0 * longest:
+        # near a half turn each leg leaves nearly at right angles to its chord: y = f(x) degenerates
+        reason = (
+            f"turning {abs(math.degrees(turn)):.1f}° on the spot through a transitional configuration gives a "
+            f"path of {driven:.0f} m (each leg leaves {abs(math.degrees(turn)) / 2:.1f}° from its chord); "
+            "plan it in more legs"
+        )
+        return finish([], None, (-0.5 * turn, 0.5 * turn), reason)
     return finish(legs, transitional, (-0.5 * turn, 0.5 * turn))

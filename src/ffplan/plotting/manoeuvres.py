@@ -362,17 +362,25 @@ def connect_figure(plan: Any):
     gear = "in reverse" if plan.reverse else "forwards"
     _title(ax, f"Connect — {vehicle.name}, {plan.curve} ({'eq. 9-10' if plan.curve == 'quintic' else 'eq. 11'}), "
                f"driven {gear}; chord {plan.chord_length:.2f} m", plan.feasible, plan.reason)
-    if plan.trajectory is not None:
+    if plan.trajectory is not None:  # as driven, with the steering set at standstill
         tr = plan.trajectory
-        prof.plot(tr.s, np.degrees(tr.steer), color="tab:blue", label="steering φ")
-        for sign in (1, -1):
-            prof.axhline(sign * vehicle.max_steer_deg, color=_BAD, linestyle=":", linewidth=0.9)
-        prof.lines[-1].set_label(f"limit ±{vehicle.max_steer_deg:g}°")
-        prof.legend(fontsize="small", loc="best")
+        prof.plot(tr.s, np.degrees(tr.steer), color="tab:blue", label="steering φ as driven")
+    elif plan.route is not None:  # not drivable: what the path would need
+        samples = plan.route.sample(vehicle.wheelbase, step=0.02)
+        steer = np.degrees(samples.steer)
+        over = np.abs(steer) > vehicle.max_steer_deg
+        prof.plot(samples.s, steer, color="tab:blue", label="steering φ the path needs")
+        prof.plot(samples.s, np.where(over, steer, np.nan), color=_BAD, linewidth=2.2, label="beyond the limit")
     else:
-        prof.text(0.5, 0.5, "no path", ha="center", va="center", transform=prof.transAxes, color=_BAD)
+        prof.text(0.5, 0.5, "no path y = f(x)", ha="center", va="center", transform=prof.transAxes, color=_BAD)
+    if plan.route is not None:
+        for sign in (1, -1):
+            prof.axhline(sign * vehicle.max_steer_deg, color=_BAD, linestyle=":", linewidth=0.9,
+                         label=f"limit ±{vehicle.max_steer_deg:g}°" if sign < 0 else None)
+        prof.legend(fontsize="small", loc="best")
     prof.set_xlabel("distance travelled s [m]")
     prof.set_ylabel("steering φ [deg]")
     prof.grid(True, alpha=0.3)
-    prof.set_title("steering along the path (vertical steps: set at standstill)", fontsize="small", loc="left")
+    prof.set_title("steering along the path" + (" (vertical steps: set at standstill)" if plan.trajectory is not None
+                   else ": not drivable"), fontsize="small", loc="left")
     return figure

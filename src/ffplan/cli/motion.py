@@ -17,10 +17,13 @@ Defaults for manoeuvres from rest (parking, moving off, shift, connect):
   wheel with a 15:1 steering ratio, a brisk driver or a power-steering
   actuator; turning the wheels from lock to lock (80°) takes 2.7 s.
 
-Use::
+Use in a command (the defaults go in the signature, as typer wants)::
 
-    summary = motion_report(route, vehicle, speed, accel, steer_rate, trajectory_path)
-    rows = motion_rows(summary)        # (quantity, value, unit) for a table
+    def park(..., speed: SpeedOpt = DEFAULT_SPEED, accel: AccelOpt = DEFAULT_ACCEL,
+             steer_rate: SteerRateOpt = DEFAULT_STEER_RATE_DEG_S, trajectory: TrajectoryOpt = None):
+        summary = motion_report(route, vehicle, speed, accel, steer_rate, trajectory)
+        data = {**plan.as_dict(), **summary}                 # the --json object
+        rows = motion_rows(summary)                          # (quantity, value, unit) for a table
 """
 
 from __future__ import annotations
@@ -199,6 +202,8 @@ def motion_rows(summary: dict[str, object]) -> list[tuple[str, str, str]]:
     """Table rows (quantity, value, unit) for a trajectory summary."""
     from ffplan.output import fmt
 
+    if summary.get("duration") is None:  # a path that cannot be driven has no trajectory
+        return [("trajectory", "none", "; ".join(map(str, summary.get("motion_warnings") or [])))]
     slowed = "no"
     if summary.get("slowed_for_steer_rate"):
         slowed = f"yes, +{float(summary.get('time_added_for_steer_rate') or 0.0):.2f} s"

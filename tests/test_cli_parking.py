@@ -37,6 +37,22 @@ def test_park_json_contract(ffplan_sub):
     assert car2["x_min"] == pytest.approx(data["start_offset"] + 6.2)
     assert car1["y_max"] == pytest.approx(data["offset"] + 0.8)  # the parked line: Y + W/2
     assert data["clearance_car1"] >= 0.05 and data["clearance_car2"] >= 0.05
+    # the trajectory (eq. 7) with the default limits: from rest to rest, the cosine's end steering set at standstill
+    for key in ("duration", "peak_speed", "peak_steer_rate_deg_s", "peak_lateral_accel", "standstill_time"):
+        assert isinstance(data[key], float), key
+    assert data["peak_speed"] == pytest.approx(1.0) and data["peak_steer_rate_deg_s"] <= 30.0 + 1e-9
+    assert data["standstill_time"] == pytest.approx(2 * 40.0 / 30.0)  # 0 → 40° and back at 30°/s
+
+
+def test_park_trajectory_file_is_driven_in_reverse(ffplan, tmp_path):
+    out = tmp_path / "t.csv"
+    assert ffplan("park", "--gap", "6.2", "--speed", "0.8", "--steer-rate", "20", "--trajectory", str(out)).code == 0
+    rows = list(csv.DictReader(io.StringIO(out.read_text())))
+    assert list(rows[0]) == ["t", "s", "x", "y", "heading_deg", "steer_deg", "speed", "steer_rate_deg_s", "gear"]
+    moving = [r for r in rows if r["gear"] != "standstill"]
+    assert moving and all(r["gear"] == "reverse" and float(r["speed"]) <= 0 for r in moving)
+    assert min(float(r["speed"]) for r in rows) == pytest.approx(-0.8)
+    assert float(rows[-1]["y"]) == pytest.approx(2.4, abs=1e-6)
 
 
 def test_park_too_short_is_an_answer_with_exit_1_and_numbers(ffplan):

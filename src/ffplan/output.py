@@ -158,21 +158,39 @@ def table(
 
 
 def route_columns(route, vehicle, step: float = 0.05) -> dict[str, np.ndarray]:
-    """CSV columns of a route: s, x, y, heading_deg, steer_deg of the rear-axle midpoint, then x, y of the six traced points."""
+    """CSV columns of a route, the same for every manoeuvre.
+
+    ``leg`` (its label), ``gear`` (forward/reverse), ``s`` (distance travelled,
+    m), ``x, y`` of the rear-axle midpoint (m), ``heading_deg`` (the direction
+    the front points, in (−180, 180]), ``curvature`` (1/m, signed along the
+    travel), ``steer_deg`` (positive to the vehicle's left), then ``NAME_x,
+    NAME_y`` for the six points the paper traces.
+    """
     from ffplan.footprint import TRACKED_POINTS, place, tracked_points
     from ffplan.route import wrap_angle
 
     samples = route.sample(vehicle.wheelbase, step=step)
+    labels = np.array([leg.label or f"leg {i + 1}" for i, leg in enumerate(route.legs)])
     points = tracked_points(vehicle)
     located = place(np.array([points[name] for name in TRACKED_POINTS]), samples.x, samples.y, samples.heading)
     columns: dict[str, np.ndarray] = {
+        "leg": labels[samples.leg],
+        "gear": np.where(samples.direction > 0, "forward", "reverse"),
         "s": samples.s,
         "x": samples.x,
         "y": samples.y,
         "heading_deg": np.degrees(wrap_angle(samples.heading)),
+        "curvature": samples.curvature,
         "steer_deg": np.degrees(samples.steer),
     }
     for k, name in enumerate(TRACKED_POINTS):
         columns[f"{name}_x"] = located[:, k, 0]
         columns[f"{name}_y"] = located[:, k, 1]
     return columns
+
+
+#: The columns of :func:`route_columns`, for an empty file.
+ROUTE_COLUMNS = ("leg", "gear", "s", "x", "y", "heading_deg", "curvature", "steer_deg",
+                 "rear_axle_x", "rear_axle_y", "rear_right_wheel_x", "rear_right_wheel_y", "front_left_x",
+                 "front_left_y", "front_right_x", "front_right_y", "rear_left_x", "rear_left_y",
+                 "rear_right_x", "rear_right_y")

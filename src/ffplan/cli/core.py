@@ -20,11 +20,11 @@ from ffplan.cli.options import (
     VehiclesDirOpt,
     curve_names,
     load_vehicle,
+    output_file,
+    picture_file,
     positive_length,
 )
 from ffplan.errors import EXIT_INFEASIBLE, EXIT_OK
-
-PLOT_SUFFIXES = (".png", ".svg", ".pdf")
 
 
 @app.command(epilog="Example: ffplan xmin --vehicle truck --curve all --json")
@@ -95,7 +95,8 @@ def path(
         float, typer.Option("--step", metavar="DS", callback=positive_length, help="Sample spacing along x, m.")
     ] = 0.1,
     output: Annotated[
-        Optional[Path], typer.Option("--output", "-o", metavar="FILE", help="Write the CSV here (default: stdout).")
+        Optional[Path], typer.Option("--output", "-o", metavar="FILE", callback=output_file,
+                                     help="Write the CSV here (default: stdout).")
     ] = None,
     vehicles_dir: VehiclesDirOpt = None,
 ) -> None:
@@ -154,7 +155,8 @@ class PlotKind(str, Enum):
 @app.command(epilog="Example: ffplan plot steering --vehicle car --length 6 -o fig5.png")
 def plot(
     kind: Annotated[PlotKind, typer.Argument(case_sensitive=False, help="curves (Fig. 3), heading (Fig. 4), steering (Fig. 5) or k1k2 (Fig. 7).")],
-    output: Annotated[Path, typer.Option("--output", "-o", metavar="FILE", help="Output file: .png, .svg or .pdf.")],
+    output: Annotated[Path, typer.Option("--output", "-o", metavar="FILE", callback=picture_file,
+                                         help="Output file: .png, .svg or .pdf.")],
     vehicle: VehicleOpt = "car",
     length: Annotated[
         float, typer.Option("--length", "-x", metavar="X", callback=positive_length, help="Transfer length X, m (the paper's figures use 6).")
@@ -167,8 +169,6 @@ def plot(
 
     The defaults reproduce the paper's figures: X = 6 m, Y = 2.4 m, L = 2.4 m (the car).
     """
-    if output.suffix.lower() not in PLOT_SUFFIXES:
-        raise fail(f"option --output: unsupported file type '{output.suffix or output.name}'; use .png, .svg or .pdf")
     car = load_vehicle(vehicle, vehicles_dir, offset=offset, max_steer_deg=max_steer)
     from ffplan import plotting
     from ffplan.plotting import paper

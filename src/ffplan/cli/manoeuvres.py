@@ -29,7 +29,6 @@ from ffplan.cli.motion import (
     limit_value,
     limits,
     motion_rows,
-    output_file,
     speed_value,
     write_trajectory,
 )
@@ -41,22 +40,16 @@ from ffplan.cli.options import (
     VehiclesDirOpt,
     load_vehicle,
     non_negative_length,
+    output_file,
+    picture_file,
     positive_length,
     steer_limit,
 )
 from ffplan.errors import EXIT_INFEASIBLE, FieldError, OptionError
+from ffplan.output import ROUTE_COLUMNS
 
-PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
 #: Spacing of the path samples written by --csv, m.
 PATH_STEP = 0.05
-
-
-def picture_file(value: Optional[Path]) -> Optional[Path]:
-    """Callback: a picture to write (.png, .svg or .pdf) in a directory that exists."""
-    value = output_file(value)
-    if value is not None and value.suffix.lower() not in PICTURE_SUFFIXES:
-        raise typer.BadParameter(f"unsupported file type '{value.suffix or value.name}'; use .png, .svg or .pdf")
-    return value
 
 
 def signed_length(value: Optional[float]) -> Optional[float]:
@@ -108,20 +101,9 @@ PngOpt = Annotated[
 
 
 def _path_columns(route: Any, vehicle: Any) -> dict[str, Any]:
-    import numpy as np
+    from ffplan.output import route_columns
 
-    samples = route.sample(vehicle.wheelbase, step=PATH_STEP)
-    labels = np.array([leg.label or f"leg {i + 1}" for i, leg in enumerate(route.legs)])
-    return {
-        "leg": labels[samples.leg],
-        "gear": np.where(samples.direction > 0, "forward", "reverse"),
-        "s": samples.s,
-        "x": samples.x,
-        "y": samples.y,
-        "heading_deg": np.degrees(samples.heading),
-        "curvature": samples.curvature,
-        "steer_deg": np.degrees(samples.steer),
-    }
+    return route_columns(route, vehicle, PATH_STEP)
 
 
 def _write_files(plan: Any, route: Any, vehicle: Any, csv: Path | None, trajectory: Path | None,
@@ -146,7 +128,7 @@ def _write_files(plan: Any, route: Any, vehicle: Any, csv: Path | None, trajecto
         plotting.save_figure(getattr(manoeuvres, figure)(plan), png)
 
 
-_EMPTY_PATH = ("leg", "gear", "s", "x", "y", "heading_deg", "curvature", "steer_deg")
+_EMPTY_PATH = ROUTE_COLUMNS
 
 
 def _finish(plan: Any, data: dict[str, Any], json: bool, title: str, rows: list[tuple[str, str, str]]) -> None:

@@ -34,6 +34,8 @@ from typing import Annotated, Any, Optional
 
 import typer
 
+from ffplan.cli.options import output_file
+
 __all__ = [
     "DEFAULT_SPEED",
     "DEFAULT_ACCEL",
@@ -80,18 +82,6 @@ def limit_value(unit: str):
         return value
 
     return check
-
-
-def output_file(value: Optional[Path]) -> Optional[Path]:
-    """Callback: a file to write: not a directory, in a directory that exists."""
-    if value is None:
-        return None
-    if value.is_dir():
-        raise typer.BadParameter(f"'{value}' is a directory; give a file name")
-    parent = value.parent if str(value.parent) else Path(".")
-    if not parent.is_dir():
-        raise typer.BadParameter(f"the directory '{parent}' of '{value}' does not exist")
-    return value
 
 
 SpeedOpt = Annotated[

@@ -29,7 +29,13 @@ __all__ = [
     "steer_limit",
     "load_vehicle",
     "curve_names",
+    "output_file",
+    "picture_file",
+    "PICTURE_SUFFIXES",
 ]
+
+#: Picture formats, chosen by the file's extension.
+PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
 
 
 class CurveName(str, Enum):
@@ -83,6 +89,26 @@ def steer_limit(value: Optional[float]) -> Optional[float]:
         return check_steer_deg(value, "value")
     except FieldError as exc:
         raise typer.BadParameter(exc.message) from None
+
+
+def output_file(value: Optional[Path]) -> Optional[Path]:
+    """Callback: a file to write: not a directory, in a directory that exists."""
+    if value is None:
+        return None
+    if value.is_dir():
+        raise typer.BadParameter(f"'{value}' is a directory; give a file name")
+    parent = value.parent if str(value.parent) else Path(".")
+    if not parent.is_dir():
+        raise typer.BadParameter(f"the directory '{parent}' of '{value}' does not exist")
+    return value
+
+
+def picture_file(value: Optional[Path]) -> Optional[Path]:
+    """Callback: a picture to write (.png, .svg or .pdf) in a directory that exists."""
+    value = output_file(value)
+    if value is not None and value.suffix.lower() not in PICTURE_SUFFIXES:
+        raise typer.BadParameter(f"unsupported file type '{value.suffix or value.name}'; use .png, .svg or .pdf")
+    return value
 
 
 VehicleOpt = Annotated[

@@ -10,7 +10,18 @@ from typing import Annotated, Any, Optional
 
 import typer
 
-from ffplan.cli.app import app, fail
+from ffplan.cli.app import app
+from ffplan.cli.motion import (
+    DEFAULT_ACCEL,
+    DEFAULT_SPEED,
+    DEFAULT_STEER_RATE_DEG_S,
+    AccelOpt,
+    SpeedOpt,
+    SteerRateOpt,
+    TrajectoryOpt,
+    motion_report,
+    motion_table,
+)
 from ffplan.cli.options import (
     JsonOpt,
     MaxSteerOpt,
@@ -19,11 +30,11 @@ from ffplan.cli.options import (
     VehiclesDirOpt,
     load_vehicle,
     non_negative_length,
+    output_file,
+    picture_file,
     positive_length,
 )
 from ffplan.errors import EXIT_INFEASIBLE
-
-PLOT_SUFFIXES = (".png", ".svg", ".pdf")
 
 
 class ParkCurve(str, Enum):
@@ -59,14 +70,12 @@ LengthOpt = Annotated[
     typer.Option("--length", "-x", metavar="X", callback=positive_length,
                  help="Transfer length X, m (default: X_min, or longer where that needs a shorter gap or clears the kerb)."),
 ]
-CsvOpt = Annotated[Optional[Path], typer.Option("--csv", metavar="FILE", help="Write the path samples and the six traced points as CSV.")]
-PngOpt = Annotated[Optional[Path], typer.Option("--png", metavar="FILE", help="Draw the footprint sweep (.png, .svg or .pdf).")]
+CsvOpt = Annotated[Optional[Path], typer.Option(
+    "--csv", metavar="FILE", callback=output_file,
+    help="Write the path samples as CSV: leg, gear, s, x, y, heading_deg, curvature, steer_deg and the x, y of the six traced points.")]
+PngOpt = Annotated[Optional[Path], typer.Option("--png", metavar="FILE", callback=picture_file,
+                                                help="Draw the footprint sweep (.png, .svg or .pdf).")]
 StepOpt = Annotated[float, typer.Option("--step", metavar="DS", callback=positive_length, help="CSV sample spacing along x, m.")]
-
-
-def _check_picture(path: Optional[Path]) -> None:
-    if path is not None and path.suffix.lower() not in PLOT_SUFFIXES:
-        raise fail(f"option --png: unsupported file type '{path.suffix or path.name}'; use .png, .svg or .pdf")
 
 
 def _vehicles(vehicle: str, parked: Optional[str], vehicles_dir: Optional[Path], offset, max_steer):
@@ -87,6 +96,13 @@ def _write_outputs(plan: Any, csv: Optional[Path], png: Optional[Path], step: fl
         figure = plotting.new_figure(9.0, 5.5)
         plot_scene(plan, title=title, ax=figure.gca())
         plotting.save_figure(figure, png)
+
+
+def _exit_if_infeasible(plan: Any) -> None:
+    """An infeasible plan is an answer: the reason also goes to stderr, and the exit code is 1."""
+    if not plan.feasible:
+        sys.stderr.write(f"ffplan: infeasible: {plan.reason}\n")
+        raise typer.Exit(EXIT_INFEASIBLE)
 
 
 def _verdict(plan: Any) -> str:
@@ -161,6 +177,10 @@ def park(
     csv: CsvOpt = None,
     png: PngOpt = None,
     step: StepOpt = 0.05,
+    speed: SpeedOpt = DEFAULT_SPEED,
+    accel: AccelOpt = DEFAULT_ACCEL,
+    steer_rate: SteerRateOpt = DEFAULT_STEER_RATE_DEG_S,
+    trajectory: TrajectoryOpt = None,
     vehicles_dir: VehiclesDirOpt = None,
     json: JsonOpt = False,
 ) -> None:
@@ -171,17 +191,17 @@ def park(
     is reported beside the exact limit. Exit 0 feasible, 1 infeasible (the
     reason in numbers), 2 bad input.
     """
-    _check_picture(png)
     from ffplan.manoeuvres.parking import plan_park
 
     car, parked, offset = _vehicles(vehicle, parked_vehicle, vehicles_dir, offset, max_steer)
     plan = plan_park(car, gap, curve=curve.value, offset=offset, start=start, length=length,
                      clearance=clearance, kerb=kerb, parked=parked)
+    motion = motion_report(plan.route, car, speed, accel, steer_rate, trajectory)
     _write_outputs(plan, csv, png, step, _park_title(plan))
     if json:
         from ffplan.output import dumps_json
 
-        typer.echo(dumps_json(plan.as_dict()))
+        typer.echo(dumps_json({**plan.as_dict(), **motion}))
     else:
         from ffplan.output import console, table
 
@@ -201,8 +221,8 @@ def park(
         ]
         out.print(table("Plan", [("", "left"), ("", "left")], rows, show_header=False))
         out.print(_limits_table(plan, f"a {gap:g} m gap"))
-    if not plan.feasible:
-        raise typer.Exit(EXIT_INFEASIBLE)
+        out.print(motion_table(motion, "Trajectory (eq. 7)"))
+    _exit_if_infeasible(plan)
 
 
 class MoveOffCurve(str, Enum):
@@ -231,6 +251,10 @@ def moveoff(
     csv: CsvOpt = None,
     png: PngOpt = None,
     step: StepOpt = 0.05,
+    speed: SpeedOpt = DEFAULT_SPEED,
+    accel: AccelOpt = DEFAULT_ACCEL,
+    steer_rate: SteerRateOpt = DEFAULT_STEER_RATE_DEG_S,
+    trajectory: TrajectoryOpt = None,
     vehicles_dir: VehiclesDirOpt = None,
     json: JsonOpt = False,
 ) -> None:
@@ -240,12 +264,12 @@ def moveoff(
     space. Frame: origin at the rear axle at the start, x forwards, y towards
     the road. Exit 0 feasible, 1 infeasible, 2 bad input.
     """
-    _check_picture(png)
     from ffplan.manoeuvres.parking import plan_moveoff
 
     car, parked, offset = _vehicles(vehicle, parked_vehicle, vehicles_dir, offset, max_steer)
     plan = plan_moveoff(car, space_ahead=space_ahead, space_behind=space_behind, curve=curve.value, offset=offset,
                         length=length, clearance=clearance, kerb=kerb, parked=parked)
+    motion = motion_report(plan.route, car, speed, accel, steer_rate, trajectory)
     verdict = "feasible" if plan.feasible else "INFEASIBLE"
     ahead = f"{space_ahead:.2f} m ahead" if space_ahead is not None else f"needs {plan.chosen.exit_gap_min:.2f} m ahead"
     _write_outputs(plan, csv, png, step,
@@ -253,7 +277,7 @@ def moveoff(
     if json:
         from ffplan.output import dumps_json
 
-        typer.echo(dumps_json(plan.as_dict()))
+        typer.echo(dumps_json({**plan.as_dict(), **motion}))
     else:
         from ffplan.output import console, table
 

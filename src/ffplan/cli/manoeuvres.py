@@ -46,7 +46,6 @@ from ffplan.cli.options import (
     steer_limit,
 )
 from ffplan.errors import EXIT_INFEASIBLE, FieldError, OptionError
-from ffplan.output import ROUTE_COLUMNS
 
 #: Spacing of the path samples written by --csv, m.
 PATH_STEP = 0.05
@@ -112,7 +111,12 @@ def _write_files(plan: Any, route: Any, vehicle: Any, csv: Path | None, trajecto
 
     if csv is not None:
         if columns is None:
-            columns = _path_columns(route, vehicle) if route is not None else {k: [] for k in _EMPTY_PATH}
+            if route is not None:
+                columns = _path_columns(route, vehicle)
+            else:
+                from ffplan.output import ROUTE_COLUMNS
+
+                columns = {k: [] for k in ROUTE_COLUMNS}
         write_csv(columns, csv)
     if trajectory is not None:
         if getattr(plan, "trajectory", None) is not None:
@@ -128,7 +132,7 @@ def _write_files(plan: Any, route: Any, vehicle: Any, csv: Path | None, trajecto
         plotting.save_figure(getattr(manoeuvres, figure)(plan), png)
 
 
-_EMPTY_PATH = ROUTE_COLUMNS
+
 
 
 def _finish(plan: Any, data: dict[str, Any], json: bool, title: str, rows: list[tuple[str, str, str]]) -> None:

@@ -500,6 +500,28 @@ def _as_rows(**values: ArrayLike) -> dict[str, FloatArray]:
     return {k: np.array(np.broadcast_to(a, shape)) for k, a in zip(values, arrays)}
 
 
+def _pair_limits(v: dict[str, FloatArray]):
+    """The (row, curve) pairs of the rows ``v`` and their limits (see :func:`limits_arrays`).
+
+    With many rows, the limit without clearance is left for the chosen pairs (:func:`_choose_pairs`).
+    """
+    pair_row, pair_code = _pairs(v["curve"].astype(np.int_))
+    lim = limits_arrays(pair_code, wheelbase=v["L"][pair_row], front_overhang=v["TF"][pair_row],
+                        rear_overhang=v["TB"][pair_row], width=v["W"][pair_row], max_steer=v["phi"][pair_row],
+                        parked_width=v["Wp"][pair_row], offset=v["Y"][pair_row], clearance=v["c"][pair_row],
+                        kerb=v["kerb"][pair_row], length=v["length"][pair_row],
+                        contact=v["L"].size <= _GROUP_ROWS)
+    return pair_row, pair_code, lim
+
+
+def _choose_pairs(v, pair_row, pair_code, lim, fits, key: str):
+    """Per row, the pair to use (see :func:`_select`) and its limits."""
+    continuous = np.array([CURVE_CODES[k].continuous_steering for k in pair_code], dtype=bool)
+    chosen = _select(pair_row, v["L"].size, fits, lim[key], continuous)
+    _fill_contact(lim, chosen, pair_code, v, pair_row)
+    return chosen, {k: a[chosen] for k, a in lim.items()}
+
+
 def _fill_contact(lim: dict[str, FloatArray], chosen: NDArray[np.int_], pair_code: NDArray[np.int_],
                   v: dict[str, FloatArray], pair_row: NDArray[np.int_]) -> None:
     """The limit without clearance for the chosen pairs only (many rows: the others are not reported)."""
@@ -548,20 +570,9 @@ def park_rows(
                  TLp=parked_length, Y=offset, gap=gap, c=clearance, kerb=kerb, start=start, length=length,
                  curve=curve)
     R = v["L"].size
-    codes = v["curve"].astype(np.int_)
-    pair_row, pair_code = _pairs(codes)
-    every_contact = R <= _GROUP_ROWS  # one case, or a few: every curve's contact limit, for the table
-    lim = limits_arrays(pair_code, wheelbase=v["L"][pair_row], front_overhang=v["TF"][pair_row],
-                        rear_overhang=v["TB"][pair_row], width=v["W"][pair_row], max_steer=v["phi"][pair_row],
-                        parked_width=v["Wp"][pair_row], offset=v["Y"][pair_row], clearance=v["c"][pair_row],
-                        kerb=v["kerb"][pair_row], length=v["length"][pair_row], contact=every_contact)
-    somewhere = lim["steer_ok"] & lim["kerb_ok"]
-    fits = somewhere & (v["gap"][pair_row] >= lim["gap_min"] - 1e-9)
-    continuous = np.array([CURVE_CODES[k].continuous_steering for k in pair_code], dtype=bool)
-    chosen = _select(pair_row, R, fits, lim["gap_min"], continuous)
-    if not every_contact:
-        _fill_contact(lim, chosen, pair_code, v, pair_row)
-    pick = {k: a[chosen] for k, a in lim.items()}
+    pair_row, pair_code, lim = _pair_limits(v)
+    fits = lim["steer_ok"] & lim["kerb_ok"] & (v["gap"][pair_row] >= lim["gap_min"] - 1e-9)
+    chosen, pick = _choose_pairs(v, pair_row, pair_code, lim, fits, "gap_min")
     gap, c, start = v["gap"], v["c"], v["start"]
     low, high = pick["car2_front_min"] - gap, pick["start_offset_max"]
     feasible = pick["steer_ok"] & pick["kerb_ok"] & (gap >= pick["gap_min"] - 1e-9)
@@ -663,22 +674,11 @@ def moveoff_rows(
                  TLp=parked_length, Y=offset, c=clearance, D=space_ahead, B=space_behind, kerb=kerb,
                  length=length, curve=curve)
     R = v["L"].size
-    codes = v["curve"].astype(np.int_)
-    pair_row, pair_code = _pairs(codes)
-    every_contact = R <= _GROUP_ROWS
-    lim = limits_arrays(pair_code, wheelbase=v["L"][pair_row], front_overhang=v["TF"][pair_row],
-                        rear_overhang=v["TB"][pair_row], width=v["W"][pair_row], max_steer=v["phi"][pair_row],
-                        parked_width=v["Wp"][pair_row], offset=v["Y"][pair_row], clearance=v["c"][pair_row],
-                        kerb=v["kerb"][pair_row], length=v["length"][pair_row], contact=every_contact)
+    pair_row, pair_code, lim = _pair_limits(v)
     D, B = v["D"][pair_row], v["B"][pair_row]
-    somewhere = lim["steer_ok"] & lim["kerb_ok"]
-    fits = (somewhere & (np.isnan(D) | (D >= lim["exit_gap_min"] - 1e-9))
+    fits = (lim["steer_ok"] & lim["kerb_ok"] & (np.isnan(D) | (D >= lim["exit_gap_min"] - 1e-9))
             & (np.isnan(B) | (B >= lim["space_behind_min"] - 1e-9)))
-    continuous = np.array([CURVE_CODES[k].continuous_steering for k in pair_code], dtype=bool)
-    chosen = _select(pair_row, R, fits, lim["exit_gap_min"], continuous)
-    if not every_contact:
-        _fill_contact(lim, chosen, pair_code, v, pair_row)
-    pick = {k: a[chosen] for k, a in lim.items()}
+    chosen, pick = _choose_pairs(v, pair_row, pair_code, lim, fits, "exit_gap_min")
     D, B, c = v["D"], v["B"], v["c"]
     ok_ahead = np.isnan(D) | (D >= pick["exit_gap_min"] - 1e-9)
     ok_behind = np.isnan(B) | (B >= pick["space_behind_min"] - 1e-9)

@@ -1,0 +1,443 @@
+"""The batch core: a table of jobs in, a table of answers out (:func:`run_jobs`).
+
+A *job* is one row: a ``command`` cell naming a registered command
+(:mod:`ffplan.batch.registry`) and cells named after that command's options.
+An empty cell (``""``, None, or a column that is absent) means the option is
+not given, so rows of different commands can share one table.
+
+For each command present, its rows are parsed with the command line's
+rules, their vehicles resolved once per distinct name, duplicate rows (equal
+parsed inputs) collapsed, and the command's vectorised answer function called
+once on the distinct rows; the answers are scattered back. A row that cannot
+be answered (unknown command, a column the command does not take, a bad
+value, a missing vehicle file) is an ``error`` row whose message names the
+row and the column; every other row is still answered. Rows out = rows in,
+in input order.
+
+Output columns (:func:`output_columns`), fixed for a given registry so that a
+stream of chunks can share one CSV header:
+
+``row``, ``command``, ``in_<option>`` for the union of the registered
+commands' options (the raw input cell, echoed), ``status`` (``ok``,
+``infeasible``, ``error``), ``error`` (the message), then the union of the
+commands' result columns (the scalar fields of their ``--json`` objects).
+"""
+
+from __future__ import annotations
+
+import difflib
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from ffplan.batch import commands as _commands  # noqa: F401  (registers xmin, park, moveoff)
+from ffplan.batch.registry import (
+    COMMANDS,
+    CellError,
+    Command,
+    Option,
+    empty_column,
+    is_empty,
+    parse_cell,
+    unknown_column_message,
+    Cases,
+)
+from ffplan.errors import FieldError, InputError, ProfileError
+
+__all__ = [
+    "ROW",
+    "COMMAND",
+    "STATUS",
+    "ERROR",
+    "ECHO_PREFIX",
+    "OK",
+    "INFEASIBLE",
+    "FAILED",
+    "echo_names",
+    "result_types",
+    "output_columns",
+    "output_types",
+    "VehicleResolver",
+    "Part",
+    "Answers",
+    "run_jobs",
+    "header_warnings",
+]
+
+ROW, COMMAND, STATUS, ERROR = "row", "command", "status", "error"
+#: Input cells are echoed under ``in_<option>``: the result fields keep their ``--json`` names.
+ECHO_PREFIX = "in_"
+OK, INFEASIBLE, FAILED = "ok", "infeasible", "error"
+
+
+# --------------------------------------------------------------------------- columns
+
+
+def echo_names() -> list[str]:
+    """Option names of every registered command, in registry order, each once."""
+    names: dict[str, None] = {}
+    for command in COMMANDS.values():
+        for option in command.options:
+            names.setdefault(option.name, None)
+    return list(names)
+
+
+def result_types() -> dict[str, str]:
+    """Result column → type, the union over the registered commands in registry order.
+
+    Raises
+    ------
+    ValueError
+        When two commands declare one result name with different types (a registry bug).
+    """
+    types: dict[str, str] = {}
+    for command in COMMANDS.values():
+        for result in command.results:
+            known = types.setdefault(result.name, result.type)
+            if known != result.type:
+                raise ValueError(f"result {result.name!r} is {known} in one command and {result.type} in {command.name}")
+    return types
+
+
+def output_columns() -> list[str]:
+    """The batch output columns, in order (see the module docstring)."""
+    return [ROW, COMMAND, *(ECHO_PREFIX + n for n in echo_names()), STATUS, ERROR, *result_types()]
+
+
+def output_types() -> dict[str, str]:
+    """Type of each output column: ``int`` (row), ``str`` (command, echoes, status, error), then the results'."""
+    types = {ROW: "int", COMMAND: "str", **{ECHO_PREFIX + n: "str" for n in echo_names()}, STATUS: "str", ERROR: "str"}
+    types.update(result_types())
+    return types
+
+
+def header_warnings(header: Sequence[str]) -> list[str]:
+    """Messages for input columns that no registered command takes (their rows will be error rows)."""
+    known = {COMMAND, *echo_names()}
+    warnings = []
+    for name in header:
+        if name not in known:
+            close = difflib.get_close_matches(name.replace("-", "_"), sorted(known), n=1, cutoff=0.6)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            warnings.append(f"column {name!r} is not an option of any batch command ({', '.join(COMMANDS)}){hint}; "
+                            f"rows that fill it are error rows")
+    return warnings
+
+
+# --------------------------------------------------------------------------- vehicles
+
+
+class VehicleResolver:
+    """Profiles by (name or file, directory), each looked up once per run; equal vehicles are one object.
+
+    Relative paths (of files and directories) are relative to the current
+    directory, as on the command line. The cache lasts as long as the
+    resolver: one batch run (profiles are assumed not to change during it).
+    """
+
+    def __init__(self, vehicles_dir: str | os.PathLike[str] | None = None) -> None:
+        self.vehicles_dir = None if vehicles_dir is None else str(vehicles_dir)
+        self._found: dict[tuple[str, str | None], object] = {}
+        self._interned: dict[object, object] = {}
+
+    def resolve(self, spec: str, directory: str | None = None) -> object:
+        """The :class:`~ffplan.vehicle.Vehicle` for ``spec``; raises CellError with the column's message."""
+        key = (spec, directory if directory is not None else self.vehicles_dir)
+        found = self._found.get(key)
+        if found is None:
+            found = self._found[key] = self._lookup(*key)
+        if isinstance(found, str):
+            raise CellError(found)
+        return found
+
+    def _lookup(self, spec: str, directory: str | None) -> object:
+        from ffplan.profiles import resolve_vehicle
+
+        if directory is not None and not Path(directory).is_dir():
+            return f"no such directory {directory!r} (vehicles_dir)"
+        try:
+            vehicle = resolve_vehicle(spec, directory)
+        except FieldError as exc:
+            return exc.message
+        except ProfileError as exc:
+            return str(exc)
+        except InputError as exc:
+            return str(exc)
+        return self._interned.setdefault(vehicle, vehicle)
+
+
+# --------------------------------------------------------------------------- answers
+
+
+@dataclass
+class Part:
+    """The answered rows of one command: positions in the table, result arrays (declared types), feasibility."""
+
+    command: Command
+    index: np.ndarray
+    columns: dict[str, np.ndarray]
+    feasible: np.ndarray
+
+
+@dataclass
+class Answers:
+    """The answers to a table of jobs, one per input row, in input order.
+
+    Attributes
+    ----------
+    size : int
+    rows : list of int
+        1-based row numbers (``first_row`` onwards).
+    commands : sequence
+        The raw ``command`` cells.
+    echo : dict
+        Option name → the raw input column (None where absent).
+    status, error : list
+        ``ok`` / ``infeasible`` / ``error``, and the message (None unless error).
+    parts : list of Part
+        The result arrays, command by command.
+    """
+
+    size: int
+    rows: list[int]
+    commands: Sequence[object]
+    echo: dict[str, Sequence[object] | None]
+    status: list[str]
+    error: list[str | None]
+    parts: list[Part] = field(default_factory=list)
+
+    def counts(self) -> dict[str, int]:
+        """Rows by status: ``{"ok": .., "infeasible": .., "error": ..}``."""
+        out = {OK: 0, INFEASIBLE: 0, FAILED: 0}
+        for status in self.status:
+            out[status] += 1
+        return out
+
+    def columns(self) -> dict[str, list[object]]:
+        """Every output column as a list of plain Python values (None: empty; NaN floats become None)."""
+        n = self.size
+        out: dict[str, list[object]] = {ROW: list(self.rows), COMMAND: list(self.commands)}
+        for name in echo_names():
+            column = self.echo.get(name)
+            out[ECHO_PREFIX + name] = [None] * n if column is None else [None if is_empty(v) else v for v in column]
+        out[STATUS] = list(self.status)
+        out[ERROR] = list(self.error)
+        for name in result_types():
+            out[name] = [None] * n
+        for part in self.parts:
+            for name, values in part.columns.items():
+                column = out[name]
+                for i, value in zip(part.index.tolist(), plain_values(values)):
+                    column[i] = value
+        return out
+
+
+def plain_values(values: np.ndarray) -> list[object]:
+    """Python values of a result array: floats (NaN → None), bools, str or None."""
+    if values.dtype.kind == "f":
+        items = values.tolist()
+        if np.isnan(values).any():
+            for j in np.flatnonzero(np.isnan(values)).tolist():
+                items[j] = None
+        return items
+    return [v.item() if isinstance(v, np.generic) else v for v in values.tolist()]
+
+
+def _as_result(values: object, kind: str, size: int) -> np.ndarray:
+    if kind == "float":
+        array = np.asarray(values, dtype=float)
+    else:
+        array = np.empty(size, dtype=object)
+        array[:] = list(values) if not isinstance(values, np.ndarray) else values
+    if array.shape != (size,):
+        raise ValueError(f"a result column has shape {array.shape}, expected ({size},)")
+    return array
+
+
+def _row_label(i: int, first_row: int, lines: Sequence[int] | None) -> str:
+    if lines is None:
+        return f"row {first_row + i}"
+    return f"row {first_row + i} (line {lines[i]})"
+
+
+def _dedup_key(cases_values: dict[str, np.ndarray], options: Sequence[Option], size: int) -> np.ndarray:
+    """One int64 row per case, equal exactly when the parsed inputs are equal (floats by bit pattern)."""
+    parts = []
+    for option in options:
+        values = cases_values[option.name]
+        if option.kind == "directory":
+            continue
+        if values.dtype.kind == "f":
+            parts.append(values.view(np.int64))
+        elif values.dtype.kind in "iu":
+            parts.append(values.astype(np.int64))
+        else:  # vehicles: interned objects, equal vehicles are the same object
+            parts.append(np.fromiter((0 if v is None else id(v) for v in values), dtype=np.int64, count=size))
+    return np.stack(parts, axis=1) if parts else np.zeros((size, 1), dtype=np.int64)
+
+
+def run_jobs(
+    jobs: Mapping[str, Sequence[object]],
+    *,
+    first_row: int = 1,
+    lines: Sequence[int] | None = None,
+    vehicles_dir: str | os.PathLike[str] | None = None,
+    resolver: VehicleResolver | None = None,
+    row_errors: Sequence[str | None] | None = None,
+) -> Answers:
+    """Answer a table of jobs: columns in, columns out (see the module docstring).
+
+    Parameters
+    ----------
+    jobs : mapping of str to sequence
+        Column name → cells, all of one length R. Cells are text (as read
+        from CSV), or JSON values; ``""`` and None are empty. Must include
+        ``command`` (rows without it are error rows).
+    first_row : int
+        Row number of the first row (for ``row`` and the messages).
+    lines : sequence of int, optional
+        Line of the input file where each row starts (for the messages).
+    vehicles_dir : path, optional
+        Directory of profiles for rows without a ``vehicles_dir`` cell.
+    resolver : VehicleResolver, optional
+        Share one across calls (chunks of one run) to look each profile up once.
+    row_errors : sequence of (str or None), optional
+        Rows already known to be malformed (by the reader), with the message.
+
+    Returns
+    -------
+    Answers
+        One row per input row, in input order; ``Answers.columns()`` gives
+        the output table.
+    """
+    resolver = resolver or VehicleResolver(vehicles_dir)
+    lengths = {len(v) for v in jobs.values()}
+    if len(lengths) > 1:
+        raise ValueError(f"job columns of unequal length: { {k: len(v) for k, v in jobs.items()} }")
+    n = lengths.pop() if lengths else (len(row_errors) if row_errors is not None else 0)
+    commands = jobs.get(COMMAND)
+    if commands is None:
+        commands = [None] * n
+    status = [OK] * n
+    error: list[str | None] = [None] * n
+    if row_errors is not None:
+        for i, message in enumerate(row_errors):
+            if message:
+                error[i] = f"{_row_label(i, first_row, lines)}: {message}"
+    groups: dict[object, list[int]] = {}
+    for i, raw in enumerate(commands):
+        if error[i] is None:
+            groups.setdefault(raw.strip() if isinstance(raw, str) else raw, []).append(i)
+    answers = Answers(n, list(range(first_row, first_row + n)), commands,
+                      {name: jobs.get(name) for name in echo_names()}, status, error)
+    for name, index in groups.items():
+        command = COMMANDS.get(name) if isinstance(name, str) else None
+        if command is None:
+            message = _unknown_command(name)
+            for i in index:
+                error[i] = f"{_row_label(i, first_row, lines)}: {message}"
+            continue
+        part = _answer_command(command, index, jobs, resolver, error, first_row, lines)
+        if part is not None:
+            answers.parts.append(part)
+    for i, message in enumerate(error):
+        if message is not None:
+            status[i] = FAILED
+    for part in answers.parts:
+        for i, ok in zip(part.index.tolist(), part.feasible.tolist()):
+            if not ok and status[i] == OK:
+                status[i] = INFEASIBLE
+    return answers
+
+
+def _unknown_command(name: object) -> str:
+    known = ", ".join(COMMANDS)
+    if is_empty(name):
+        return f"column 'command' is empty; give one of {known}"
+    if not isinstance(name, str):
+        return f"column 'command' must be text, got {name!r}"
+    close = difflib.get_close_matches(name, list(COMMANDS), n=1)
+    hint = f"did you mean {close[0]!r}? " if close else ""
+    return f"unknown command {name!r}; {hint}batch runs {known}"
+
+
+def _answer_command(
+    command: Command,
+    index: list[int],
+    jobs: Mapping[str, Sequence[object]],
+    resolver: VehicleResolver,
+    error: list[str | None],
+    first_row: int,
+    lines: Sequence[int] | None,
+) -> Part | None:
+    """Parse, resolve, deduplicate and answer the rows ``index`` of ``command``; errors go into ``error``."""
+    m = len(index)
+
+    def fail(j: int, message: str) -> None:
+        i = index[j]
+        if error[i] is None:
+            error[i] = f"{_row_label(i, first_row, lines)}: {message}"
+
+    for column, cells in jobs.items():
+        if column == COMMAND or column in command.option_names:
+            continue
+        for j, i in enumerate(index):
+            if not is_empty(cells[i]):
+                fail(j, unknown_column_message(column, command))
+    values: dict[str, np.ndarray] = {}
+    for option in command.options:
+        array = empty_column(option, m)
+        cells = jobs.get(option.name)
+        if cells is not None:
+            for j, i in enumerate(index):
+                raw = cells[i]
+                if is_empty(raw):
+                    continue
+                try:
+                    array[j] = parse_cell(option, raw)
+                except CellError as exc:
+                    fail(j, f"column {option.name!r}: {exc}")
+        if option.required:
+            for j, i in enumerate(index):
+                if cells is None or is_empty(cells[i]):
+                    fail(j, f"column {option.name!r} is required by {command.name}")
+        values[option.name] = array
+    directories = [o.name for o in command.options if o.kind == "directory"]
+    directory = values[directories[0]] if directories else np.full(m, None, dtype=object)
+    for option in command.options:
+        if option.kind != "vehicle":
+            continue
+        specs = values[option.name]
+        for j in range(m):
+            if specs[j] is None or error[index[j]] is not None:
+                continue
+            try:
+                specs[j] = resolver.resolve(specs[j], directory[j])
+            except CellError as exc:
+                specs[j] = None
+                fail(j, f"column {option.name!r}: {exc}")
+    good = np.array([j for j in range(m) if error[index[j]] is None], dtype=np.intp)
+    if good.size == 0:
+        return None
+    values = {name: array[good] for name, array in values.items()}
+    keys = _dedup_key(values, command.options, good.size)
+    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    inverse = inverse.reshape(-1)
+    distinct = {name: array[first] for name, array in values.items()}
+    output = command.answer(Cases(first.size, distinct, command.options))
+    columns: dict[str, np.ndarray] = {}
+    for result in command.results:
+        produced = output.columns.get(result.name)
+        if produced is None:
+            produced = [None] * first.size
+        columns[result.name] = _as_result(produced, result.type, first.size)[inverse]
+    feasible = (np.ones(first.size, dtype=bool) if output.feasible is None
+                else np.asarray(output.feasible, dtype=bool))[inverse]
+    if output.errors is not None:
+        for j, k in enumerate(inverse.tolist()):
+            if output.errors[k]:
+                fail(int(good[j]), output.errors[k])
+    return Part(command, np.asarray(index, dtype=np.intp)[good], columns, feasible)

@@ -1,0 +1,391 @@
+"""The batch command registry: each planning command is one :class:`Command` entry.
+
+An entry says everything the batch runner needs to know about a command, as
+data, so that the runner itself knows no command:
+
+* its **options** (:class:`Option`): the input columns, named after the
+  command's long options with ``-`` written ``_`` (``--max-steer`` is the
+  column ``max_steer``), each with a *kind* that fixes how a cell is parsed
+  and validated (the same rules as the command-line option), a default and
+  whether it is required;
+* its **results** (:class:`Result`): the output columns with their types,
+  the scalar fields of the command's ``--json`` object, in that order;
+* its **answer** function, columns in → columns out: it receives the parsed
+  rows of that command (:class:`Cases`, arrays of shape (R,)) and returns a
+  :class:`CommandOutput` (result arrays of shape (R,), which rows are
+  feasible, and optionally a per-row error message).
+
+Extension point
+---------------
+A command with a vectorised core (``park_rows``, ``x_min_array``) gets an
+answer function written against arrays (see :mod:`ffplan.batch.commands`). A
+command whose planner answers one case at a time, ``plan_x(vehicle, **options)
+-> result with .as_dict()``, is registered through the generic adapter
+:func:`row_by_row`, for example (after issue 4 is merged)::
+
+    register(Command(
+        name="lanechange",
+        options=(VEHICLE, Option("speed", "speed", required=True), ..., VEHICLES_DIR),
+        results=results_of("feasible:bool reason:str vehicle:str curve:str length:float ..."),
+        answer=row_by_row(lambda vehicle, max_steer, **kw:
+                          plan_lanechange(vehicle.with_overrides(max_steer_deg=max_steer), **kw)),
+    ))
+
+in :mod:`ffplan.batch.commands` (not at run time elsewhere: worker processes
+import that module to know the commands). Until a command is registered, its
+rows are answered as ``error`` rows ("unknown command"). The batch columns
+of a registered command are a stable interface: ``tests/test_batch.py``
+freezes them.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ffplan.errors import FfplanError
+
+__all__ = [
+    "KINDS",
+    "Option",
+    "Result",
+    "Cases",
+    "CommandOutput",
+    "Command",
+    "COMMANDS",
+    "register",
+    "results_of",
+    "row_by_row",
+    "vehicle_fields",
+    "CellError",
+    "parse_cell",
+    "CURVE_AUTO",
+]
+
+#: Curve code of ``auto`` (the same value as :data:`ffplan.manoeuvres.parking.AUTO`).
+CURVE_AUTO = -1
+_CURVE_NAMES = ("quintic", "cubic", "cosine")  # the order of ffplan.manoeuvres.geometry.CURVE_CODES
+_CURVE_ALIASES = {"triangular": "cosine"}
+
+#: Option kinds: how a cell is parsed and what the parsed column holds.
+KINDS: dict[str, str] = {
+    "vehicle": "a profile name or a YAML file (relative to the current directory); resolved to a Vehicle",
+    "directory": "a directory of profiles (--vehicles-dir), relative to the current directory",
+    "curve": "a curve name: quintic, cubic, cosine (triangular is cosine), or auto where allowed; an int code",
+    "length": "metres, positive and finite",
+    "distance": "metres, finite and >= 0",
+    "coordinate": "metres, finite (any sign)",
+    "angle": "degrees, strictly between 0 and 90",
+    "speed": "metres per second, positive and finite",
+    "number": "any finite number",
+}
+_NUMERIC = {"length", "distance", "coordinate", "angle", "speed", "number"}
+
+
+class CellError(ValueError):
+    """A cell that cannot be used; the message says what would be valid (without row or column)."""
+
+
+@dataclass(frozen=True)
+class Option:
+    """An input column of a command.
+
+    Parameters
+    ----------
+    name : str
+        Column name: the long option with ``-`` → ``_`` (``max_steer``).
+    kind : str
+        One of :data:`KINDS`.
+    default : object
+        Used when the cell is empty or the column absent (None: not given).
+        For ``curve`` a name (``"auto"``, ``"quintic"``), for numbers a float.
+    required : bool
+        An empty cell is an error.
+    auto : bool
+        For ``curve``: whether ``auto`` is accepted.
+    help : str
+        One line for the documentation.
+    """
+
+    name: str
+    kind: str
+    default: object = None
+    required: bool = False
+    auto: bool = False
+    help: str = ""
+
+    def __post_init__(self) -> None:
+        if self.kind not in KINDS:
+            raise ValueError(f"option {self.name}: unknown kind {self.kind!r}; use one of {', '.join(KINDS)}")
+
+
+@dataclass(frozen=True)
+class Result:
+    """An output column: a scalar field of the command's ``--json`` object.
+
+    ``type`` is ``float`` (NaN/None → empty cell, JSON null), ``bool``
+    (``true``/``false``; may be null), ``str`` or ``int``.
+    """
+
+    name: str
+    type: str
+
+    def __post_init__(self) -> None:
+        if self.type not in ("float", "bool", "str", "int"):
+            raise ValueError(f"result {self.name}: unknown type {self.type!r}")
+
+
+def results_of(spec: str) -> tuple[Result, ...]:
+    """Results from a compact ``"name:type name:type ..."`` string."""
+    out = []
+    for item in spec.split():
+        name, _, kind = item.partition(":")
+        out.append(Result(name, kind or "float"))
+    return tuple(out)
+
+
+@dataclass
+class Cases:
+    """The parsed rows of one command (after deduplication), columns of shape (R,).
+
+    ``values[name]`` by option kind: numbers → float64 (NaN: not given, or
+    the default applied); ``curve`` → int64 codes (0 quintic, 1 cubic,
+    2 cosine, -1 auto); ``vehicle`` → object array of
+    :class:`~ffplan.vehicle.Vehicle` (None: not given). ``directory`` options
+    are consumed by vehicle resolution and are not passed on.
+    """
+
+    size: int
+    values: dict[str, np.ndarray]
+    options: tuple[Option, ...]
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        return self.values[name]
+
+    def value(self, name: str, i: int) -> object:
+        """Row ``i`` of option ``name`` as a plain Python value (None when not given; curves by name)."""
+        array = self.values[name]
+        kind = next(o.kind for o in self.options if o.name == name)
+        item = array[i]
+        if kind == "curve":
+            return "auto" if int(item) == CURVE_AUTO else _CURVE_NAMES[int(item)]
+        if kind in _NUMERIC:
+            number = float(item)
+            return None if math.isnan(number) else number
+        return item
+
+
+@dataclass
+class CommandOutput:
+    """What a command's answer function returns for R rows.
+
+    Attributes
+    ----------
+    columns : dict of str to array_like
+        Every declared result column, each of length R.
+    feasible : ndarray of bool, shape (R,), optional
+        False where the answer is ``infeasible``; None when every answer is ``ok``.
+    errors : list of (str or None), optional
+        A message for rows the planner rejected as bad input (``error`` rows).
+    """
+
+    columns: dict[str, Any]
+    feasible: NDArray[np.bool_] | None = None
+    errors: list[str | None] | None = None
+
+
+@dataclass(frozen=True)
+class Command:
+    """One batch command: its input columns, result columns and answer function (see the module docstring)."""
+
+    name: str
+    options: tuple[Option, ...]
+    results: tuple[Result, ...]
+    answer: Callable[[Cases], CommandOutput]
+    summary: str = ""
+    option_names: frozenset[str] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "option_names", frozenset(o.name for o in self.options))
+        if len(self.option_names) != len(self.options):
+            raise ValueError(f"command {self.name}: duplicate option names")
+        if len({r.name for r in self.results}) != len(self.results):
+            raise ValueError(f"command {self.name}: duplicate result names")
+        for option in self.options:
+            if option.name in ("command", "row", "status", "error"):
+                raise ValueError(f"command {self.name}: option name {option.name!r} is reserved")
+
+
+#: The registered commands, in registry order (which is the order of the output columns).
+COMMANDS: dict[str, Command] = {}
+
+
+def register(command: Command) -> Command:
+    """Add (or replace) a command in :data:`COMMANDS`; returns it."""
+    COMMANDS[command.name] = command
+    return command
+
+
+# --------------------------------------------------------------------------- cells
+
+
+def is_empty(raw: object) -> bool:
+    """An empty cell (CSV ``""``, JSON null or a missing key): the option is not given."""
+    return raw is None or (isinstance(raw, str) and not raw.strip())
+
+
+def _number(raw: object, what: str) -> float:
+    if isinstance(raw, bool) or not isinstance(raw, (int, float, str)):
+        raise CellError(f"must be {what}, got {raw!r}")
+    if isinstance(raw, str):
+        try:
+            return float(raw)
+        except ValueError:
+            raise CellError(f"must be {what}, got {raw!r}") from None
+    return float(raw)
+
+
+def parse_cell(option: Option, raw: object) -> object:
+    """Parse a non-empty cell of ``option`` (vehicles and directories stay text: they are resolved later).
+
+    Raises
+    ------
+    CellError
+        With the rule the value breaks, as the command-line option says it.
+    """
+    kind = option.kind
+    if kind == "length" or kind == "speed":
+        unit = "metres" if kind == "length" else "metres per second"
+        value = _number(raw, f"a number of {unit}")
+        if not math.isfinite(value) or value <= 0.0:
+            raise CellError(f"must be a positive finite number of {unit}, got {raw!r}")
+        return value
+    if kind == "distance":
+        value = _number(raw, "a number of metres")
+        if not math.isfinite(value) or value < 0.0:
+            raise CellError(f"must be a finite number of metres >= 0, got {raw!r}")
+        return value
+    if kind == "coordinate" or kind == "number":
+        value = _number(raw, "a number of metres" if kind == "coordinate" else "a number")
+        if not math.isfinite(value):
+            raise CellError(f"must be a finite number, got {raw!r}")
+        return value
+    if kind == "angle":
+        value = _number(raw, "a number of degrees")
+        if not math.isfinite(value) or not 0.0 < value < 90.0:
+            raise CellError(f"must be between 0 and 90 degrees (exclusive), got {raw!r}")
+        return value
+    if not isinstance(raw, str):
+        raise CellError(f"must be text, got {raw!r}")
+    text = raw.strip()
+    if kind == "curve":
+        key = _CURVE_ALIASES.get(text.lower(), text.lower())
+        if key == "auto" and option.auto:
+            return CURVE_AUTO
+        if key in _CURVE_NAMES:
+            return _CURVE_NAMES.index(key)
+        valid = ", ".join([*_CURVE_NAMES, *_CURVE_ALIASES, *(["auto"] if option.auto else [])])
+        if key == "all":
+            raise CellError(f"'all' is not available in batch: a row answers one curve; write one row per curve "
+                            f"({valid})")
+        raise CellError(f"unknown curve {raw!r}; valid: {valid}")
+    return text  # vehicle, directory
+
+
+def empty_column(option: Option, size: int) -> np.ndarray:
+    """The parsed column of ``size`` rows that did not give ``option``: its default, or "not given"."""
+    if option.kind in _NUMERIC:
+        return np.full(size, np.nan if option.default is None else float(option.default))
+    if option.kind == "curve":
+        default = parse_cell(option, option.default) if option.default is not None else CURVE_AUTO
+        return np.full(size, default, dtype=np.int64)
+    column = np.empty(size, dtype=object)
+    column[:] = option.default
+    return column
+
+
+def unknown_column_message(column: str, command: Command) -> str:
+    """Why ``column`` cannot be given to ``command``, with a hint."""
+    if column in _CLI_ONLY:
+        return f"column {column!r} is not available in batch: {_CLI_ONLY[column]}"
+    names = sorted(command.option_names)
+    close = difflib.get_close_matches(column.replace("-", "_"), names, n=1, cutoff=0.6)
+    hint = f"did you mean {close[0]!r}?" if close else f"{command.name} takes {', '.join(o.name for o in command.options)}"
+    return f"column {column!r} is not an option of {command.name}; {hint}"
+
+
+_CLI_ONLY = {
+    "json": "batch output is already machine-readable (--format csv or jsonl)",
+    "csv": "path samples are written by the single command (ffplan park --csv FILE)",
+    "png": "pictures are drawn by the single command (ffplan park --png FILE)",
+    "step": "it only spaces the path samples of --csv",
+    "output": "give -o to ffplan batch itself",
+}
+
+
+# --------------------------------------------------------------------------- helpers for answer functions
+
+
+def vehicle_fields(vehicles: np.ndarray, *fields: str) -> tuple[np.ndarray, ...]:
+    """Float arrays of ``fields`` (attributes of :class:`~ffplan.vehicle.Vehicle`) for an object array of vehicles.
+
+    Each distinct vehicle object is read once, however many rows share it.
+    """
+    seen: dict[int, int] = {}
+    distinct: list[object] = []
+    codes = np.empty(len(vehicles), dtype=np.intp)
+    for i, vehicle in enumerate(vehicles):
+        k = seen.get(id(vehicle))
+        if k is None:
+            k = seen[id(vehicle)] = len(distinct)
+            distinct.append(vehicle)
+        codes[i] = k
+    table = np.array([[float(getattr(v, f)) for f in fields] for v in distinct], dtype=float)
+    table = table.reshape(len(distinct), len(fields))
+    return tuple(table[codes, j] for j in range(len(fields)))
+
+
+def row_by_row(plan: Callable[..., Any]) -> Callable[[Cases], CommandOutput]:
+    """An answer function that calls a one-case planner for each row.
+
+    ``plan`` is called with every option of the command as a keyword
+    argument, by column name (``vehicle=Vehicle``, ``gap=6.2``,
+    ``curve="auto"``, None when not given and without default; ``directory``
+    options are not passed) and returns an object with ``.as_dict()`` (the
+    command's ``--json`` object) and, where the command can be infeasible, a
+    ``feasible`` key in it. Nested values (lists, mappings) are not batch
+    columns and are dropped. A :class:`~ffplan.errors.FfplanError` raised for
+    a row makes it an ``error`` row with that message; any other exception is
+    a bug and propagates.
+    """
+
+    def answer(cases: Cases) -> CommandOutput:
+        names = [o.name for o in cases.options if o.kind != "directory"]
+        rows: list[Mapping[str, object] | None] = []
+        errors: list[str | None] = []
+        for i in range(cases.size):
+            try:
+                result = plan(**{name: cases.value(name, i) for name in names}).as_dict()
+            except FfplanError as exc:
+                rows.append(None)
+                errors.append(" ".join(str(exc).split()))
+            else:
+                rows.append(result)
+                errors.append(None)
+        keys: list[str] = []
+        for row in rows:
+            for key, value in (row or {}).items():
+                if key not in keys and not isinstance(value, (list, tuple, dict)):
+                    keys.append(key)
+        columns = {key: [None if row is None else row.get(key) for row in rows] for key in keys}
+        feasible = np.array([row is None or row.get("feasible", True) is not False for row in rows], dtype=bool)
+        return CommandOutput(columns, feasible, errors if any(errors) else None)
+
+    return answer
+

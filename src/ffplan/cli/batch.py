@@ -1,0 +1,151 @@
+"""``ffplan batch``: many jobs from a CSV or JSON Lines file, answered in one process run.
+
+Reads, calls :func:`ffplan.batch.run_batch`, writes; nothing else. Exit
+codes: 0 every row answered (``ok`` or ``infeasible``), 1 every row answered
+but some are ``error`` rows, 2 the batch could not run (an unreadable file, a
+header without ``command``, a bad option), 130 interrupted.
+"""
+
+from __future__ import annotations
+
+import io
+import sys
+from enum import Enum
+from pathlib import Path
+from typing import Annotated, Optional
+
+import typer
+
+from ffplan.cli.app import app
+from ffplan.cli.options import VehiclesDirOpt
+from ffplan.errors import InputError
+
+
+class Format(str, Enum):
+    csv = "csv"
+    jsonl = "jsonl"
+
+
+_JSONL_SUFFIXES = (".jsonl", ".ndjson")
+
+
+def _positive_jobs(value: Optional[int]) -> Optional[int]:
+    if value is not None and value < 1:
+        raise typer.BadParameter(f"must be a whole number >= 1, got {value}")
+    return value
+
+
+def _format_of(path: str | None, given: Optional[Format]) -> str:
+    if given is not None:
+        return given.value
+    if path and path != "-" and Path(path).suffix.lower() in _JSONL_SUFFIXES:
+        return "jsonl"
+    return "csv"
+
+
+def _open_source(file: str):
+    """(text stream, raw binary stream or None, size in bytes or None, name)."""
+    if file == "-":
+        return io.TextIOWrapper(sys.stdin.buffer, encoding="utf-8-sig", newline=""), None, None, "<stdin>"
+    path = Path(file)
+    if path.is_dir():
+        raise InputError(f"argument FILE: '{file}' is a directory")
+    try:
+        raw = open(path, "rb")  # noqa: SIM115 - closed by the caller
+    except FileNotFoundError:
+        raise InputError(f"argument FILE: no such file '{file}'") from None
+    except OSError as exc:
+        raise InputError(f"argument FILE: cannot read '{file}' ({exc.strerror})") from None
+    size = path.stat().st_size if path.is_file() else None
+    return io.TextIOWrapper(raw, encoding="utf-8-sig", newline=""), raw, size, file
+
+
+class _Progress:
+    """A rich progress bar on stderr (rows, rate, ETA from the bytes read) — only when stderr is a terminal."""
+
+    def __init__(self, total_bytes: int | None) -> None:
+        from rich.console import Console
+        from rich.progress import BarColumn, Progress, SpinnerColumn, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+
+        columns = [SpinnerColumn(), TextColumn("batch")]
+        if total_bytes:
+            columns += [BarColumn(), TextColumn("{task.percentage:>3.0f}%")]
+        columns += [TextColumn("{task.fields[rows]} rows, {task.fields[rate]} rows/s"), TimeElapsedColumn()]
+        if total_bytes:
+            columns += [TextColumn("ETA"), TimeRemainingColumn()]
+        self.progress = Progress(*columns, console=Console(file=sys.stderr), transient=True)
+        self.task = self.progress.add_task("batch", total=total_bytes or None, rows=0, rate="—")
+
+    def __enter__(self) -> "_Progress":
+        self.progress.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.progress.stop()
+
+    def update(self, summary, position: int) -> None:
+        self.progress.update(self.task, completed=position or None, rows=summary.rows, rate=f"{summary.rate:.0f}")
+
+
+@app.command(epilog="Example: ffplan batch jobs.csv -o answers.csv  (see docs/batch.md for the columns)")
+def batch(
+    file: Annotated[str, typer.Argument(metavar="FILE", help="Jobs: a CSV with a header (or .jsonl); '-' for standard input.")],
+    output: Annotated[Optional[str], typer.Option("--output", "-o", metavar="FILE",
+                                                  help="Write the answers here, atomically (default: stdout).")] = None,
+    output_format: Annotated[Optional[Format], typer.Option("--format", "-f", case_sensitive=False,
+                                                            help="Output format (default: jsonl for a .jsonl -o, else csv).")] = None,
+    input_format: Annotated[Optional[Format], typer.Option("--input-format", case_sensitive=False,
+                                                           help="Input format (default: jsonl for a .jsonl/.ndjson FILE, else csv).")] = None,
+    jobs: Annotated[Optional[int], typer.Option("--jobs", "-j", metavar="N", callback=_positive_jobs,
+                                                help="Processes (default: the number of cores). The output does not depend on it.")] = None,
+    vehicles_dir: VehiclesDirOpt = None,
+) -> None:
+    """Answer many planning jobs: one row per job, with a `command` column (xmin, park, moveoff) and option columns.
+
+    Columns are named after the command's long options with '-' as '_'
+    (vehicle, curve, offset, gap, clearance, max_steer, parked_vehicle, ...);
+    an empty cell means the option is not given. Each output row echoes its
+    inputs (in_<option>) and adds status (ok, infeasible, error), error and
+    the command's --json fields, in input order. A summary goes to stderr.
+    Exit 0 every row answered, 1 some rows are errors (all still answered),
+    2 the batch could not run.
+    """
+    from ffplan.batch.parallel import default_jobs
+    from ffplan.batch.runner import run_batch
+    from ffplan.output import atomic_writer
+
+    if vehicles_dir is not None and not vehicles_dir.is_dir():
+        raise InputError(f"option --vehicles-dir: no such directory '{vehicles_dir}'")
+    in_format = _format_of(file, input_format)
+    out_format = _format_of(output, output_format)
+    source, raw, size, name = _open_source(file)
+    position = raw.tell if raw is not None else None
+    show_progress = sys.stderr.isatty()
+
+    def run(sink) -> object:
+        def warn(message: str) -> None:
+            sys.stderr.write(f"ffplan: warning: {name}: {message}\n")
+
+        options = dict(input_format=in_format, output_format=out_format, jobs=jobs or default_jobs(),
+                       vehicles_dir=vehicles_dir, name=name, position=position, on_warning=warn)
+        if not show_progress:
+            return run_batch(source, sink, **options)
+        with _Progress(size) as bar:
+            return run_batch(source, sink, on_chunk=bar.update, **options)
+
+    try:
+        if output is None or output == "-":
+            summary = run(sys.stdout)
+            sys.stdout.flush()
+        else:
+            with atomic_writer(output, newline="") as sink:
+                summary = run(sink)
+    finally:
+        source.close()
+    for message in summary.first_errors:
+        sys.stderr.write(f"ffplan: {message}\n")
+    if summary.errors > len(summary.first_errors):
+        sys.stderr.write(f"ffplan: ... and {summary.errors - len(summary.first_errors)} more error rows "
+                         f"(see the error column)\n")
+    sys.stderr.write(f"ffplan: batch: {summary.line()}\n")
+    raise typer.Exit(summary.exit_code)

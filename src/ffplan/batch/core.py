@@ -142,6 +142,7 @@ class VehicleResolver:
         self.vehicles_dir = None if vehicles_dir is None else str(vehicles_dir)
         self._found: dict[tuple[str, str | None], object] = {}
         self._interned: dict[object, object] = {}
+        self._directories: dict[str, str | None] = {}
 
     def resolve(self, spec: str, directory: str | None = None) -> object:
         """The :class:`~ffplan.vehicle.Vehicle` for ``spec``; raises CellError with the column's message."""
@@ -153,11 +154,17 @@ class VehicleResolver:
             raise CellError(found)
         return found
 
+    def directory_problem(self, directory: str) -> str | None:
+        """Why ``directory`` cannot be a profiles directory (None if it can); looked up once."""
+        problem = self._directories.get(directory, False)
+        if problem is False:
+            problem = self._directories[directory] = (
+                None if Path(directory).is_dir() else f"no such directory {directory!r}")
+        return problem  # type: ignore[return-value]
+
     def _lookup(self, spec: str, directory: str | None) -> object:
         from ffplan.profiles import resolve_vehicle
 
-        if directory is not None and not Path(directory).is_dir():
-            return f"no such directory {directory!r} (vehicles_dir)"
         try:
             vehicle = resolve_vehicle(spec, directory)
         except FieldError as exc:
@@ -407,6 +414,11 @@ def _answer_command(
         values[option.name] = array
     directories = [o.name for o in command.options if o.kind == "directory"]
     directory = values[directories[0]] if directories else np.full(m, None, dtype=object)
+    for j in range(m):
+        if directory[j] is not None:
+            problem = resolver.directory_problem(directory[j])
+            if problem is not None:
+                fail(j, f"column {directories[0]!r}: {problem}")
     for option in command.options:
         if option.kind != "vehicle":
             continue

@@ -9,6 +9,7 @@ header without ``command``, a bad option), 130 interrupted.
 from __future__ import annotations
 
 import io
+import os
 import sys
 from enum import Enum
 from pathlib import Path
@@ -133,6 +134,8 @@ def batch(
         with _Progress(size) as bar:
             return run_batch(source, sink, on_chunk=bar.update, **options)
 
+    # Typer turns KeyboardInterrupt into a silent exit 130 and a broken pipe into exit 1 before the app's
+    # handler sees them, so both are handled here: the atomic writer has removed its temporary file by then.
     try:
         if output is None or output == "-":
             summary = run(sys.stdout)
@@ -140,6 +143,15 @@ def batch(
         else:
             with atomic_writer(output, newline="") as sink:
                 summary = run(sink)
+    except KeyboardInterrupt:
+        sys.stderr.write("ffplan: interrupted\n")
+        raise typer.Exit(130) from None
+    except BrokenPipeError:
+        # the reader of stdout went away (ffplan batch ... | head): not an error of ours; keep Python's
+        # final flush of stdout from complaining
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        raise typer.Exit(0) from None
     finally:
         source.close()
     for message in summary.first_errors:

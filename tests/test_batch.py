@@ -1,0 +1,662 @@
+"""ffplan batch: one answer per job in input order, error rows, formats, identical output for any --jobs,
+atomic files, the same numbers as the single commands, and the batch columns as a frozen contract."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import os
+import pty
+import re
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given
+from hypothesis import strategies as st
+
+from conftest import _ffplan_command, assert_input_error
+from ffplan.batch import COMMANDS, Command, output_columns, row_by_row, run_batch, run_jobs
+from ffplan.batch.io import csv_header, format_csv, format_jsonl
+from ffplan.errors import FieldError
+from ffplan.manoeuvres.parking import plan_moveoff, plan_park
+from ffplan.profiles import resolve_vehicle
+from ffplan.steering import x_min_for
+
+# --------------------------------------------------------------------------- the frozen contract
+
+XMIN_OPTIONS = ["vehicle", "curve", "offset", "max_steer", "vehicles_dir"]
+PARK_OPTIONS = ["vehicle", "gap", "curve", "offset", "start", "length", "clearance", "kerb", "parked_vehicle",
+                "max_steer", "vehicles_dir"]
+MOVEOFF_OPTIONS = ["vehicle", "space_ahead", "space_behind", "curve", "offset", "length", "clearance", "kerb",
+                   "parked_vehicle", "max_steer", "vehicles_dir"]
+XMIN_RESULTS = ["vehicle", "curve", "offset", "wheelbase", "max_steer_deg", "r_min", "x_min", "k1", "k2", "equation",
+                "continuous_steering"]
+PARK_RESULTS = ["feasible", "reason", "vehicle", "parked_vehicle", "curve", "offset", "gap", "clearance", "kerb",
+                "length", "x_min", "peak_steer_deg", "max_steer_deg", "start_offset", "start_offset_min",
+                "start_offset_max", "start_offset_max_contact", "start_offset_max_corner", "corner_test_binding",
+                "gap_min", "one_move_limit", "clearance_car1", "clearance_car2", "clearance_kerb", "road_sweep",
+                "kerb_swing"]
+MOVEOFF_RESULTS = ["feasible", "reason", "vehicle", "parked_vehicle", "curve", "offset", "space_ahead",
+                   "space_behind", "clearance", "kerb", "length", "x_min", "peak_steer_deg", "max_steer_deg",
+                   "exit_gap_min", "exit_gap_min_corner", "space_behind_min", "gap_min", "clearance_ahead",
+                   "clearance_behind", "clearance_kerb", "road_sweep", "kerb_swing"]
+HEADER = (
+    "row,command,in_vehicle,in_curve,in_offset,in_max_steer,in_vehicles_dir,in_gap,in_start,in_length,in_clearance,"
+    "in_kerb,in_parked_vehicle,in_space_ahead,in_space_behind,status,error,vehicle,curve,offset,wheelbase,"
+    "max_steer_deg,r_min,x_min,k1,k2,equation,continuous_steering,feasible,reason,parked_vehicle,gap,clearance,kerb,"
+    "length,peak_steer_deg,start_offset,start_offset_min,start_offset_max,start_offset_max_contact,"
+    "start_offset_max_corner,corner_test_binding,gap_min,one_move_limit,clearance_car1,clearance_car2,clearance_kerb,"
+    "road_sweep,kerb_swing,space_ahead,space_behind,exit_gap_min,exit_gap_min_corner,space_behind_min,"
+    "clearance_ahead,clearance_behind"
+)
+FROZEN = {"xmin": (XMIN_OPTIONS, XMIN_RESULTS), "park": (PARK_OPTIONS, PARK_RESULTS),
+          "moveoff": (MOVEOFF_OPTIONS, MOVEOFF_RESULTS)}
+
+
+@pytest.mark.parametrize("name", list(FROZEN))
+def test_batch_columns_of_each_command_are_frozen(name):
+    options, results = FROZEN[name]
+    command = COMMANDS[name]
+    assert [o.name for o in command.options] == options
+    assert [r.name for r in command.results] == results
+
+
+def test_output_header_is_frozen():
+    assert ",".join(output_columns()) == HEADER
+    assert csv_header() == HEADER + "\n"
+
+
+def test_registered_results_are_the_scalar_fields_of_the_single_commands_json():
+    car = resolve_vehicle("car")
+
+    def scalars(data: dict) -> list[str]:
+        return [k for k, v in data.items() if not isinstance(v, (list, dict))]
+
+    assert [r.name for r in COMMANDS["park"].results] == scalars(plan_park(car, 6.2, kerb=0.3).as_dict())
+    assert [r.name for r in COMMANDS["moveoff"].results] == scalars(plan_moveoff(car, space_behind=1.0).as_dict())
+    assert [r.name for r in COMMANDS["xmin"].results] == scalars(x_min_for(car, "quintic").as_dict())
+
+
+def test_unregistered_planning_commands_are_error_rows_not_crashes():
+    names = ["lanechange", "overtake", "shift", "connect"]
+    answers = run_jobs({"command": names, "vehicle": ["car"] * 4})
+    assert answers.status == ["error"] * 4
+    for i, name in enumerate(names):
+        assert f"row {i + 1}: unknown command '{name}'" in answers.error[i]
+
+
+# --------------------------------------------------------------------------- helpers
+
+
+def write_csv(path: Path, rows: list[dict[str, object]], header: list[str] | None = None) -> Path:
+    header = header or list(dict.fromkeys(k for row in rows for k in row))
+    with open(path, "w", newline="", encoding="utf-8") as handle:
+        writer = csv.DictWriter(handle, header, restval="")
+        writer.writeheader()
+        writer.writerows(rows)
+    return path
+
+
+def read_answers(text: str) -> list[dict[str, str]]:
+    rows = list(csv.DictReader(io.StringIO(text)))
+    return rows
+
+
+MIXED = [
+    {"command": "xmin", "vehicle": "truck", "curve": "cubic"},
+    {"command": "park", "vehicle": "car", "gap": "6.2"},
+    {"command": "park", "vehicle": "car", "gap": "4.9"},  # too short: infeasible
+    {"command": "moveoff", "vehicle": "car", "space_ahead": "1.8"},
+    {"command": "lanechange", "vehicle": "car"},  # not registered (yet)
+    {"command": "park", "vehicle": "car", "gap": "six"},  # bad number
+    {"command": "xmin", "vehicle": "missing/van.yaml"},  # missing vehicle file
+    {"command": "xmin", "vehicle": "car", "gap": "6"},  # a column xmin does not take
+    {"command": "xmin", "vehicle": "robot", "curve": "triangular", "offset": "1.5", "max_steer": "35"},
+]
+
+
+def test_count_order_status_and_errors_of_a_mixed_csv(ffplan, tmp_path):
+    write_csv(tmp_path / "jobs.csv", MIXED)
+    run = ffplan("batch", "jobs.csv")
+    assert run.code == 1, run.err  # every row answered, some are error rows
+    rows = read_answers(run.out)
+    assert run.out.splitlines()[0] == HEADER
+    assert len(rows) == len(MIXED)
+    assert [r["row"] for r in rows] == [str(i) for i in range(1, len(MIXED) + 1)]
+    assert [r["command"] for r in rows] == [job["command"] for job in MIXED]
+    assert [r["status"] for r in rows] == ["ok", "ok", "infeasible", "ok", "error", "error", "error", "error", "ok"]
+    errors = [r["error"] for r in rows]
+    assert errors[4] == "row 5 (line 6): unknown command 'lanechange'; batch runs xmin, park, moveoff"
+    assert errors[5] == "row 6 (line 7): column 'gap': must be a number of metres, got 'six'"
+    assert errors[6] == "row 7 (line 8): column 'vehicle': no such profile file 'missing/van.yaml'"
+    assert errors[7].startswith("row 8 (line 9): column 'gap' is not an option of xmin")
+    assert all(r["error"] == "" for r in rows if r["status"] != "error")
+    # echoes are the raw cells; results the --json fields
+    assert rows[8]["in_curve"] == "triangular" and rows[8]["curve"] == "cosine"
+    assert rows[8]["in_offset"] == "1.5" and float(rows[8]["offset"]) == 1.5
+    assert rows[1]["in_curve"] == "" and rows[1]["curve"] in ("quintic", "cubic", "cosine")
+    assert rows[1]["feasible"] == "true" and rows[2]["feasible"] == "false" and "short" in rows[2]["reason"]
+    assert rows[1]["clearance"] == "0.05" and rows[1]["kerb"] == ""  # default applied; no kerb is empty
+    assert rows[0]["x_min"] and rows[0]["gap_min"] == ""  # xmin rows leave park's columns empty
+    assert rows[4]["x_min"] == "" and rows[4]["vehicle"] == ""  # error rows have no results
+    # stderr: the first error messages and one summary line, nothing on stdout but CSV
+    assert run.err_lines[-1].startswith("ffplan: batch: 9 rows: 4 ok, 1 infeasible, 4 errors in ")
+    assert "ffplan: row 5 (line 6): unknown command 'lanechange'" in run.err
+    assert "... and 1 more error rows" in run.err
+
+
+def test_exit_0_when_every_row_is_ok_or_infeasible(ffplan, tmp_path):
+    write_csv(tmp_path / "jobs.csv", MIXED[:4])
+    run = ffplan("batch", "jobs.csv")
+    assert run.code == 0
+    assert run.err_lines == [run.err_lines[-1]]
+    assert run.err_lines[0].startswith("ffplan: batch: 4 rows: 3 ok, 1 infeasible, 0 errors in ")
+
+
+@pytest.mark.parametrize(
+    "job,needles",
+    [
+        ({"command": "park", "vehicle": "car"}, ["column 'gap' is required by park"]),
+        ({"command": "park", "gap": "-1"}, ["column 'gap'", "positive finite number of metres, got '-1'"]),
+        ({"command": "park", "gap": "nan"}, ["column 'gap'", "positive finite"]),
+        ({"command": "park", "gap": "6", "clearance": "-0.1"}, ["column 'clearance'", ">= 0"]),
+        ({"command": "park", "gap": "6", "start": "inf"}, ["column 'start'", "finite"]),
+        ({"command": "xmin", "max_steer": "90"}, ["column 'max_steer'", "between 0 and 90"]),
+        ({"command": "xmin", "curve": "spline"}, ["column 'curve'", "unknown curve 'spline'", "triangular"]),
+        ({"command": "xmin", "curve": "all"}, ["column 'curve'", "one row per curve"]),
+        ({"command": "xmin", "curve": "auto"}, ["column 'curve'", "unknown curve 'auto'"]),
+        ({"command": "xmin", "max-steer": "30"}, ["column 'max-steer'", "did you mean 'max_steer'?"]),
+        ({"command": "park", "gap": "6", "png": "a.png"}, ["column 'png' is not available in batch"]),
+        ({"command": "moveoff", "gap": "6"}, ["column 'gap' is not an option of moveoff"]),
+        ({"command": "xmin", "vehicle": "bus"}, ["column 'vehicle'", "no vehicle 'bus'", "known: car, robot, truck"]),
+        ({"command": "park", "gap": "6", "parked_vehicle": "bus"}, ["column 'parked_vehicle'", "no vehicle 'bus'"]),
+        ({"command": "xmin", "vehicles_dir": "nowhere"}, ["column 'vehicles_dir'", "no such directory 'nowhere'"]),
+        ({"command": "pakr", "gap": "6"}, ["unknown command 'pakr'; did you mean 'park'?"]),
+        ({"command": "", "gap": "6"}, ["column 'command' is empty"]),
+    ],
+)
+def test_a_malformed_row_is_an_error_row_naming_row_and_column(job, needles):
+    answers = run_jobs({k: [v, "xmin" if k == "command" else ""] for k, v in job.items()})
+    assert answers.status[0] == "error" and answers.status[1] == "ok"  # the other row is still answered
+    assert answers.error[0].startswith("row 1: ")
+    for needle in needles:
+        assert needle in answers.error[0]
+
+
+def test_rows_with_too_many_cells_are_errors_and_short_rows_are_padded(ffplan, tmp_path):
+    (tmp_path / "jobs.csv").write_text("command,vehicle,curve\nxmin,car,cubic,extra\nxmin,truck\n\nxmin\n")
+    rows = read_answers(ffplan("batch", "jobs.csv").out)
+    assert [r["status"] for r in rows] == ["error", "ok", "ok"]
+    assert rows[0]["error"].startswith("row 1 (line 2): 4 cells, but the header names 3 columns")
+    assert rows[1]["curve"] == "quintic"  # the default of a batch xmin row
+    assert rows[2]["row"] == "3" and rows[2]["vehicle"] == "car"  # the blank line is not a job
+    assert "line 5" not in rows[2]["error"]
+
+
+def test_header_problems_stop_the_batch_with_exit_2_and_touch_no_output(ffplan, tmp_path):
+    (tmp_path / "out.csv").write_text("previous answers\n")
+    (tmp_path / "nocommand.csv").write_text("vehicle,gap\ncar,6\n")
+    assert_input_error(ffplan("batch", "nocommand.csv", "-o", "out.csv"), "no 'command' column")
+    (tmp_path / "twice.csv").write_text("command,gap,gap\npark,6,7\n")
+    assert_input_error(ffplan("batch", "twice.csv", "-o", "out.csv"), "column 'gap' twice")
+    assert_input_error(ffplan("batch", "absent.csv", "-o", "out.csv"), "no such file 'absent.csv'")
+    assert_input_error(ffplan("batch", str(tmp_path), "-o", "out.csv"), "is a directory")
+    write_csv(tmp_path / "ok.csv", MIXED[:1])
+    assert_input_error(ffplan("batch", "ok.csv", "--jobs", "0"), "--jobs", ">= 1")
+    assert_input_error(ffplan("batch", "ok.csv", "--vehicles-dir", "nowhere"), "--vehicles-dir")
+    assert_input_error(ffplan("batch", "ok.csv", "--format", "xml"), "--format")
+    assert (tmp_path / "out.csv").read_text() == "previous answers\n"
+    assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith(".")) == []
+
+
+def test_an_unknown_header_column_is_a_warning_and_its_filled_cells_error_rows(ffplan, tmp_path):
+    write_csv(tmp_path / "jobs.csv", [{"command": "park", "gap": "6.2", "clearence": "0.1"},
+                                      {"command": "park", "gap": "6.2", "clearence": ""}])
+    run = ffplan("batch", "jobs.csv")
+    assert run.code == 1
+    assert "ffplan: warning: jobs.csv: column 'clearence' is not an option of any batch command" in run.err
+    assert "did you mean 'clearance'?" in run.err
+    assert [r["status"] for r in read_answers(run.out)] == ["error", "ok"]
+
+
+def test_empty_input_is_a_header_and_exit_0(ffplan, tmp_path):
+    (tmp_path / "empty.csv").write_text("")
+    run = ffplan("batch", "empty.csv")
+    assert run.code == 0 and run.out == HEADER + "\n"
+    (tmp_path / "header.csv").write_text("command,vehicle\n")
+    assert ffplan("batch", "header.csv").out == HEADER + "\n"
+    (tmp_path / "empty.jsonl").write_text("\n")
+    run = ffplan("batch", "empty.jsonl", "--format", "jsonl")
+    assert run.code == 0 and run.out == "" and "0 rows" in run.err
+
+
+def test_a_byte_order_mark_and_spaces_around_header_names_are_fine(ffplan, tmp_path):
+    (tmp_path / "excel.csv").write_bytes("\ufeffcommand , vehicle\r\nxmin,truck\r\n".encode("utf-8"))
+    run = ffplan("batch", "excel.csv")
+    assert run.code == 0, run.err
+    assert read_answers(run.out)[0]["vehicle"] == "truck"
+
+
+# --------------------------------------------------------------------------- formats, stdin
+
+
+def test_jsonl_in_and_out_carry_each_commands_keys_only(ffplan, tmp_path):
+    lines = [
+        json.dumps({"command": "xmin", "vehicle": "truck", "curve": "cubic"}),
+        "",
+        json.dumps({"command": "park", "gap": 6.2, "clearance": None, "kerb": "0.3"}),
+        "{not json",
+        "[1, 2]",
+        json.dumps({"command": "park", "gap": True}),
+        json.dumps({"command": "overtake", "vehicle": "car", "gap": 30}),
+    ]
+    (tmp_path / "jobs.jsonl").write_text("\n".join(lines) + "\n")
+    run = ffplan("batch", "jobs.jsonl", "--format", "jsonl")
+    assert run.code == 1
+    rows = [json.loads(line) for line in run.out.splitlines()]
+    assert [r["row"] for r in rows] == [1, 2, 3, 4, 5, 6]
+    assert [r["status"] for r in rows] == ["ok", "ok", "error", "error", "error", "error"]
+    xmin, park = rows[0], rows[1]
+    assert list(xmin) == ["row", "command", *("in_" + o for o in XMIN_OPTIONS), "status", "error", *XMIN_RESULTS]
+    assert list(park) == ["row", "command", *("in_" + o for o in PARK_OPTIONS), "status", "error", *PARK_RESULTS]
+    assert park["in_gap"] == 6.2 and park["in_kerb"] == "0.3" and park["in_clearance"] is None
+    assert park["gap"] == 6.2 and park["kerb"] == 0.3 and park["clearance"] == 0.05
+    assert park["feasible"] is True and isinstance(park["clearance_kerb"], float)
+    assert xmin["continuous_steering"] is False and xmin["k1"] == 0.0
+    assert rows[2]["error"].startswith("row 3 (line 4): not valid JSON")
+    assert rows[3]["error"] == "row 4 (line 5): must be a JSON object of column: value, got list"
+    assert rows[4]["error"] == "row 5 (line 6): column 'gap': must be a number of metres, got True"
+    assert rows[5]["in_vehicle"] == "car" and rows[5]["in_gap"] == 30  # an unknown command's cells are echoed
+    assert "x_min" not in rows[5] and "gap_min" not in rows[5]
+
+
+def test_csv_and_jsonl_carry_the_same_numbers(ffplan, tmp_path):
+    write_csv(tmp_path / "jobs.csv", MIXED)
+    as_csv = read_answers(ffplan("batch", "jobs.csv").out)
+    run = ffplan("batch", "jobs.csv", "-o", "answers.jsonl")  # the format follows -o's extension
+    assert run.out == ""
+    as_jsonl = [json.loads(line) for line in (tmp_path / "answers.jsonl").read_text().splitlines()]
+    # the same jobs as JSON Lines in (by --input-format) give the same answers
+    (tmp_path / "jobs.txt").write_text("".join(json.dumps(job) + "\n" for job in MIXED))
+    again = ffplan("batch", "jobs.txt", "--input-format", "jsonl", "--format", "jsonl").out
+    def without_lines(rows: list[dict]) -> list[dict]:  # CSV has a header line, JSON Lines not
+        return [{**r, "error": r["error"] and re.sub(r" \(line \d+\)", "", r["error"])} for r in rows]
+
+    assert without_lines([json.loads(line) for line in again.splitlines()]) == without_lines(as_jsonl)
+    for row_csv, row_json in zip(as_csv, as_jsonl):
+        for key, value in row_json.items():
+            cell = row_csv[key]
+            if value is None:
+                assert cell == ""
+            elif isinstance(value, bool):
+                assert cell == ("true" if value else "false")
+            elif isinstance(value, float):
+                assert float(cell) == value  # full precision: the cell reads back to the same float
+            else:
+                assert cell == str(value)
+
+
+def test_standard_input_and_piping_into_other_programs(ffplan_sub, tmp_path):
+    text = "command,vehicle,curve\nxmin,car,quintic\nxmin,truck,cubic\n"
+    run = ffplan_sub("batch", "-", stdin=text)
+    assert run.code == 0, run.err
+    assert [r["vehicle"] for r in read_answers(run.out)] == ["car", "truck"]
+    run = ffplan_sub("batch", "-", "--input-format", "jsonl", "--format", "jsonl",
+                     stdin='{"command": "xmin", "vehicle": "robot"}\n')
+    assert json.loads(run.out)["wheelbase"] == 1.1
+    # `ffplan batch big.csv | head -3`: the reader going away is not an error, and leaves no traceback
+    jobs = tmp_path / "big.csv"
+    jobs.write_text("command,vehicle\n" + "xmin,car\n" * 20000)
+    proc = subprocess.Popen([*_ffplan_command(), "batch", str(jobs), "--jobs", "1"], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, cwd=tmp_path)
+    head = [proc.stdout.readline() for _ in range(3)]
+    proc.stdout.close()
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=60) == 0
+    assert head[0].decode().startswith("row,command,") and head[1].startswith(b"1,xmin,car")
+    assert "Traceback" not in err
+
+
+def test_no_progress_bar_without_a_terminal_but_one_on_a_terminal(ffplan_sub, tmp_path):
+    write_csv(tmp_path / "jobs.csv", MIXED[:2])
+    run = ffplan_sub("batch", "jobs.csv")
+    assert len(run.err_lines) == 1 and run.err_lines[0].startswith("ffplan: batch: 2 rows")
+    master, slave = pty.openpty()
+    proc = subprocess.Popen([*_ffplan_command(), "batch", "jobs.csv"], cwd=tmp_path, stdout=subprocess.PIPE,
+                            stderr=slave)
+    os.close(slave)
+    seen = b""
+    while True:
+        try:
+            data = os.read(master, 4096)
+        except OSError:  # the other end closed
+            break
+        if not data:
+            break
+        seen += data
+    os.close(master)
+    out = proc.stdout.read().decode()
+    assert proc.wait(timeout=60) == 0
+    shown = seen.decode(errors="replace")
+    assert "rows/s" in shown and "ETA" in shown and "\x1b[" in shown  # a rich progress line, on stderr only
+    assert out.startswith(HEADER) and "\x1b" not in out
+
+
+# --------------------------------------------------------------------------- parallel, identical output
+
+
+def _mixed_jobs(count: int, seed: int = 7) -> list[dict[str, str]]:
+    rng = np.random.default_rng(seed)
+    jobs = []
+    for i in range(count):
+        pick = rng.random()
+        if pick < 0.9:
+            jobs.append({"command": "xmin", "vehicle": ["car", "truck", "robot"][i % 3],
+                         "curve": ["quintic", "cubic", "cosine"][(i // 3) % 3], "offset": f"{rng.uniform(0.5, 4):.4f}"})
+        elif pick < 0.95:
+            jobs.append({"command": "park", "gap": f"{rng.uniform(4.5, 8):.3f}", "clearance": f"{rng.uniform(0, 0.2):.3f}"})
+        elif pick < 0.98:
+            jobs.append({"command": "moveoff", "space_ahead": f"{rng.uniform(0.5, 3):.3f}", "curve": "auto"})
+        else:
+            jobs.append({"command": ["shift", "park", "xmin"][i % 3], "gap": "x", "offset": "-1"})
+    return jobs
+
+
+def test_output_is_identical_bytes_with_one_or_two_jobs(ffplan_sub, tmp_path):
+    write_csv(tmp_path / "jobs.csv", _mixed_jobs(5000))  # three chunks: the pool is used
+    one = ffplan_sub("batch", "jobs.csv", "--jobs", "1", "-o", "one.csv")
+    two = ffplan_sub("batch", "jobs.csv", "--jobs", "2", "-o", "two.csv")
+    assert one.code == two.code == 1, (one.err, two.err)
+    first, second = (tmp_path / "one.csv").read_bytes(), (tmp_path / "two.csv").read_bytes()
+    assert first == second
+    assert first.count(b"\n") == 5001
+
+
+@pytest.mark.parametrize("output_format", ["csv", "jsonl"])
+def test_library_runs_are_identical_for_any_jobs_and_chunk_placement(tmp_path, output_format):
+    source = io.StringIO()
+    writer = csv.DictWriter(source, ["command", "vehicle", "curve", "offset", "gap", "clearance", "space_ahead"],
+                            restval="")
+    writer.writeheader()
+    writer.writerows(_mixed_jobs(700, seed=3))
+    texts = []
+    for jobs in (1, 2, 3):
+        sink = io.StringIO()
+        summary = run_batch(io.StringIO(source.getvalue()), sink, jobs=jobs, chunk_rows=64,
+                            output_format=output_format)
+        assert summary.rows == 700
+        texts.append(sink.getvalue())
+    assert texts[0] == texts[1] == texts[2]
+
+
+# --------------------------------------------------------------------------- atomic files
+
+
+def test_an_interrupted_run_leaves_no_file_under_the_final_name(tmp_path):
+    rng = np.random.default_rng(1)
+    rows = [{"command": "park", "gap": f"{g:.5f}"} for g in rng.uniform(4.5, 8, 20000)]
+    write_csv(tmp_path / "jobs.csv", rows)
+    (tmp_path / "out.csv").write_text("previous answers\n")
+    proc = subprocess.Popen([*_ffplan_command(), "batch", "jobs.csv", "-o", "out.csv", "--jobs", "2"], cwd=tmp_path,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    deadline = time.monotonic() + 60
+    while not any(p.name.startswith(".out.csv.") for p in tmp_path.iterdir()):  # writing has begun
+        assert proc.poll() is None and time.monotonic() < deadline
+        time.sleep(0.02)
+    time.sleep(0.5)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert b"interrupted" in err and b"Traceback" not in err
+    assert (tmp_path / "out.csv").read_text() == "previous answers\n"
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".out.csv.")]
+
+
+def test_a_run_that_fails_midway_leaves_the_previous_file(ffplan, tmp_path):
+    good = "".join("xmin,car\n" for _ in range(5000)).encode()
+    (tmp_path / "jobs.csv").write_bytes(b"command,vehicle\n" + good + b"xmin,\xff\xfe\n")
+    (tmp_path / "out.csv").write_text("previous answers\n")
+    assert_input_error(ffplan("batch", "jobs.csv", "-o", "out.csv"), "not UTF-8")
+    assert (tmp_path / "out.csv").read_text() == "previous answers\n"
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".out.csv.")]
+    write_csv(tmp_path / "jobs.csv", MIXED)
+    assert ffplan("batch", "jobs.csv", "-o", "out.csv").code == 1  # error rows: a complete answer, written
+    assert (tmp_path / "out.csv").read_text().startswith(HEADER)
+
+
+# --------------------------------------------------------------------------- the same numbers as the single commands
+
+
+def _batch_row(ffplan, tmp_path, job: dict[str, str]) -> dict:
+    (tmp_path / "one.jsonl").write_text(json.dumps(job) + "\n")
+    run = ffplan("batch", "one.jsonl", "--format", "jsonl")
+    assert run.code == 0, run.err
+    return json.loads(run.out)
+
+
+def _van(directory: Path) -> Path:
+    directory.mkdir(parents=True, exist_ok=True)
+    path = directory / "van.yaml"
+    path.write_text("name: van\nwidth: 2.0\nfront_overhang: 0.9\nwheelbase: 3.3\nrear_overhang: 1.1\n"
+                    "max_steer_deg: 35\noffset: 2.8\n")
+    return path
+
+
+PARK_CASES = [
+    {"gap": "6.2"},
+    {"gap": "4.9"},
+    {"gap": "7", "curve": "quintic", "offset": "2.6", "clearance": "0.1", "kerb": "0.3"},
+    {"gap": "6.5", "start": "0.9", "length": "6.3", "curve": "cubic"},
+    {"gap": "14", "vehicle": "truck", "parked_vehicle": "car", "max_steer": "38"},
+    {"gap": "9", "vehicle": "profiles/van.yaml", "clearance": "0", "kerb": "0.05"},
+]
+
+
+@pytest.mark.parametrize("options", PARK_CASES)
+def test_a_park_row_is_the_park_commands_json(ffplan, tmp_path, options):
+    _van(tmp_path / "profiles")
+    row = _batch_row(ffplan, tmp_path, {"command": "park", **options})
+    args = [f"--{k.replace('_', '-')}={v}" for k, v in options.items()]
+    single = ffplan("park", *args, "--json")
+    assert single.code in (0, 1)
+    expected = json.loads(single.out)
+    assert row["status"] == ("ok" if expected["feasible"] else "infeasible")
+    for key in PARK_RESULTS:
+        assert row[key] == expected[key], key  # the same floats, to the last bit
+
+
+MOVEOFF_CASES = [
+    {},
+    {"space_ahead": "1.8", "space_behind": "0.5"},
+    {"space_ahead": "0.4", "curve": "auto", "kerb": "0.2", "clearance": "0.1"},
+    {"vehicle": "truck", "parked_vehicle": "robot", "offset": "3.0", "length": "14"},
+]
+
+
+@pytest.mark.parametrize("options", MOVEOFF_CASES)
+def test_a_moveoff_row_is_the_moveoff_commands_json(ffplan, tmp_path, options):
+    row = _batch_row(ffplan, tmp_path, {"command": "moveoff", **options})
+    args = [f"--{k.replace('_', '-')}={v}" for k, v in options.items()]
+    expected = json.loads(ffplan("moveoff", *args, "--json").out)
+    for key in MOVEOFF_RESULTS:
+        assert row[key] == expected[key], key
+
+
+@pytest.mark.parametrize("options", [
+    {"curve": "quintic"},
+    {"curve": "cubic", "vehicle": "truck"},
+    {"curve": "triangular", "offset": "3", "max_steer": "30"},
+    {"curve": "quintic", "vehicle": "robot", "offset": "0.7", "max_steer": "44.5"},
+])
+def test_an_xmin_row_is_the_xmin_commands_json(ffplan, tmp_path, options):
+    row = _batch_row(ffplan, tmp_path, {"command": "xmin", **options})
+    args = [f"--{k.replace('_', '-')}={v}" for k, v in options.items()]
+    (expected,) = json.loads(ffplan("xmin", *args, "--json").out)
+    for key in XMIN_RESULTS:
+        if key in ("x_min", "k1", "k2"):
+            # the single command computes one case on numpy scalars, the batch on arrays: the quintic's
+            # bisection can round the last bit differently (see docs/batch.md)
+            assert row[key] == pytest.approx(expected[key], rel=1e-13, abs=1e-15), key
+        else:
+            assert row[key] == expected[key], key
+
+
+# --------------------------------------------------------------------------- vehicles
+
+
+def test_vehicle_files_are_relative_to_the_current_directory(ffplan_sub, tmp_path):
+    work, data = tmp_path / "work", tmp_path / "data"
+    _van(work / "profiles")
+    data.mkdir()
+    write_csv(data / "jobs.csv", [
+        {"command": "xmin", "vehicle": "profiles/van.yaml"},
+        {"command": "xmin", "vehicle": "van", "vehicles_dir": "profiles"},
+        {"command": "xmin", "vehicle": "van"},
+    ])
+    run = ffplan_sub("batch", str(data / "jobs.csv"), cwd=work)
+    rows = read_answers(run.out)
+    assert [r["status"] for r in rows] == ["ok", "ok", "error"]
+    assert rows[0]["wheelbase"] == rows[1]["wheelbase"] == "3.3"
+    assert "no vehicle 'van'" in rows[2]["error"]
+    # --vehicles-dir is the default directory of every row; $FFPLAN_VEHICLES reaches the workers too
+    assert read_answers(ffplan_sub("batch", str(data / "jobs.csv"), "--vehicles-dir", "profiles", cwd=work).out)[2][
+        "status"] == "ok"
+    many = data / "many.csv"
+    write_csv(many, [{"command": "xmin", "vehicle": "van"}] * 5000)
+    run = ffplan_sub("batch", str(many), "--jobs", "2", cwd=tmp_path, env={"FFPLAN_VEHICLES": str(work / "profiles")})
+    assert run.code == 0, run.err_lines[:3]
+
+
+def test_an_invalid_profile_is_an_error_row_naming_the_file_and_field(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: bad\nwidth: -2\nfront_overhang: 0.9\nwheelbase: 3.3\nrear_overhang: 1.1\n"
+                   "max_steer_deg: 35\noffset: 2.8\n")
+    answers = run_jobs({"command": ["xmin", "xmin"], "vehicle": [str(bad), "car"]})
+    assert answers.status == ["error", "ok"]
+    assert f"column 'vehicle': {bad}: field 'width'" in answers.error[0]
+
+
+# --------------------------------------------------------------------------- the core as a library
+
+
+def test_repeated_work_is_computed_once(monkeypatch):
+    calls = []
+    park = COMMANDS["park"]
+
+    def counting(cases):
+        calls.append(cases.size)
+        return park.answer(cases)
+
+    monkeypatch.setitem(COMMANDS, "park", replace(park, answer=counting))
+    jobs = {"command": ["park"] * 90 + ["xmin"] * 10,
+            "gap": ["6.2", "6.20", "7", " 6.2 ", "8"] * 18 + [""] * 10,  # 6.2 written three ways: one case
+            "clearance": ["", "0.05", "", "", ""] * 18 + [""] * 10}  # the default, or written out: one case
+    answers = run_jobs(jobs)
+    assert calls == [3]
+    columns = answers.columns()
+    assert columns["gap_min"][0] == columns["gap_min"][1] == columns["gap_min"][3]
+    assert columns["in_gap"][:4] == ["6.2", "6.20", "7", " 6.2 "]
+
+
+def test_the_row_by_row_adapter_registers_a_one_case_planner(monkeypatch):
+    park = COMMANDS["park"]
+
+    def plan(vehicle, gap, curve, offset, start, length, clearance, kerb, parked_vehicle, max_steer):
+        if gap > 50:
+            raise FieldError("gap", "longer than any street here")
+        return plan_park(vehicle.with_overrides(max_steer_deg=max_steer), gap, curve=curve, offset=offset,
+                         start=start, length=length, clearance=clearance, kerb=kerb, parked=parked_vehicle)
+
+    monkeypatch.setitem(COMMANDS, "park1", Command("park1", park.options, park.results, row_by_row(plan)))
+    cases = {"gap": ["6.2", "4.9", "7", "60"], "kerb": ["", "0.3", "0.2", ""], "curve": ["", "", "quintic", ""],
+             "max_steer": ["", "", "36", ""]}
+    vectorised = run_jobs({"command": ["park"] * 4, **cases}).columns()
+    adapted = run_jobs({"command": ["park1"] * 4, **cases}).columns()
+    assert adapted["status"] == ["ok", "infeasible", "ok", "error"]
+    assert adapted["error"][3] == "row 4: field 'gap': longer than any street here"
+    for key in PARK_RESULTS:
+        assert adapted[key][:3] == vectorised[key][:3], key
+
+
+def test_columns_in_columns_out_and_the_text_formats_agree():
+    answers = run_jobs({"command": ["xmin", "park", "moveoff"], "gap": [None, 6.2, None],
+                        "space_ahead": [None, None, "2.0"]})
+    columns = answers.columns()
+    assert list(columns) == output_columns()
+    assert all(len(v) == 3 for v in columns.values())
+    assert columns["status"] == ["ok", "ok", "ok"]
+    text = format_csv(answers)
+    assert text.count("\n") == 3
+    lines = [json.loads(line) for line in format_jsonl(answers).splitlines()]
+    assert [line["x_min"] for line in lines] == columns["x_min"]
+
+
+TEXT = st.sampled_from(["", " ", "car", "truck", "bus", "6.2", "0", "-1", "1e3", "nan", "inf", "abc", "quintic",
+                        "auto", "triangular", "all", "30", "90", "0.05", "nowhere/x.yaml"])
+COMMAND = st.sampled_from(["xmin", "park", "moveoff", "lanechange", "", " park ", "PARK"])
+
+
+@given(st.lists(st.tuples(COMMAND, TEXT, TEXT, TEXT, TEXT, TEXT), min_size=0, max_size=12))
+def test_any_table_gets_one_answer_per_row_and_never_raises(rows):
+    names = ["vehicle", "gap", "curve", "max_steer", "clearance"]
+    jobs = {"command": [r[0] for r in rows], **{n: [r[k + 1] for r in rows] for k, n in enumerate(names)}}
+    answers = run_jobs(jobs, first_row=10)
+    assert answers.size == len(rows) and answers.rows == list(range(10, 10 + len(rows)))
+    for i, (status, error) in enumerate(zip(answers.status, answers.error)):
+        assert status in ("ok", "infeasible", "error")
+        assert (error is not None) == (status == "error")
+        if error:
+            assert error.startswith(f"row {10 + i}: ")
+    assert format_csv(answers).count("\n") == len(rows)
+    for line in format_jsonl(answers).splitlines():
+        json.loads(line)  # strictly valid JSON (no NaN)
+
+
+# --------------------------------------------------------------------------- dependencies stay light
+
+
+def test_the_default_install_imports_no_dask_nor_pandas_and_help_no_batch(tmp_path):
+    code = (
+        "import sys\n"
+        "from ffplan.cli import app\n"
+        "assert 'ffplan.batch' not in sys.modules, 'ffplan --help must not import the batch runner'\n"
+        "import io\n"
+        "from ffplan.batch import run_batch\n"
+        "out = io.StringIO()\n"
+        "run_batch(io.StringIO('command,vehicle,gap\\nxmin,car,\\npark,car,6.2\\n'), out)\n"
+        "bad = [m for m in ('dask', 'pandas', 'pyarrow', 'distributed') if m in sys.modules]\n"
+        "assert not bad, bad\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stderr
+
+
+def test_only_the_dask_example_mentions_dask_or_pandas():
+    import ast
+
+    import ffplan
+
+    offenders = []
+    for path in Path(ffplan.__file__).parent.rglob("*.py"):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        for node in ast.walk(tree):
+            names = ([a.name for a in node.names] if isinstance(node, ast.Import)
+                     else [node.module or ""] if isinstance(node, ast.ImportFrom) else [])
+            if any(n.split(".")[0] in ("dask", "pandas", "distributed") for n in names):
+                offenders.append(path.name)
+    assert set(offenders) <= {"dask_example.py"}
+
+
+def test_the_dask_example_says_how_to_install_dask(monkeypatch):
+    from ffplan.batch import dask_example
+
+    monkeypatch.setitem(sys.modules, "dask", None)
+    with pytest.raises(ImportError, match=r"pip install 'ffplan\[dask\]'"):
+        dask_example.answer_csv("jobs.csv")

@@ -5,6 +5,7 @@ Usage::
 
     python benchmarks/bench.py                # every section
     python benchmarks/bench.py startup park   # some sections
+    python benchmarks/bench.py batch --repeat 5
 
 Run it with the Python of an environment where ffplan is installed. Wall
 times are medians over interleaved repetitions (these machines are noisy);
@@ -118,7 +119,215 @@ def park(args: argparse.Namespace) -> None:
     report("Cold start of park with a picture (issue 3)", {k: medians[k] for k in names[2:]}, names[2], {})
 
 
+# --------------------------------------------------------------------------- batch (issue 5)
+
+
+def _random_profiles(directory: Path, count: int, rng) -> list[str]:
+    """``count`` random vehicle profiles as YAML files; their paths relative to ``directory.parent``."""
+    directory.mkdir()
+    paths = []
+    for k in range(count):
+        name = f"random{k:03d}"
+        (directory / f"{name}.yaml").write_text(
+            f"name: {name}\nwidth: {rng.uniform(0.6, 2.6):.4f}\nfront_overhang: {rng.uniform(0.1, 1.6):.4f}\n"
+            f"wheelbase: {rng.uniform(0.8, 7.0):.4f}\nrear_overhang: {rng.uniform(0.1, 2.2):.4f}\n"
+            f"max_steer_deg: {rng.uniform(25.0, 50.0):.3f}\noffset: {rng.uniform(1.0, 4.0):.4f}\n")
+        paths.append(f"{directory.name}/{name}.yaml")
+    return paths
+
+
+def _write_jobs(path: Path, header: list[str], rows) -> Path:
+    import csv
+
+    with open(path, "w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(header)
+        writer.writerows(rows)
+    return path
+
+
+def _xmin_rows(count: int, vehicles: list[str], rng):
+    curves = ("quintic", "cubic", "cosine", "triangular")
+    for _ in range(count):
+        yield ("xmin", rng.choice(vehicles), rng.choice(curves), f"{rng.uniform(0.3, 4.5):.6f}")
+
+
+def _descendants(root: int) -> list[int]:
+    """Pids of ``root`` and every process below it (Linux /proc)."""
+    children: dict[int, list[int]] = {}
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
+            continue
+        try:
+            with open(f"/proc/{entry}/stat") as handle:
+                fields = handle.read().rsplit(")", 1)[1].split()
+        except OSError:
+            continue
+        children.setdefault(int(fields[1]), []).append(int(entry))
+    found, todo = [], [root]
+    while todo:
+        pid = todo.pop()
+        found.append(pid)
+        todo.extend(children.get(pid, ()))
+    return found
+
+
+def _rss_kb(pid: int) -> int:
+    try:
+        with open(f"/proc/{pid}/status") as handle:
+            for line in handle:
+                if line.startswith("VmRSS:"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    return 0
+
+
+def _measure_memory(cmd: list[str]) -> None:
+    """Helper mode (``bench.py _memory CMD...``): run CMD, print its peak RSS as JSON.
+
+    Run in a fresh process so that ``ru_maxrss`` of the children is this command's alone.
+    """
+    import json
+    import resource
+
+    start = time.perf_counter()
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    tree = 0
+    while proc.poll() is None:
+        tree = max(tree, sum(_rss_kb(pid) for pid in _descendants(proc.pid)))
+        time.sleep(0.01)
+    print(json.dumps({"code": proc.returncode, "seconds": time.perf_counter() - start, "tree_kb": tree,
+                      "single_kb": resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss}))
+
+
+def peak_memory(cmd: list[str], cwd: str) -> tuple[float, float, float]:
+    """(largest single process, largest sum over the process tree) peak RSS in MB, and wall seconds.
+
+    The single-process peak is the kernel's (``ru_maxrss`` of the waited-for descendants, in a fresh
+    helper process); the tree total is sampled every 10 ms from /proc (it can miss a shorter spike).
+    """
+    import json
+
+    proc = subprocess.run([sys.executable, str(Path(__file__).resolve()), "_memory", *cmd], cwd=cwd,
+                          capture_output=True, text=True)
+    result = json.loads(proc.stdout)
+    if result["code"] not in (0, 1):
+        raise SystemExit(f"benchmark command failed ({result['code']}): {' '.join(cmd)}")
+    return result["single_kb"] / 1024, result["tree_kb"] / 1024, result["seconds"]
+
+
+@section("batch")
+def batch(args: argparse.Namespace) -> None:
+    """Issue 5: ffplan batch throughput (xmin, park), peak memory 1M vs 10k rows, --jobs 1 vs 2 identity."""
+    import hashlib
+    import random
+
+    sys.path.insert(0, str(Path(__file__).resolve().parent))
+    import reeds_shepp
+
+    exe = ffplan_exe()
+    rng = random.Random(20260501)
+    with tempfile.TemporaryDirectory() as tmp:
+        root = Path(tmp)
+        vehicles = ["car", "truck", "robot", *_random_profiles(root / "profiles", 60, rng)]
+        xmin = _write_jobs(root / "xmin_100k.csv", ["command", "vehicle", "curve", "offset"],
+                           _xmin_rows(100_000, vehicles, rng))
+        park_rows = {(f"{rng.uniform(4.5, 9.0):.6f}", f"{rng.uniform(1.5, 3.0):.6f}", f"{rng.uniform(0.0, 0.2):.6f}")
+                     for _ in range(20_000)}
+        while len(park_rows) < 20_000:
+            park_rows.add((f"{rng.uniform(4.5, 9.0):.6f}", f"{rng.uniform(1.5, 3.0):.6f}", "0.05"))
+        park = _write_jobs(root / "park_20k.csv", ["command", "vehicle", "gap", "offset", "clearance"],
+                           (("park", "car", *r) for r in sorted(park_rows)))
+
+        def batch_run(path: Path, jobs: int) -> list[str]:
+            return [*exe, "batch", str(path), "--jobs", str(jobs), "-o", str(root / "out.csv")]
+
+        commands = {
+            "xmin 100k --jobs 1": batch_run(xmin, 1),
+            "xmin 100k --jobs 2": batch_run(xmin, 2),
+            "park 20k --jobs 1": batch_run(park, 1),
+            "park 20k --jobs 2": batch_run(park, 2),
+            "one process per case: ffplan xmin --curve quintic --json": [*exe, "xmin", "--curve", "quintic", "--json"],
+        }
+        medians = cold_start(commands, args.repeat)
+        rows = {"xmin 100k --jobs 1": 100_000, "xmin 100k --jobs 2": 100_000, "park 20k --jobs 1": 20_000,
+                "park 20k --jobs 2": 20_000}
+        targets = {"xmin 100k --jobs 1": 50_000, "xmin 100k --jobs 2": 50_000, "park 20k --jobs 2": 5_000}
+        per_process = 1.0 / medians["one process per case: ffplan xmin --curve quintic --json"]
+        print("\n## Batch throughput (issue 5): wall time of the whole `ffplan batch FILE -o out.csv`, start-up included")
+        print(f"{'run':<26} {'median s':>9} {'rows/s':>9} {'target':>9}  {'vs one process per case':>24}")
+        for name, count in rows.items():
+            speed = count / medians[name]
+            target = targets.get(name)
+            mark = "" if target is None else (" ok" if speed >= target else " MISSED")
+            shown = f"≥ {target}" if target else ""
+            print(f"{name:<26} {medians[name]:9.2f} {speed:9.0f} {shown:>9}{mark:<7} {speed / per_process:12.0f}x")
+        print(f"baseline, one `ffplan xmin` process per case: {medians['one process per case: ffplan xmin --curve quintic --json']:.3f} s "
+              f"= {per_process:.1f} rows/s")
+
+        # a park row against one pure-Python Reeds–Shepp path, measured now on this machine
+        worst = reeds_shepp.check()
+        goals = [(rng.uniform(-8, 8), rng.uniform(-8, 8), rng.uniform(-3, 3)) for _ in range(2000)]
+        runs = []
+        for _ in range(args.repeat):
+            begin = time.perf_counter()
+            for goal in goals:
+                reeds_shepp.shortest((0.0, 0.0, 0.0), goal, 2.86)
+            runs.append((time.perf_counter() - begin) / len(goals))
+        rs_us = statistics.median(runs) * 1e6
+        park_us = medians["park 20k --jobs 2"] / 20_000 * 1e6
+        park_cpu_us = medians["park 20k --jobs 1"] / 20_000 * 1e6
+        print(f"\n## A park row against one Reeds–Shepp path (pure Python, length and word of the shortest of "
+              f"the 5 families x symmetries; endpoint check {worst:.1e} m)")
+        print(f"Reeds–Shepp path: {rs_us:.1f} µs; park row: {park_us:.0f} µs of wall time with --jobs 2 "
+              f"({park_cpu_us:.0f} µs with --jobs 1): ratio {park_us / rs_us:.1f} (issue: ≤ 1, taking ~200 µs "
+              f"for the Reeds–Shepp path)")
+
+        # memory: 1M against 10k xmin rows, each in a fresh process tree
+        small = _write_jobs(root / "xmin_10k.csv", ["command", "vehicle", "curve", "offset"],
+                            _xmin_rows(10_000, vehicles, rng))
+        large = _write_jobs(root / "xmin_1m.csv", ["command", "vehicle", "curve", "offset"],
+                            _xmin_rows(1_000_000, vehicles, rng))
+        print("\n## Peak memory (issue 5): 1,000,000 against 10,000 xmin rows (target ratio ≤ 1.2)")
+        print(f"{'run':<16} {'10k MB':>8} {'1M MB':>8} {'ratio':>6}   (largest process / whole tree)   1M rows/s")
+        for jobs in (1, 2):
+            s_single, s_tree, _ = peak_memory([*exe, "batch", str(small), "--jobs", str(jobs), "-o", str(root / "m.csv")], tmp)
+            l_single, l_tree, seconds = peak_memory([*exe, "batch", str(large), "--jobs", str(jobs), "-o", str(root / "m.csv")], tmp)
+            for label, a, b in (("largest process", s_single, l_single), ("whole tree", s_tree, l_tree)):
+                ratio = b / a
+                print(f"--jobs {jobs} {label:<16} {a:8.1f} {b:8.1f} {ratio:6.2f} {'ok' if ratio <= 1.2 else 'MISSED'}"
+                      + (f"   {1_000_000 / seconds:9.0f}" if label == "whole tree" else ""))
+
+        # identity: a 10k-row mixed batch, --jobs 1 against --jobs 2
+        mixed = []
+        for i in range(10_000):
+            pick = rng.random()
+            if pick < 0.6:
+                mixed.append(("xmin", rng.choice(vehicles), rng.choice(("quintic", "cubic", "cosine")), "", "", "", ""))
+            elif pick < 0.8:
+                mixed.append(("park", rng.choice(("car", "robot")), "", f"{rng.uniform(2.5, 9):.4f}", "", f"{rng.uniform(0, 0.2):.3f}", ""))
+            elif pick < 0.97:
+                mixed.append(("moveoff", "car", rng.choice(("", "auto", "cubic")), "", "", "", f"{rng.uniform(0.3, 3):.3f}"))
+            else:
+                mixed.append((rng.choice(("lanechange", "park", "xmin")), "car", "", "x", "-1", "", ""))
+        path = _write_jobs(root / "mixed_10k.csv", ["command", "vehicle", "curve", "gap", "offset", "clearance",
+                                                     "space_ahead"], mixed)
+        digests = {}
+        for jobs in (1, 2):
+            out = root / f"mixed_{jobs}.csv"
+            subprocess.run([*exe, "batch", str(path), "--jobs", str(jobs), "-o", str(out)], cwd=tmp,
+                           stderr=subprocess.DEVNULL, check=False)
+            digests[jobs] = hashlib.sha256(out.read_bytes()).hexdigest()
+        same = digests[1] == digests[2]
+        print(f"\n## 10,000-row mixed batch, --jobs 1 against --jobs 2: {'identical' if same else 'DIFFERENT'} "
+              f"(sha256 {digests[1][:16]}…{'' if same else ' vs ' + digests[2][:16] + '…'})")
+
+
 def main() -> None:
+    if sys.argv[1:2] == ["_memory"]:
+        _measure_memory(sys.argv[2:])
+        return
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("sections", nargs="*", choices=[[], *SECTIONS] if False else None, help=f"any of {', '.join(SECTIONS)}")
     parser.add_argument("--repeat", type=int, default=7, help="repetitions for each wall-time median (>= 5)")

@@ -212,6 +212,8 @@ def test_header_problems_stop_the_batch_with_exit_2_and_touch_no_output(ffplan, 
     assert_input_error(ffplan("batch", "ok.csv", "--jobs", "0"), "--jobs", ">= 1")
     assert_input_error(ffplan("batch", "ok.csv", "--vehicles-dir", "nowhere"), "--vehicles-dir")
     assert_input_error(ffplan("batch", "ok.csv", "--format", "xml"), "--format")
+    assert_input_error(ffplan("batch", "ok.csv", "-o", "nodir/out.csv"), "--output", "no such directory 'nodir'")
+    assert_input_error(ffplan("batch", "ok.csv", "-o", "."), "--output", "is a directory")
     assert (tmp_path / "out.csv").read_text() == "previous answers\n"
     assert sorted(p.name for p in tmp_path.iterdir() if p.name.startswith(".")) == []
 

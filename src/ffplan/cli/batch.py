@@ -8,6 +8,7 @@ header without ``command``, a bad option), 130 interrupted.
 
 from __future__ import annotations
 
+import contextlib
 import io
 import os
 import sys
@@ -59,6 +60,31 @@ def _open_source(file: str):
         raise InputError(f"argument FILE: cannot read '{file}' ({exc.strerror})") from None
     size = path.stat().st_size if path.is_file() else None
     return io.TextIOWrapper(raw, encoding="utf-8-sig", newline=""), raw, size, file
+
+
+def _output_file(output: str):
+    """The atomic writer of ``-o FILE``, or one line saying why FILE cannot be written (exit 2)."""
+    from ffplan.output import atomic_writer
+
+    target = Path(output)
+    if target.is_dir():
+        raise InputError(f"option --output: '{output}' is a directory")
+    parent = target.parent if str(target.parent) else Path(".")
+    if not parent.is_dir():
+        raise InputError(f"option --output: no such directory '{parent}'")
+    writer = atomic_writer(target, newline="")
+
+    @contextlib.contextmanager
+    def opened():
+        try:
+            sink = writer.__enter__()
+        except OSError as exc:
+            raise InputError(f"option --output: cannot write in '{parent}' ({exc.strerror or exc})") from None
+        with contextlib.ExitStack() as stack:
+            stack.push(writer.__exit__)
+            yield sink
+
+    return opened()
 
 
 class _Progress:
@@ -113,7 +139,6 @@ def batch(
     """
     from ffplan.batch.parallel import default_jobs
     from ffplan.batch.runner import run_batch
-    from ffplan.output import atomic_writer
 
     if vehicles_dir is not None and not vehicles_dir.is_dir():
         raise InputError(f"option --vehicles-dir: no such directory '{vehicles_dir}'")
@@ -141,7 +166,8 @@ def batch(
             summary = run(sys.stdout)
             sys.stdout.flush()
         else:
-            with atomic_writer(output, newline="") as sink:
+            with contextlib.ExitStack() as stack:
+                sink = stack.enter_context(_output_file(output))
                 summary = run(sink)
     except KeyboardInterrupt:
         sys.stderr.write("ffplan: interrupted\n")

@@ -146,7 +146,9 @@ def batch(
     out_format = _format_of(output, output_format)
     source, raw, size, name = _open_source(file)
     position = raw.tell if raw is not None else None
-    show_progress = sys.stderr.isatty()
+    to_stdout = output is None or output == "-"
+    # on a terminal only, and not when the answers scroll past on the same terminal
+    show_progress = sys.stderr.isatty() and not (to_stdout and sys.stdout.isatty())
 
     def run(sink) -> object:
         def warn(message: str) -> None:
@@ -162,7 +164,7 @@ def batch(
     # Typer turns KeyboardInterrupt into a silent exit 130 and a broken pipe into exit 1 before the app's
     # handler sees them, so both are handled here: the atomic writer has removed its temporary file by then.
     try:
-        if output is None or output == "-":
+        if to_stdout:
             summary = run(sys.stdout)
             sys.stdout.flush()
         else:

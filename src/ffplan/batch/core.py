@@ -271,7 +271,11 @@ def _row_label(i: int, first_row: int, lines: Sequence[int] | None) -> str:
 
 
 def _dedup_key(cases_values: dict[str, np.ndarray], options: Sequence[Option], size: int) -> np.ndarray:
-    """One int64 row per case, equal exactly when the parsed inputs are equal (floats by bit pattern)."""
+    """One int64 row per case, equal exactly when the parsed inputs are equal (floats by bit pattern).
+
+    Deterministic for given cells (no memory addresses), so that the distinct cases reach the
+    answer function in the same order in every process.
+    """
     parts = []
     for option in options:
         values = cases_values[option.name]
@@ -281,8 +285,10 @@ def _dedup_key(cases_values: dict[str, np.ndarray], options: Sequence[Option], s
             parts.append(values.view(np.int64))
         elif values.dtype.kind in "iu":
             parts.append(values.astype(np.int64))
-        else:  # vehicles: interned objects, equal vehicles are the same object
-            parts.append(np.fromiter((0 if v is None else id(v) for v in values), dtype=np.int64, count=size))
+        else:  # vehicles: interned objects (equal vehicles are one object), numbered by first appearance
+            seen: dict[int, int] = {}
+            parts.append(np.fromiter((-1 if v is None else seen.setdefault(id(v), len(seen)) for v in values),
+                                     dtype=np.int64, count=size))
     return np.stack(parts, axis=1) if parts else np.zeros((size, 1), dtype=np.int64)
 
 

@@ -84,6 +84,17 @@ def test_registered_results_are_the_scalar_fields_of_the_single_commands_json():
     assert [r.name for r in COMMANDS["xmin"].results] == scalars(x_min_for(car, "quintic").as_dict())
 
 
+@pytest.mark.parametrize("name,args", [("park", ["--gap", "6.2"]), ("moveoff", []), ("xmin", ["--curve", "cubic"])])
+def test_batch_rows_carry_every_scalar_key_of_the_commands_json(ffplan, name, args):
+    """The batch result fields are the command's ``--json`` fields as the command line prints them."""
+    data = json.loads(ffplan(name, *args, "--json").out)
+    data = data[0] if isinstance(data, list) else data
+    scalars = [k for k, v in data.items() if not isinstance(v, (list, dict))]
+    missing = [k for k in scalars if k not in {r.name for r in COMMANDS[name].results}]
+    assert not missing, f"{name} --json has fields the batch rows lack: {missing}"
+    assert [r.name for r in COMMANDS[name].results] == scalars
+
+
 def test_unregistered_planning_commands_are_error_rows_not_crashes():
     names = ["lanechange", "overtake", "shift", "connect"]
     answers = run_jobs({"command": names, "vehicle": ["car"] * 4})

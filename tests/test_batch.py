@@ -31,33 +31,138 @@ from ffplan.steering import x_min_for
 
 # --------------------------------------------------------------------------- the frozen contract
 
-XMIN_OPTIONS = ["vehicle", "curve", "offset", "max_steer", "vehicles_dir"]
-PARK_OPTIONS = ["vehicle", "gap", "curve", "offset", "start", "length", "clearance", "kerb", "parked_vehicle",
-                "max_steer", "vehicles_dir"]
-MOVEOFF_OPTIONS = ["vehicle", "space_ahead", "space_behind", "curve", "offset", "length", "clearance", "kerb",
-                   "parked_vehicle", "max_steer", "vehicles_dir"]
-XMIN_RESULTS = ["vehicle", "curve", "offset", "wheelbase", "max_steer_deg", "r_min", "x_min", "k1", "k2", "equation",
-                "continuous_steering"]
-PARK_RESULTS = ["feasible", "reason", "vehicle", "parked_vehicle", "curve", "offset", "gap", "clearance", "kerb",
-                "length", "x_min", "peak_steer_deg", "max_steer_deg", "start_offset", "start_offset_min",
-                "start_offset_max", "start_offset_max_contact", "start_offset_max_corner", "corner_test_binding",
-                "gap_min", "one_move_limit", "clearance_car1", "clearance_car2", "clearance_kerb", "road_sweep",
-                "kerb_swing"]
-MOVEOFF_RESULTS = ["feasible", "reason", "vehicle", "parked_vehicle", "curve", "offset", "space_ahead",
-                   "space_behind", "clearance", "kerb", "length", "x_min", "peak_steer_deg", "max_steer_deg",
-                   "exit_gap_min", "exit_gap_min_corner", "space_behind_min", "gap_min", "clearance_ahead",
-                   "clearance_behind", "clearance_kerb", "road_sweep", "kerb_swing"]
+XMIN_OPTIONS = [
+    'vehicle', 'curve', 'offset', 'max_steer', 'vehicles_dir'
+]
+
+XMIN_RESULTS = [
+    'vehicle', 'curve', 'offset', 'wheelbase', 'max_steer_deg', 'r_min', 'x_min', 'k1', 'k2',
+    'equation', 'continuous_steering'
+]
+
+PARK_OPTIONS = [
+    'vehicle', 'gap', 'curve', 'offset', 'start', 'length', 'clearance', 'kerb', 'parked_vehicle',
+    'max_steer', 'speed', 'accel', 'steer_rate', 'vehicles_dir'
+]
+
+PARK_RESULTS = [
+    'feasible', 'reason', 'vehicle', 'parked_vehicle', 'curve', 'offset', 'gap', 'clearance', 'kerb',
+    'length', 'x_min', 'peak_steer_deg', 'max_steer_deg', 'start_offset', 'start_offset_min',
+    'start_offset_max', 'start_offset_max_contact', 'start_offset_max_corner', 'corner_test_binding',
+    'gap_min', 'one_move_limit', 'clearance_car1', 'clearance_car2', 'clearance_kerb', 'road_sweep',
+    'kerb_swing', 'duration', 'driven_distance', 'peak_speed', 'peak_accel', 'peak_steer_rate_deg_s',
+    'peak_lateral_accel', 'standstill_time', 'standstill_phases', 'gear_changes',
+    'slowed_for_steer_rate', 'time_added_for_steer_rate', 'steer_jump_in_motion_deg', 'speed_limit',
+    'accel_limit', 'steer_rate_limit_deg_s'
+]
+
+MOVEOFF_OPTIONS = [
+    'vehicle', 'space_ahead', 'space_behind', 'curve', 'offset', 'length', 'clearance', 'kerb',
+    'parked_vehicle', 'max_steer', 'speed', 'accel', 'steer_rate', 'vehicles_dir'
+]
+
+MOVEOFF_RESULTS = [
+    'feasible', 'reason', 'vehicle', 'parked_vehicle', 'curve', 'offset', 'space_ahead', 'space_behind',
+    'clearance', 'kerb', 'length', 'x_min', 'peak_steer_deg', 'max_steer_deg', 'exit_gap_min',
+    'exit_gap_min_corner', 'space_behind_min', 'gap_min', 'clearance_ahead', 'clearance_behind',
+    'clearance_kerb', 'road_sweep', 'kerb_swing', 'duration', 'driven_distance', 'peak_speed',
+    'peak_accel', 'peak_steer_rate_deg_s', 'peak_lateral_accel', 'standstill_time', 'standstill_phases',
+    'gear_changes', 'slowed_for_steer_rate', 'time_added_for_steer_rate', 'steer_jump_in_motion_deg',
+    'speed_limit', 'accel_limit', 'steer_rate_limit_deg_s'
+]
+
+LANECHANGE_OPTIONS = [
+    'vehicle', 'speed', 'lane_width', 'max_lat_accel', 'max_steer', 'curve', 'accel', 'steer_rate',
+    'vehicles_dir'
+]
+
+LANECHANGE_RESULTS = [
+    'manoeuvre', 'vehicle', 'curve', 'speed', 'lane_width', 'max_lat_accel', 'max_steer_deg',
+    'steer_limit_deg', 'transfer_length', 'governed_by', 'x_steer', 'x_lat_accel', 'x_steer_rate',
+    'peak_steer_deg', 'peak_steer_x', 'peak_curvature', 'min_radius', 'peak_lateral_accel_at_speed',
+    'end_steer_jump_deg', 'path_length', 'feasible', 'reason', 'duration', 'driven_distance',
+    'peak_speed', 'peak_accel', 'peak_steer_rate_deg_s', 'peak_lateral_accel', 'standstill_time',
+    'standstill_phases', 'gear_changes', 'slowed_for_steer_rate', 'time_added_for_steer_rate',
+    'steer_jump_in_motion_deg', 'speed_limit', 'accel_limit', 'steer_rate_limit_deg_s'
+]
+
+OVERTAKE_OPTIONS = [
+    'vehicle', 'obstacle_length', 'obstacle_width', 'offset', 'speed', 'obstacle_speed', 'max_steer',
+    'max_lat_accel', 'clearance', 'gap_ahead', 'accel', 'steer_rate', 'vehicles_dir'
+]
+
+OVERTAKE_RESULTS = [
+    'manoeuvre', 'vehicle', 'curve', 'speed', 'obstacle_speed', 'obstacle_moving', 'obstacle_length',
+    'obstacle_width', 'offset', 'clearance', 'gap_ahead', 'max_lat_accel', 'max_steer_deg',
+    'steer_limit_deg', 'transfer_length', 'governed_by', 'x_steer', 'x_lat_accel', 'x_steer_rate',
+    'peak_steer_deg', 'lateral_gap', 'start_distance', 'start_gap', 'straight_length',
+    'straight_relative', 'obstacle_travel_on_straight', 'total_length', 'path_length',
+    'obstacle_travel', 'return_gap', 'end_gap', 'min_clearance', 'min_clearance_leg', 'feasible',
+    'reason', 'duration', 'driven_distance', 'peak_speed', 'peak_accel', 'peak_steer_rate_deg_s',
+    'peak_lateral_accel', 'standstill_time', 'standstill_phases', 'gear_changes',
+    'slowed_for_steer_rate', 'time_added_for_steer_rate', 'steer_jump_in_motion_deg', 'speed_limit',
+    'accel_limit', 'steer_rate_limit_deg_s'
+]
+
+SHIFT_OPTIONS = [
+    'offset', 'space_ahead', 'space_behind', 'advance', 'vehicle', 'curve', 'max_steer', 'speed',
+    'accel', 'steer_rate', 'vehicles_dir'
+]
+
+SHIFT_RESULTS = [
+    'manoeuvre', 'vehicle', 'curve', 'offset', 'advance', 'max_steer_deg', 'space_ahead',
+    'space_behind', 'x_min', 'order', 'strategy', 'needed_ahead', 'needed_behind', 'spare_ahead',
+    'spare_behind', 'path_length', 'feasible', 'reason', 'duration', 'driven_distance', 'peak_speed',
+    'peak_accel', 'peak_steer_rate_deg_s', 'peak_lateral_accel', 'standstill_time', 'standstill_phases',
+    'gear_changes', 'slowed_for_steer_rate', 'time_added_for_steer_rate', 'steer_jump_in_motion_deg',
+    'speed_limit', 'accel_limit', 'steer_rate_limit_deg_s'
+]
+
+CONNECT_OPTIONS = [
+    'from', 'to', 'curve', 'reverse', 'vehicle', 'max_steer', 'speed', 'accel', 'steer_rate',
+    'vehicles_dir'
+]
+
+CONNECT_RESULTS = [
+    'manoeuvre', 'vehicle', 'curve', 'reverse', 'chord_length', 'chord_heading_deg',
+    'start_angle_to_chord_deg', 'goal_angle_to_chord_deg', 'peak_steer_deg', 'steer_limit_deg',
+    'path_length', 'feasible', 'reason', 'duration', 'driven_distance', 'peak_speed', 'peak_accel',
+    'peak_steer_rate_deg_s', 'peak_lateral_accel', 'standstill_time', 'standstill_phases',
+    'gear_changes', 'slowed_for_steer_rate', 'time_added_for_steer_rate', 'steer_jump_in_motion_deg',
+    'speed_limit', 'accel_limit', 'steer_rate_limit_deg_s'
+]
+
 HEADER = (
-    "row,command,in_vehicle,in_curve,in_offset,in_max_steer,in_vehicles_dir,in_gap,in_start,in_length,in_clearance,"
-    "in_kerb,in_parked_vehicle,in_space_ahead,in_space_behind,status,error,vehicle,curve,offset,wheelbase,"
-    "max_steer_deg,r_min,x_min,k1,k2,equation,continuous_steering,feasible,reason,parked_vehicle,gap,clearance,kerb,"
-    "length,peak_steer_deg,start_offset,start_offset_min,start_offset_max,start_offset_max_contact,"
-    "start_offset_max_corner,corner_test_binding,gap_min,one_move_limit,clearance_car1,clearance_car2,clearance_kerb,"
-    "road_sweep,kerb_swing,space_ahead,space_behind,exit_gap_min,exit_gap_min_corner,space_behind_min,"
-    "clearance_ahead,clearance_behind"
+    "row,command,in_vehicle,in_curve,in_offset,in_max_steer,in_vehicles_dir,in_gap,in_start,in_length,"
+    "in_clearance,in_kerb,in_parked_vehicle,in_speed,in_accel,in_steer_rate,in_space_ahead,"
+    "in_space_behind,in_lane_width,in_max_lat_accel,in_obstacle_length,in_obstacle_width,"
+    "in_obstacle_speed,in_gap_ahead,in_advance,in_from,in_to,in_reverse,status,error,vehicle,curve,"
+    "offset,wheelbase,max_steer_deg,r_min,x_min,k1,k2,equation,continuous_steering,feasible,reason,"
+    "parked_vehicle,gap,clearance,kerb,length,peak_steer_deg,start_offset,start_offset_min,"
+    "start_offset_max,start_offset_max_contact,start_offset_max_corner,corner_test_binding,gap_min,"
+    "one_move_limit,clearance_car1,clearance_car2,clearance_kerb,road_sweep,kerb_swing,duration,"
+    "driven_distance,peak_speed,peak_accel,peak_steer_rate_deg_s,peak_lateral_accel,standstill_time,"
+    "standstill_phases,gear_changes,slowed_for_steer_rate,time_added_for_steer_rate,"
+    "steer_jump_in_motion_deg,speed_limit,accel_limit,steer_rate_limit_deg_s,space_ahead,space_behind,"
+    "exit_gap_min,exit_gap_min_corner,space_behind_min,clearance_ahead,clearance_behind,manoeuvre,speed,"
+    "lane_width,max_lat_accel,steer_limit_deg,transfer_length,governed_by,x_steer,x_lat_accel,"
+    "x_steer_rate,peak_steer_x,peak_curvature,min_radius,peak_lateral_accel_at_speed,end_steer_jump_deg,"
+    "path_length,obstacle_speed,obstacle_moving,obstacle_length,obstacle_width,gap_ahead,lateral_gap,"
+    "start_distance,start_gap,straight_length,straight_relative,obstacle_travel_on_straight,total_length,"
+    "obstacle_travel,return_gap,end_gap,min_clearance,min_clearance_leg,advance,order,strategy,"
+    "needed_ahead,needed_behind,spare_ahead,spare_behind,reverse,chord_length,chord_heading_deg,"
+    "start_angle_to_chord_deg,goal_angle_to_chord_deg"
 )
-FROZEN = {"xmin": (XMIN_OPTIONS, XMIN_RESULTS), "park": (PARK_OPTIONS, PARK_RESULTS),
-          "moveoff": (MOVEOFF_OPTIONS, MOVEOFF_RESULTS)}
+
+FROZEN = {
+    "xmin": (XMIN_OPTIONS, XMIN_RESULTS),
+    "park": (PARK_OPTIONS, PARK_RESULTS),
+    "moveoff": (MOVEOFF_OPTIONS, MOVEOFF_RESULTS),
+    "lanechange": (LANECHANGE_OPTIONS, LANECHANGE_RESULTS),
+    "overtake": (OVERTAKE_OPTIONS, OVERTAKE_RESULTS),
+    "shift": (SHIFT_OPTIONS, SHIFT_RESULTS),
+    "connect": (CONNECT_OPTIONS, CONNECT_RESULTS),
+}
 
 
 @pytest.mark.parametrize("name", list(FROZEN))
@@ -79,12 +184,18 @@ def test_registered_results_are_the_scalar_fields_of_the_single_commands_json():
     def scalars(data: dict) -> list[str]:
         return [k for k, v in data.items() if not isinstance(v, (list, dict))]
 
-    assert [r.name for r in COMMANDS["park"].results] == scalars(plan_park(car, 6.2, kerb=0.3).as_dict())
-    assert [r.name for r in COMMANDS["moveoff"].results] == scalars(plan_moveoff(car, space_behind=1.0).as_dict())
+    motion = sorted(MOTION_KEYS, key=PARK_RESULTS.index)  # merged by the command line after the plan's fields
+    assert [r.name for r in COMMANDS["park"].results] == scalars(plan_park(car, 6.2, kerb=0.3).as_dict()) + motion
+    assert [r.name for r in COMMANDS["moveoff"].results] == (
+        scalars(plan_moveoff(car, space_behind=1.0).as_dict()) + motion)
     assert [r.name for r in COMMANDS["xmin"].results] == scalars(x_min_for(car, "quintic").as_dict())
 
 
-@pytest.mark.parametrize("name,args", [("park", ["--gap", "6.2"]), ("moveoff", []), ("xmin", ["--curve", "cubic"])])
+@pytest.mark.parametrize("name,args", [
+    ("park", ["--gap", "6.2"]), ("moveoff", []), ("xmin", ["--curve", "cubic"]), ("lanechange", ["--speed", "25"]),
+    ("overtake", ["--obstacle-length", "4.5"]), ("shift", ["--offset", "1.5", "--space-ahead", "4"]),
+    ("connect", ["--from", "0,0,0", "--to", "0,0,60"]),  # with a transitional configuration: an object
+])
 def test_batch_rows_carry_every_scalar_key_of_the_commands_json(ffplan, name, args):
     """The batch result fields are the command's ``--json`` fields as the command line prints them."""
     data = json.loads(ffplan(name, *args, "--json").out)
@@ -95,12 +206,29 @@ def test_batch_rows_carry_every_scalar_key_of_the_commands_json(ffplan, name, ar
     assert [r.name for r in COMMANDS[name].results] == scalars
 
 
-def test_unregistered_planning_commands_are_error_rows_not_crashes():
-    names = ["lanechange", "overtake", "shift", "connect"]
-    answers = run_jobs({"command": names, "vehicle": ["car"] * 4})
-    assert answers.status == ["error"] * 4
-    for i, name in enumerate(names):
-        assert f"row {i + 1}: unknown command '{name}'" in answers.error[i]
+ISSUE_4_CASES = [
+    ("lanechange", {"speed": "25"}),
+    ("lanechange", {"speed": "12", "curve": "cubic", "vehicle": "truck"}),  # infeasible in motion
+    ("overtake", {"obstacle_length": "4.5", "speed": "25", "obstacle_speed": "20"}),
+    ("overtake", {"obstacle_length": "4.5", "offset": "1.6"}),  # too little room beside it: infeasible
+    ("shift", {"offset": "1.5", "space_ahead": "4"}),
+    ("shift", {"offset": "-1.2", "space_ahead": "1", "space_behind": "3", "max_steer": "35", "speed": "0.5"}),
+    ("connect", {"from": "0,0,30,5", "to": "12,4,-10,-3"}),
+    ("connect", {"from": "0,0,0", "to": "0,0,60", "steer_rate": "inf"}),
+    ("connect", {"from": "0,0,0", "to": "10,2,100"}),  # heading 90° or more from the chord: infeasible
+]
+
+
+@pytest.mark.parametrize("name,options", ISSUE_4_CASES)
+def test_an_issue_4_row_is_its_commands_json(ffplan, tmp_path, name, options):
+    row = _batch_row(ffplan, tmp_path, {"command": name, **options})
+    args = [f"--{k.replace('_', '-')}={v}" for k, v in options.items()]
+    single = ffplan(name, *args, "--json")
+    assert single.code in (0, 1), single.err
+    expected = json.loads(single.out)
+    assert row["status"] == ("ok" if expected["feasible"] else "infeasible")
+    for key in FROZEN[name][1]:
+        assert row[key] == expected[key], key
 
 
 # --------------------------------------------------------------------------- helpers
@@ -125,7 +253,7 @@ MIXED = [
     {"command": "park", "vehicle": "car", "gap": "6.2"},
     {"command": "park", "vehicle": "car", "gap": "4.9"},  # too short: infeasible
     {"command": "moveoff", "vehicle": "car", "space_ahead": "1.8"},
-    {"command": "lanechange", "vehicle": "car"},  # not registered (yet)
+    {"command": "uturn", "vehicle": "car"},  # no such command
     {"command": "park", "vehicle": "car", "gap": "six"},  # bad number
     {"command": "xmin", "vehicle": "missing/van.yaml"},  # missing vehicle file
     {"command": "xmin", "vehicle": "car", "gap": "6"},  # a column xmin does not take
@@ -144,7 +272,8 @@ def test_count_order_status_and_errors_of_a_mixed_csv(ffplan, tmp_path):
     assert [r["command"] for r in rows] == [job["command"] for job in MIXED]
     assert [r["status"] for r in rows] == ["ok", "ok", "infeasible", "ok", "error", "error", "error", "error", "ok"]
     errors = [r["error"] for r in rows]
-    assert errors[4] == "row 5 (line 6): unknown command 'lanechange'; batch runs xmin, park, moveoff"
+    assert errors[4] == ("row 5 (line 6): unknown command 'uturn'; batch runs xmin, park, moveoff, lanechange, "
+                         "overtake, shift, connect")
     assert errors[5] == "row 6 (line 7): column 'gap': must be a number of metres, got 'six'"
     assert errors[6] == "row 7 (line 8): column 'vehicle': no such profile file 'missing/van.yaml'"
     assert errors[7].startswith("row 8 (line 9): column 'gap' is not an option of xmin")
@@ -159,7 +288,7 @@ def test_count_order_status_and_errors_of_a_mixed_csv(ffplan, tmp_path):
     assert rows[4]["x_min"] == "" and rows[4]["vehicle"] == ""  # error rows have no results
     # stderr: the first error messages and one summary line, nothing on stdout but CSV
     assert run.err_lines[-1].startswith("ffplan: batch: 9 rows: 4 ok, 1 infeasible, 4 errors in ")
-    assert "ffplan: row 5 (line 6): unknown command 'lanechange'" in run.err
+    assert "ffplan: row 5 (line 6): unknown command 'uturn'" in run.err
     assert "... and 1 more error rows" in run.err
 
 
@@ -268,7 +397,7 @@ def test_jsonl_in_and_out_carry_each_commands_keys_only(ffplan, tmp_path):
         "{not json",
         "[1, 2]",
         json.dumps({"command": "park", "gap": True}),
-        json.dumps({"command": "overtake", "vehicle": "car", "gap": 30}),
+        json.dumps({"command": "uturn", "vehicle": "car", "gap": 30}),
     ]
     (tmp_path / "jobs.jsonl").write_text("\n".join(lines) + "\n")
     run = ffplan("batch", "jobs.jsonl", "--format", "jsonl")
@@ -469,7 +598,16 @@ PARK_CASES = [
     {"gap": "6.5", "start": "0.9", "length": "6.3", "curve": "cubic"},
     {"gap": "14", "vehicle": "truck", "parked_vehicle": "car", "max_steer": "38"},
     {"gap": "9", "vehicle": "profiles/van.yaml", "clearance": "0", "kerb": "0.05"},
+    {"gap": "6.2", "speed": "0.7", "steer_rate": "20"},  # with the trajectory figures
+    {"gap": "5.6", "curve": "quintic", "accel": "inf"},
 ]
+#: The trajectory figures: in a batch row only when it gives speed, accel or steer_rate (each costs ~1 ms).
+MOTION_KEYS = set(PARK_RESULTS[PARK_RESULTS.index("duration"):])
+
+
+def _compared(keys, options):
+    motion = any(k in options for k in ("speed", "accel", "steer_rate"))
+    return [k for k in keys if motion or k not in MOTION_KEYS]
 
 
 @pytest.mark.parametrize("options", PARK_CASES)
@@ -481,8 +619,10 @@ def test_a_park_row_is_the_park_commands_json(ffplan, tmp_path, options):
     assert single.code in (0, 1)
     expected = json.loads(single.out)
     assert row["status"] == ("ok" if expected["feasible"] else "infeasible")
-    for key in PARK_RESULTS:
+    for key in _compared(PARK_RESULTS, options):
         assert row[key] == expected[key], key  # the same floats, to the last bit
+    if not any(k in options for k in ("speed", "accel", "steer_rate")):
+        assert all(row[key] is None for key in MOTION_KEYS)
 
 
 MOVEOFF_CASES = [
@@ -490,6 +630,7 @@ MOVEOFF_CASES = [
     {"space_ahead": "1.8", "space_behind": "0.5"},
     {"space_ahead": "0.4", "curve": "auto", "kerb": "0.2", "clearance": "0.1"},
     {"vehicle": "truck", "parked_vehicle": "robot", "offset": "3.0", "length": "14"},
+    {"space_ahead": "2", "speed": "1.5"},
 ]
 
 
@@ -498,7 +639,7 @@ def test_a_moveoff_row_is_the_moveoff_commands_json(ffplan, tmp_path, options):
     row = _batch_row(ffplan, tmp_path, {"command": "moveoff", **options})
     args = [f"--{k.replace('_', '-')}={v}" for k, v in options.items()]
     expected = json.loads(ffplan("moveoff", *args, "--json").out)
-    for key in MOVEOFF_RESULTS:
+    for key in _compared(MOVEOFF_RESULTS, options):
         assert row[key] == expected[key], key
 
 
@@ -581,7 +722,7 @@ def test_repeated_work_is_computed_once(monkeypatch):
 def test_the_row_by_row_adapter_registers_a_one_case_planner(monkeypatch):
     park = COMMANDS["park"]
 
-    def plan(vehicle, gap, curve, offset, start, length, clearance, kerb, parked_vehicle, max_steer):
+    def plan(vehicle, gap, curve, offset, start, length, clearance, kerb, parked_vehicle, max_steer, **motion):
         if gap > 50:
             raise FieldError("gap", "longer than any street here")
         return plan_park(vehicle.with_overrides(max_steer_deg=max_steer), gap, curve=curve, offset=offset,

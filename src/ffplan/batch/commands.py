@@ -23,11 +23,12 @@ from ffplan.batch.registry import (
     Option,
     register,
     results_of,
+    row_by_row,
     vehicle_fields,
 )
 
 __all__ = ["VEHICLE", "OFFSET", "MAX_STEER", "VEHICLES_DIR", "CLEARANCE", "KERB", "LENGTH", "PARKED_VEHICLE",
-           "XMIN", "PARK", "MOVEOFF"]
+           "MOTION", "XMIN", "PARK", "MOVEOFF", "LANECHANGE", "OVERTAKE", "SHIFT", "CONNECT"]
 
 # Options shared by several commands (the same names and rules as the command line's).
 VEHICLE = Option("vehicle", "vehicle", default="car", help="profile name or YAML file (default car)")
@@ -39,6 +40,19 @@ CLEARANCE = Option("clearance", "distance", default=0.05, help="clearance kept t
 KERB = Option("kerb", "distance", help="kerb beyond the parked cars' kerb-side edge, m (default: none)")
 LENGTH = Option("length", "length", help="transfer length X, m (default: X_min or longer where better)")
 PARKED_VEHICLE = Option("parked_vehicle", "vehicle", help="profile of the parked cars (default: the vehicle)")
+
+# The trajectory options of the manoeuvres from rest (ffplan.cli.motion). A park or moveoff row gets its
+# trajectory figures only when it gives one of them: a trajectory costs ~1 ms, five park rows' worth.
+SPEED = Option("speed", "speed", help="speed limit along the path, m/s (default 1.0)")
+ACCEL = Option("accel", "limit", help="acceleration limit, m/s², inf for none (default 0.5)")
+STEER_RATE = Option("steer_rate", "limit", help="steering-rate limit, deg/s, inf for none (default 30)")
+MOTION = (SPEED, ACCEL, STEER_RATE)
+#: The scalar trajectory figures merged into every manoeuvre's --json (Trajectory.summary without its list).
+MOTION_RESULTS = (
+    "duration driven_distance peak_speed peak_accel peak_steer_rate_deg_s peak_lateral_accel standstill_time "
+    "standstill_phases:int gear_changes:int slowed_for_steer_rate:bool time_added_for_steer_rate "
+    "steer_jump_in_motion_deg speed_limit accel_limit steer_rate_limit_deg_s"
+)
 
 
 def _names(vehicles: np.ndarray) -> list[str]:
@@ -126,13 +140,50 @@ def _with_names(rows, scene) -> CommandOutput:
     return CommandOutput(ordered, feasible)
 
 
+def _limits(cases: Cases, i: int) -> dict[str, float]:
+    """The trajectory limits of row i as the command line takes them (its defaults where not given)."""
+    from ffplan.cli.motion import DEFAULT_ACCEL, DEFAULT_SPEED, DEFAULT_STEER_RATE_DEG_S
+
+    def given(name: str, default: float) -> float:
+        value = float(cases[name][i])
+        return default if math.isnan(value) else value
+
+    return {"speed": given("speed", DEFAULT_SPEED), "accel": given("accel", DEFAULT_ACCEL),
+            "steer_rate": given("steer_rate", DEFAULT_STEER_RATE_DEG_S)}
+
+
+def _motion(cases: Cases, output: CommandOutput, reverse: bool) -> CommandOutput:
+    """Add the trajectory figures to the rows that give a trajectory option (the others leave them empty)."""
+    from ffplan.cli.motion import motion_report
+    from ffplan.curves import ParallelTransfer, get_curve
+    from ffplan.route import Leg, Route
+
+    names = [r.name for r in results_of(MOTION_RESULTS)]
+    columns = {name: [None] * cases.size for name in names}
+    wanted = ~(np.isnan(cases["speed"]) & np.isnan(cases["accel"]) & np.isnan(cases["steer_rate"]))
+    out = output.columns
+    for i in np.flatnonzero(wanted).tolist():
+        vehicle = cases["vehicle"][i]
+        steer = float(cases["max_steer"][i])
+        if not math.isnan(steer):
+            vehicle = vehicle.with_overrides(max_steer_deg=steer)
+        leg = Leg(ParallelTransfer(get_curve(out["curve"][i]), float(out["length"][i]), float(out["offset"][i])),
+                  reverse=reverse)
+        lim = _limits(cases, i)
+        summary = motion_report(Route([leg]), vehicle, lim["speed"], lim["accel"], lim["steer_rate"], None)
+        for name in names:
+            columns[name][i] = summary[name]
+    output.columns.update(columns)
+    return output
+
+
 def _park(cases: Cases) -> CommandOutput:
     from ffplan.manoeuvres.parking import park_rows
 
     scene = _scene(cases)
     rows = park_rows(**scene["arrays"], gap=cases["gap"], clearance=cases["clearance"], kerb=cases["kerb"],
                      start=cases["start"], length=cases["length"], curve=cases["curve"])
-    return _with_names(rows, scene)
+    return _motion(cases, _with_names(rows, scene), reverse=True)
 
 
 _PLAN_RESULTS = "feasible:bool reason:str vehicle:str parked_vehicle:str curve:str offset:float"
@@ -151,12 +202,13 @@ PARK = register(Command(
         KERB,
         PARKED_VEHICLE,
         MAX_STEER,
+        *MOTION,
         VEHICLES_DIR,
     ),
     results=results_of(
         f"{_PLAN_RESULTS} gap clearance kerb length x_min peak_steer_deg max_steer_deg start_offset "
         "start_offset_min start_offset_max start_offset_max_contact start_offset_max_corner corner_test_binding:bool "
-        "gap_min one_move_limit clearance_car1 clearance_car2 clearance_kerb road_sweep kerb_swing"),
+        f"gap_min one_move_limit clearance_car1 clearance_car2 clearance_kerb road_sweep kerb_swing {MOTION_RESULTS}"),
     answer=_park,
 ))
 
@@ -168,7 +220,7 @@ def _moveoff(cases: Cases) -> CommandOutput:
     rows = moveoff_rows(**scene["arrays"], clearance=cases["clearance"], space_ahead=cases["space_ahead"],
                         space_behind=cases["space_behind"], kerb=cases["kerb"], length=cases["length"],
                         curve=cases["curve"])
-    return _with_names(rows, scene)
+    return _motion(cases, _with_names(rows, scene), reverse=False)
 
 
 MOVEOFF = register(Command(
@@ -185,11 +237,168 @@ MOVEOFF = register(Command(
         KERB,
         PARKED_VEHICLE,
         MAX_STEER,
+        *MOTION,
         VEHICLES_DIR,
     ),
     results=results_of(
         f"{_PLAN_RESULTS} space_ahead space_behind clearance kerb length x_min peak_steer_deg max_steer_deg "
         "exit_gap_min exit_gap_min_corner space_behind_min gap_min clearance_ahead clearance_behind clearance_kerb "
-        "road_sweep kerb_swing"),
+        f"road_sweep kerb_swing {MOTION_RESULTS}"),
     answer=_moveoff,
+))
+
+
+# --------------------------------------------------------------------------- issue 4: one case at a time
+# The planners of lane change, overtaking, shift and connect answer one case; row_by_row maps them over the
+# rows, with the options converted exactly as ffplan.cli.manoeuvres converts the command line's.
+
+
+def _rate_limits(accel: float | None, steer_rate: float | None, default: bool = True) -> dict[str, float | None]:
+    """Command-line limits (m/s², deg/s; inf: none) → the planners' (m/s², rad/s or None)."""
+    from ffplan.cli.motion import DEFAULT_ACCEL, DEFAULT_STEER_RATE_DEG_S, limits
+
+    a, r = limits(DEFAULT_ACCEL if accel is None else accel,
+                  DEFAULT_STEER_RATE_DEG_S if steer_rate is None else steer_rate)
+    return {"accel": a, "steer_rate": r}
+
+
+def _lat(value: float) -> float | None:
+    return None if math.isinf(value) else value
+
+
+def _curve(name: str) -> str | None:
+    return None if name == "auto" else name
+
+
+def _lanechange(vehicle, speed, lane_width, max_lat_accel, max_steer, curve, accel, steer_rate):
+    from ffplan.manoeuvres.lanechange import plan_lanechange
+
+    return plan_lanechange(vehicle, speed=speed, lane_width=lane_width, max_lat_accel=_lat(max_lat_accel),
+                           max_steer_deg=max_steer, curve=curve, **_rate_limits(accel, steer_rate))
+
+
+def _overtake(vehicle, obstacle_length, obstacle_width, offset, speed, obstacle_speed, max_steer, max_lat_accel,
+              clearance, gap_ahead, accel, steer_rate):
+    from ffplan.manoeuvres.overtake import plan_overtake
+
+    return plan_overtake(vehicle, obstacle_length=obstacle_length, obstacle_width=obstacle_width, offset=offset,
+                         speed=speed, obstacle_speed=obstacle_speed, max_steer_deg=max_steer,
+                         max_lat_accel=_lat(max_lat_accel), clearance=clearance, gap_ahead=gap_ahead,
+                         **_rate_limits(accel, steer_rate))
+
+
+def _shift(vehicle, offset, space_ahead, space_behind, advance, curve, max_steer, speed, accel, steer_rate):
+    from ffplan.cli.motion import DEFAULT_SPEED
+    from ffplan.manoeuvres.shift import plan_shift
+
+    if max_steer is not None:
+        vehicle = vehicle.with_overrides(max_steer_deg=max_steer)
+    return plan_shift(vehicle, offset=offset, space_ahead=space_ahead, space_behind=space_behind, advance=advance,
+                      curve=curve, speed=DEFAULT_SPEED if speed is None else speed, **_rate_limits(accel, steer_rate))
+
+
+def _connect(vehicle, **options):
+    from ffplan.cli.motion import DEFAULT_SPEED
+    from ffplan.manoeuvres.connect import plan_connect
+
+    if options["max_steer"] is not None:
+        vehicle = vehicle.with_overrides(max_steer_deg=options["max_steer"])
+    speed = options["speed"]
+    return plan_connect(vehicle, start=options["from"], goal=options["to"], curve=_curve(options["curve"]),
+                        reverse=options["reverse"], speed=DEFAULT_SPEED if speed is None else speed,
+                        **_rate_limits(options["accel"], options["steer_rate"]))
+
+
+MAX_STEER_IN_MOTION = Option("max_steer", "angle", default=15.0,
+                             help="steering limit in motion, degrees (default 15, §4.4; capped at the vehicle's)")
+MAX_LAT_ACCEL = Option("max_lat_accel", "limit", default=2.0, help="lateral acceleration limit, m/s², inf for none (default 2)")
+ACCEL_IN_MOTION = Option("accel", "limit", default=None, help="acceleration limit, m/s², inf for none (default 0.5)")
+
+LANECHANGE = register(Command(
+    name="lanechange",
+    summary="lane change at speed (paper §4.4, Fig. 2)",
+    options=(
+        VEHICLE,
+        Option("speed", "speed", required=True, help="speed, m/s (required)"),
+        Option("lane_width", "length", default=3.5, help="lane width Y, m (default 3.5)"),
+        MAX_LAT_ACCEL,
+        MAX_STEER_IN_MOTION,
+        Option("curve", "curve", default="quintic", help="quintic (default); cubic and cosine cannot be driven in motion"),
+        ACCEL_IN_MOTION,
+        STEER_RATE,
+        VEHICLES_DIR,
+    ),
+    results=results_of(
+        "manoeuvre:str vehicle:str curve:str speed lane_width max_lat_accel max_steer_deg steer_limit_deg "
+        "transfer_length governed_by:str x_steer x_lat_accel x_steer_rate peak_steer_deg peak_steer_x peak_curvature "
+        f"min_radius peak_lateral_accel_at_speed end_steer_jump_deg path_length feasible:bool reason:str {MOTION_RESULTS}"),
+    answer=row_by_row(_lanechange),
+))
+
+OVERTAKE = register(Command(
+    name="overtake",
+    summary="passing or overtaking an obstacle: two transfers and a straight (paper §4.4, Fig. 13)",
+    options=(
+        VEHICLE,
+        Option("obstacle_length", "length", required=True, help="length of the obstacle, m (required)"),
+        Option("obstacle_width", "length", help="width of the obstacle, m (default: the vehicle's)"),
+        Option("offset", "length", default=3.5, help="lateral offset to the passing lane, m (default 3.5)"),
+        Option("speed", "speed", default=10.0, help="speed, m/s (default 10)"),
+        Option("obstacle_speed", "speed0", default=0.0, help="speed of the obstacle, m/s (default 0: stationary)"),
+        MAX_STEER_IN_MOTION,
+        MAX_LAT_ACCEL,
+        Option("clearance", "distance", default=0.5, help="clearance kept between the bodies, m (default 0.5)"),
+        Option("gap_ahead", "distance", default=1.0, help="gap past the obstacle before returning, m (default 1)"),
+        ACCEL_IN_MOTION,
+        STEER_RATE,
+        VEHICLES_DIR,
+    ),
+    results=results_of(
+        "manoeuvre:str vehicle:str curve:str speed obstacle_speed obstacle_moving:bool obstacle_length obstacle_width "
+        "offset clearance gap_ahead max_lat_accel max_steer_deg steer_limit_deg transfer_length governed_by:str "
+        "x_steer x_lat_accel x_steer_rate peak_steer_deg lateral_gap start_distance start_gap straight_length "
+        "straight_relative obstacle_travel_on_straight total_length path_length obstacle_travel return_gap end_gap "
+        f"min_clearance min_clearance_leg:str feasible:bool reason:str {MOTION_RESULTS}"),
+    answer=row_by_row(_overtake),
+))
+
+SHIFT = register(Command(
+    name="shift",
+    summary="a sideways move in a parking lot by two transfers (paper §4.4, Fig. 14)",
+    options=(
+        Option("offset", "signed", required=True, help="sideways move, m: positive to the left (required)"),
+        Option("space_ahead", "distance", required=True, help="free length beyond the front bumper, m (required)"),
+        Option("space_behind", "distance", default=0.0, help="free length beyond the rear bumper, m (default 0)"),
+        Option("advance", "coordinate", default=0.0, help="where the final location is along the vehicle, m (default 0)"),
+        VEHICLE,
+        Option("curve", "curve", default="quintic", help="curve of both transfers (default quintic)"),
+        MAX_STEER,
+        *MOTION,
+        VEHICLES_DIR,
+    ),
+    results=results_of(
+        "manoeuvre:str vehicle:str curve:str offset advance max_steer_deg space_ahead space_behind x_min order:str "
+        "strategy:str needed_ahead needed_behind spare_ahead spare_behind path_length feasible:bool reason:str "
+        f"{MOTION_RESULTS}"),
+    answer=row_by_row(_shift),
+))
+
+CONNECT = register(Command(
+    name="connect",
+    summary="a path between two configurations (paper §3.1-3.2)",
+    options=(
+        Option("from", "configuration", required=True, help="start X,Y,HEADING_DEG[,STEER_DEG] (required)"),
+        Option("to", "configuration", required=True, help="goal X,Y,HEADING_DEG[,STEER_DEG] (required)"),
+        Option("curve", "curve", default="auto", auto=True,
+               help="auto (quintic with both steering angles, else cubic), quintic or cubic"),
+        Option("reverse", "flag", default=False, help="drive backwards (default false)"),
+        VEHICLE,
+        MAX_STEER,
+        *MOTION,
+        VEHICLES_DIR,
+    ),
+    results=results_of(
+        "manoeuvre:str vehicle:str curve:str reverse:bool chord_length chord_heading_deg start_angle_to_chord_deg "
+        f"goal_angle_to_chord_deg peak_steer_deg steer_limit_deg path_length feasible:bool reason:str {MOTION_RESULTS}"),
+    answer=row_by_row(_connect),
 ))

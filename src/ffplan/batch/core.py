@@ -285,10 +285,11 @@ def _dedup_key(cases_values: dict[str, np.ndarray], options: Sequence[Option], s
             parts.append(values.view(np.int64))
         elif values.dtype.kind in "iu":
             parts.append(values.astype(np.int64))
-        else:  # vehicles: interned objects (equal vehicles are one object), numbered by first appearance
-            seen: dict[int, int] = {}
-            parts.append(np.fromiter((-1 if v is None else seen.setdefault(id(v), len(seen)) for v in values),
-                                     dtype=np.int64, count=size))
+        else:  # vehicles: interned objects (equal vehicles are one object); other values by value; by first appearance
+            seen: dict[object, int] = {}
+            by_id = option.kind == "vehicle"
+            parts.append(np.fromiter((-1 if v is None else seen.setdefault(id(v) if by_id else v, len(seen))
+                                      for v in values), dtype=np.int64, count=size))
     return np.stack(parts, axis=1) if parts else np.zeros((size, 1), dtype=np.int64)
 
 

@@ -62,7 +62,7 @@ def _pandas():
     return pd
 
 
-_DTYPES = {"float": "float64", "int": "int64", "bool": "boolean", "str": "string"}
+_DTYPES = {"float": "float64", "int": "Int64", "bool": "boolean", "str": "string"}  # nullable: empty cells
 
 
 def to_frame(columns: Mapping[str, list[object]]) -> "pandas.DataFrame":

@@ -83,9 +83,15 @@ KINDS: dict[str, str] = {
     "coordinate": "metres, finite (any sign)",
     "angle": "degrees, strictly between 0 and 90",
     "speed": "metres per second, positive and finite",
+    "speed0": "metres per second, finite and >= 0",
+    "limit": "a positive limit (m/s², deg/s), or inf for none",
+    "signed": "metres, finite and not zero (the sign is a side)",
     "number": "any finite number",
+    "configuration": "X,Y,HEADING_DEG[,STEER_DEG]: metres and degrees",
+    "flag": "true or false (also 1/0, yes/no)",
 }
-_NUMERIC = {"length", "distance", "coordinate", "angle", "speed", "number"}
+_NUMERIC = {"length", "distance", "coordinate", "angle", "speed", "speed0", "limit", "signed", "number"}
+_FLAGS = {"true": True, "1": True, "yes": True, "false": False, "0": False, "no": False}
 
 
 class CellError(ValueError):
@@ -281,6 +287,28 @@ def parse_cell(option: Option, raw: object) -> object:
         if not math.isfinite(value) or not 0.0 < value < 90.0:
             raise CellError(f"must be between 0 and 90 degrees (exclusive), got {raw!r}")
         return value
+    if kind == "speed0":
+        value = _number(raw, "a speed in m/s")
+        if not math.isfinite(value) or value < 0.0:
+            raise CellError(f"must be a finite speed in m/s >= 0, got {raw!r}")
+        return value
+    if kind == "limit":
+        value = _number(raw, "a positive number, or inf for no limit")
+        if math.isnan(value) or value <= 0.0:
+            raise CellError(f"must be a positive number, or inf for no limit, got {raw!r}")
+        return value
+    if kind == "signed":
+        value = _number(raw, "a number of metres")
+        if not math.isfinite(value) or value == 0.0:
+            raise CellError(f"must be a finite, non-zero number of metres (its sign is the side), got {raw!r}")
+        return value
+    if kind == "flag":
+        if isinstance(raw, bool):
+            return raw
+        flag = _FLAGS.get(str(raw).strip().lower())
+        if flag is None:
+            raise CellError(f"must be true or false, got {raw!r}")
+        return flag
     if not isinstance(raw, str):
         raise CellError(f"must be text, got {raw!r}")
     text = raw.strip()
@@ -295,6 +323,14 @@ def parse_cell(option: Option, raw: object) -> object:
             raise CellError(f"'all' is not available in batch: a row answers one curve; write one row per curve "
                             f"({valid})")
         raise CellError(f"unknown curve {raw!r}; valid: {valid}")
+    if kind == "configuration":
+        from ffplan.errors import FieldError
+        from ffplan.manoeuvres.connect import Configuration
+
+        try:
+            return Configuration.parse(text, option.name)
+        except FieldError as exc:
+            raise CellError(exc.message) from None
     return text  # vehicle, directory
 
 

@@ -428,15 +428,16 @@ def _clearance_rows(geometry: TransferGeometry, boxes: FloatArray, samples: int 
     """Signed distance from the body to boxes (R, K, 4: x_min, x_max, y_min, y_max), minimised over the path.
 
     Returns (distance, u) of shape (R, K). The distance is continuous along
-    the path: the two lowest local minima of a grid are refined by golden sections.
+    the path: the lowest grid point is refined by golden sections, and the
+    next-lowest local minimum too where it could dip below the first.
     """
-    front = (geometry.L + geometry.TF)[:, None, None]
-    rear, half = geometry.TB[:, None, None], 0.5 * geometry.W[:, None, None]
+    front, rear, half = geometry.L + geometry.TF, geometry.TB, 0.5 * geometry.W
 
     def distance(u: FloatArray, bounds: FloatArray) -> FloatArray:
         x, y, cos, sin = geometry.pose(u)
+        col = (slice(None),) + (None,) * (u.ndim - 1)
         return rect_box_signed_distance(
-            x, y, -cos, -sin, front, rear, half,  # the front points against the travel: heading θ + π
+            x, y, -cos, -sin, front[col], rear[col], half[col],  # the front points against the travel: θ + π
             bounds[..., 0], bounds[..., 1], bounds[..., 2], bounds[..., 3])
 
     present = np.unique(geometry.codes)
@@ -448,25 +449,42 @@ def _clearance_rows(geometry: TransferGeometry, boxes: FloatArray, samples: int 
             values[rows], where[rows] = _clearance_rows(geometry.take(rows), boxes[rows], samples, iterations)
         return values, where
     grid = np.linspace(0.0, 1.0, samples)
-    u = np.broadcast_to(grid[None, :, None], (geometry.rows, samples, boxes.shape[1]))
+    R, K = geometry.rows, boxes.shape[1]
+    u = np.broadcast_to(grid[None, :, None], (R, samples, K))
     values = distance(u, boxes[:, None, :, :])  # (R, M, K)
     first = np.argmin(values, axis=1)  # (R, K)
+    u_best, v_best = golden_minimise(lambda t: distance(t, boxes), grid[np.maximum(first - 1, 0)],
+                                     grid[np.minimum(first + 1, samples - 1)], iterations)
+    r, k = np.arange(R)[:, None], np.arange(K)[None, :]
+    sampled = values[r, first, k]
+    u_best = np.where(sampled < v_best, grid[first], u_best)
+    v_best = np.minimum(sampled, v_best)
+    # another local minimum matters only if it could dip below the first: within its cells the distance
+    # falls at most about as much as it changes across them (twice that, to be safe)
     masked = values.copy()
-    idx = np.arange(samples)[None, :, None]
-    masked[np.abs(idx - first[:, None, :]) <= 2] = np.inf
+    masked[np.abs(np.arange(samples)[None, :, None] - first[:, None, :]) <= 2] = np.inf
     second = np.argmin(masked, axis=1)
-    picks = np.stack([first, second], axis=-1)  # (R, K, 2)
-    lo = grid[np.maximum(picks - 1, 0)]
-    hi = grid[np.minimum(picks + 1, samples - 1)]
-    bounds = boxes[:, :, None, :]
-    u_best, v_best = golden_minimise(lambda t: distance(t, bounds), lo, hi, iterations)
-    r = np.arange(geometry.rows)[:, None, None]
-    sampled = values[r, picks, np.arange(boxes.shape[1])[None, :, None]]
-    better = sampled < v_best
-    v_best = np.where(better, sampled, v_best)
-    u_best = np.where(better, grid[picks], u_best)
-    k = np.argmin(v_best, axis=-1)[..., None]
-    return np.take_along_axis(v_best, k, -1)[..., 0], np.take_along_axis(u_best, k, -1)[..., 0]
+    step = np.abs(np.diff(values, axis=1))  # (R, M-1, K): change over each cell
+    near = np.maximum(step[r, np.maximum(second - 1, 0), k], step[r, np.minimum(second, samples - 2), k])
+    doubt_r, doubt_k = np.nonzero(values[r, second, k] - 2.0 * near < v_best)
+    if doubt_r.size:
+        sub = geometry.take(doubt_r)
+        bounds = boxes[doubt_r, doubt_k]
+
+        def again(t: FloatArray) -> FloatArray:
+            x, y, cos, sin = sub.pose(t)
+            return rect_box_signed_distance(x, y, -cos, -sin, sub.L + sub.TF, sub.TB, 0.5 * sub.W, bounds[:, 0],
+                                            bounds[:, 1], bounds[:, 2], bounds[:, 3])
+
+        pick = second[doubt_r, doubt_k]
+        u2, v2 = golden_minimise(again, grid[np.maximum(pick - 1, 0)], grid[np.minimum(pick + 1, samples - 1)],
+                                 iterations)
+        s2 = values[doubt_r, pick, doubt_k]
+        u2, v2 = np.where(s2 < v2, grid[pick], u2), np.minimum(s2, v2)
+        better = v2 < v_best[doubt_r, doubt_k]
+        v_best[doubt_r[better], doubt_k[better]] = v2[better]
+        u_best[doubt_r[better], doubt_k[better]] = u2[better]
+    return v_best, u_best
 
 
 @dataclass(frozen=True)

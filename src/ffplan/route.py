@@ -36,10 +36,12 @@ __all__ = ["Shape", "Straight", "Pose", "Leg", "LegSamples", "Route", "RouteSamp
 
 FloatArray = NDArray[np.float64]
 
-# 5-point Gauss-Legendre nodes and weights on [0, 1], for arc length.
-_GL_NODES, _GL_WEIGHTS = np.polynomial.legendre.leggauss(5)
-_GL_NODES = 0.5 * (_GL_NODES + 1.0)
-_GL_WEIGHTS = 0.5 * _GL_WEIGHTS
+# 5-point Gauss-Legendre nodes and weights on [0, 1], for arc length (closed forms on [-1, 1],
+# rather than numpy.polynomial, whose import pulls in numpy.ma: 15 ms of every start).
+_A, _B = math.sqrt(5.0 - 2.0 * math.sqrt(10.0 / 7.0)) / 3.0, math.sqrt(5.0 + 2.0 * math.sqrt(10.0 / 7.0)) / 3.0
+_WA, _WB = (322.0 + 13.0 * math.sqrt(70.0)) / 900.0, (322.0 - 13.0 * math.sqrt(70.0)) / 900.0
+_GL_NODES = 0.5 * (np.array([-_B, -_A, 0.0, _A, _B]) + 1.0)
+_GL_WEIGHTS = 0.5 * np.array([_WB, _WA, 128.0 / 225.0, _WA, _WB])
 
 
 class Shape(Protocol):

@@ -114,7 +114,7 @@ class _Progress:
         self.progress.update(self.task, completed=position or None, rows=summary.rows, rate=f"{summary.rate:.0f}")
 
 
-@app.command(epilog="Example: ffplan batch jobs.csv -o answers.csv  (see docs/batch.md for the columns)")
+@app.command(epilog="Example: ffplan batch jobs.csv -o answers.csv  (the columns of each command are in the README)")
 def batch(
     file: Annotated[str, typer.Argument(metavar="FILE", help="Jobs: a CSV with a header (or .jsonl); '-' for standard input.")],
     output: Annotated[Optional[str], typer.Option("--output", "-o", metavar="FILE",

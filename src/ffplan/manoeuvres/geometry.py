@@ -48,7 +48,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ffplan.curves import CURVES, Curve, get_curve
 
-__all__ = ["TransferGeometry", "Limits", "golden_minimise", "CURVE_CODES", "curve_codes"]
+__all__ = ["TransferGeometry", "Limits", "golden_minimise", "CURVE_CODES", "curve_codes", "distinct", "run_starts"]
 
 #: Curves by integer code, for rows that mix curves.
 CURVE_CODES: tuple[Curve, ...] = tuple(CURVES.values())
@@ -64,12 +64,24 @@ def curve_codes(curves: object, rows: int) -> NDArray[np.int_]:
     return np.array([CURVE_CODES.index(get_curve(v)) for v in np.broadcast_to(values, (rows,))], dtype=np.int_)
 
 
+def distinct(values: NDArray[np.int_]) -> NDArray[np.int_]:
+    """The sorted distinct values of a small-valued int array (np.unique imports numpy.ma: 10 ms a start)."""
+    return np.array(sorted(set(values.tolist())), dtype=np.int_)
+
+
+def run_starts(ordered: NDArray[np.int_]) -> NDArray[np.int_]:
+    """Indices where a sorted array starts a new value (np.unique(..., return_index=True)[1])."""
+    if ordered.size == 0:
+        return np.zeros(0, dtype=np.int_)
+    return np.flatnonzero(np.concatenate([[True], ordered[1:] != ordered[:-1]]))
+
+
 class _Shapes:
     """g and g' of one curve, or of a curve chosen per row (rows of a mixed batch)."""
 
     def __init__(self, codes: NDArray[np.int_]) -> None:
         self.codes = codes
-        present = np.unique(codes)
+        present = distinct(codes)
         self.single = CURVE_CODES[int(present[0])] if present.size == 1 else None
         self.present = [int(k) for k in present]
 
@@ -427,7 +439,7 @@ class TransferGeometry:
             return
         # per row, the best of the window searches; then keep it where it beats the grid search
         order = np.lexsort((sign * value, rows))
-        first = np.unique(rows[order], return_index=True)[1]
+        first = run_starts(rows[order])
         pick = order[first]
         r, v, uw = rows[pick], value[pick], u_win[pick]
         better = sign * v < sign * best[r]

@@ -36,7 +36,7 @@ from numpy.typing import ArrayLike, NDArray
 from ffplan.curves import CURVES, Curve, ParallelTransfer, get_curve
 from ffplan.errors import FieldError
 from ffplan.footprint import Rect, body_corners, rect_box_signed_distance
-from ffplan.manoeuvres.geometry import CURVE_CODES, TransferGeometry, curve_codes, golden_minimise
+from ffplan.manoeuvres.geometry import CURVE_CODES, TransferGeometry, curve_codes, distinct, golden_minimise, run_starts
 from ffplan.route import Leg, Route
 from ffplan.steering import x_min_array
 from ffplan.vehicle import Vehicle
@@ -95,7 +95,7 @@ def _m(value: float, digits: int | bool = 2) -> str:
 def _per_curve(codes: NDArray[np.int_], func, *arrays: FloatArray) -> FloatArray:
     """Apply ``func(curve, *rows_of_arrays)`` group by group of rows sharing a curve."""
     out = np.empty(codes.shape)
-    for k in np.unique(codes):
+    for k in distinct(codes):
         rows = codes == k
         out[rows] = func(CURVE_CODES[int(k)], *(a[rows] for a in arrays))
     return out
@@ -135,7 +135,7 @@ def limits_arrays(
     shape = np.broadcast_shapes(curve_rows, *(v.shape for v in values))
     L, TF, TB, W, phi, Wp, Y, c, kerb, length = (np.array(np.broadcast_to(v, shape)) for v in values)
     codes = curve_codes(curve, shape[0])
-    present = np.unique(codes)
+    present = distinct(codes)
     if present.size > 1 and shape[0] > _GROUP_ROWS:
         # many rows of several curves: one pass per curve is cheaper than evaluating every curve everywhere
         out: dict[str, FloatArray] = {}
@@ -420,7 +420,7 @@ def _select(pair_row: NDArray[np.int_], rows: int, usable: NDArray[np.bool_], ke
     np.minimum.at(best, pair_row[pool], key[pool])
     tied = pool & (key <= best[pair_row] + TIE_TOLERANCE)
     order = np.lexsort((key, ~continuous, ~tied, pair_row))
-    return order[np.unique(pair_row[order], return_index=True)[1]]
+    return order[run_starts(pair_row[order])]
 
 
 def _clearance_rows(geometry: TransferGeometry, boxes: FloatArray, samples: int = 33,
@@ -440,7 +440,7 @@ def _clearance_rows(geometry: TransferGeometry, boxes: FloatArray, samples: int 
             x, y, -cos, -sin, front[col], rear[col], half[col],  # the front points against the travel: θ + π
             bounds[..., 0], bounds[..., 1], bounds[..., 2], bounds[..., 3])
 
-    present = np.unique(geometry.codes)
+    present = distinct(geometry.codes)
     if present.size > 1 and geometry.rows > _GROUP_ROWS:  # one curve at a time: see limits_arrays
         values = np.empty(boxes.shape[:2])
         where = np.empty(boxes.shape[:2])

@@ -7,9 +7,12 @@ Usage::
     python benchmarks/bench.py startup park   # some sections
     python benchmarks/bench.py batch --repeat 5
 
-Run it with the Python of an environment where ffplan is installed. Wall
-times are medians over interleaved repetitions (these machines are noisy);
-each figure is reported against its baseline from the same run.
+Run it with the Python of an environment where ffplan is installed — a
+normal (non-editable) install, as users have it: pip compiles the bytecode
+then, whereas an editable install under PYTHONDONTWRITEBYTECODE recompiles
+ffplan's modules at every start. Wall times are medians over interleaved
+repetitions (these machines are noisy); each figure is reported against its
+baseline from the same run.
 """
 
 from __future__ import annotations

@@ -150,7 +150,9 @@ def test_version_and_help_everywhere(ffplan_sub):
 
     run = ffplan_sub("--version")
     assert run.code == 0 and run.out.strip() == f"ffplan {__version__}"
-    for command in (["xmin"], ["path"], ["plot"], ["vehicles"], ["vehicles", "show"]):
+    commands = (["xmin"], ["path"], ["plot"], ["vehicles"], ["vehicles", "show"], ["park"], ["moveoff"], ["table"],
+                ["lanechange"], ["overtake"], ["shift"], ["connect"], ["batch"])
+    for command in commands:
         help_run = ffplan_sub(*command, "--help")
         assert help_run.code == 0, command
         assert "Example: ffplan" in help_run.out, command
@@ -162,3 +164,20 @@ def test_module_entry_point(tmp_path):
 
     proc = subprocess.run([sys.executable, "-m", "ffplan", "xmin", "--json"], cwd=tmp_path, capture_output=True, text=True)
     assert proc.returncode == 0 and json.loads(proc.stdout)
+
+
+def test_a_reader_that_stops_early_ends_ffplan_by_sigpipe_not_exit_1(tmp_path):
+    """`ffplan path | head -1`: the Unix way (SIGPIPE), not typer's silent exit 1, which would read "infeasible"."""
+    import signal
+    import subprocess
+
+    from conftest import _ffplan_command
+
+    # 3 MB of CSV: far more than a pipe holds, so ffplan is still writing when the reader goes
+    proc = subprocess.Popen([*_ffplan_command(), "path", "--step", "0.0001"], cwd=tmp_path, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, env={**__import__("os").environ, "COLUMNS": "100"})
+    assert proc.stdout.readline()
+    proc.stdout.close()
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == -signal.SIGPIPE
+    assert b"Traceback" not in err

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import signal
 import sys
 from collections.abc import Sequence
 
@@ -63,6 +64,10 @@ def main(argv: Sequence[str] | None = None) -> None:
 
     command = typer.main.get_command(app)
     args = list(sys.argv[1:] if argv is None else argv)
+    if argv is None and hasattr(signal, "SIGPIPE") and "batch" not in args[:1]:
+        # A reader that stops early (ffplan table | head) ends ffplan as it ends other Unix tools, by
+        # SIGPIPE, rather than as typer would, by a silent exit 1 (our "infeasible"). batch handles it itself.
+        signal.signal(signal.SIGPIPE, signal.SIG_DFL)
     try:
         result = command.main(args=args, prog_name="ffplan", standalone_mode=False)
     except click_errors.UsageError as exc:

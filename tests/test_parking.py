@@ -298,3 +298,17 @@ def test_table_one_computed_and_compared():
         v = resolve_vehicle(r.vehicle)
         assert r.computed["start_offset_max"] == pytest.approx(
             oracle.start_offset_max(dims(v), r.curve, r.computed["x_min"], v.offset), abs=TOL)
+
+
+@settings(max_examples=10)
+@given(v=vehicles, extra=st.floats(0.0, 1.5), clearance=st.sampled_from([0.0, 0.05, 0.2]), kerb=st.floats(0.05, 0.6))
+def test_plan_clearances_match_the_oracle_for_random_vehicles(v, extra, clearance, kerb):
+    best = plan_park(v, 1e3, clearance=clearance)
+    gap = best.chosen.gap_min + extra
+    plan = plan_park(v, gap, clearance=clearance, kerb=kerb)
+    got = oracle.clearances(dims(v), plan.curve.name, plan.length, plan.offset, plan.start_offset, gap, kerb=kerb)
+    assert plan.clearances.by_name["car1"] == pytest.approx(got["car1"], abs=1e-6)
+    assert plan.clearances.by_name["car2"] == pytest.approx(got["car2"], abs=1e-6)
+    assert plan.clearances.by_name["kerb"] == pytest.approx(got["kerb"], abs=1e-6)
+    if plan.feasible:
+        assert min(got["car1"], got["car2"], got["kerb"]) >= clearance - 1e-9

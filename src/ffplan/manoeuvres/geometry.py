@@ -431,7 +431,7 @@ class TransferGeometry:
             inside = vx - sign * np.sqrt(np.maximum(cs * cs - delta * delta, 0.0))
             return sign * np.where(delta <= cs, inside, vx + sign * 1e6 * (delta - cs))
 
-        u_win, value = golden_minimise(contact, lo, hi, iterations)
+        u_win, value = golden_minimise(contact, lo, hi, iterations - 4)  # a bracket of one cell, not two
         value = sign * value
         found = np.abs(value) < 1e5  # the penalty did not win: the corner is within the band
         rows, value, u_win = rows[found], value[found], u_win[found]
@@ -446,7 +446,7 @@ class TransferGeometry:
         best[r[better]] = v[better]
         best_u[r[better]] = uw[better]
 
-    def corner_offset(self, samples: int = 64, iterations: int = 48) -> FloatArray:
+    def corner_offset(self, samples: int = 48, iterations: int = 44) -> FloatArray:
         """The paper's Δx1_max (eq. 27-28): x_P where P first reaches the parked strip's road-side edge."""
         grid = np.linspace(0.0, 1.0, samples)
 

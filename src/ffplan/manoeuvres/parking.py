@@ -423,7 +423,7 @@ def _select(pair_row: NDArray[np.int_], rows: int, usable: NDArray[np.bool_], ke
     return order[run_starts(pair_row[order])]
 
 
-def _clearance_rows(geometry: TransferGeometry, boxes: FloatArray, samples: int = 33,
+def _clearance_rows(geometry: TransferGeometry, boxes: FloatArray, samples: int = 25,
                     iterations: int = 30) -> tuple[FloatArray, FloatArray]:
     """Signed distance from the body to boxes (R, K, 4: x_min, x_max, y_min, y_max), minimised over the path.
 

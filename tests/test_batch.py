@@ -814,3 +814,27 @@ def test_the_dask_example_says_how_to_install_dask(monkeypatch):
     monkeypatch.setitem(sys.modules, "dask", None)
     with pytest.raises(ImportError, match=r"pip install 'ffplan\[dask\]'"):
         dask_example.answer_csv("jobs.csv")
+
+
+def test_a_bug_in_one_row_fails_that_row_only(monkeypatch):
+    """An unexpected exception (a bug) is an error row naming it; every other row is still answered."""
+    park = COMMANDS["park"]
+
+    def fragile(cases):
+        if np.any(cases["gap"] > 50):
+            raise ZeroDivisionError("float division by zero")
+        return park.answer(cases)
+
+    def fragile_plan(vehicle, gap, **options):
+        if gap > 50:
+            raise RuntimeError("no plan")
+        return plan_park(vehicle, gap)
+
+    monkeypatch.setitem(COMMANDS, "fragile", Command("fragile", park.options, park.results, fragile))
+    monkeypatch.setitem(COMMANDS, "fragile1", Command("fragile1", park.options, park.results, row_by_row(fragile_plan)))
+    for name in ("fragile", "fragile1"):
+        answers = run_jobs({"command": [name] * 3, "gap": ["6.2", "60", "4.9"]})
+        assert answers.status == ["ok", "error", "infeasible"]
+        assert answers.error[1].startswith("row 2: internal error: ")
+        assert "please report it" in answers.error[1]
+        assert answers.columns()["gap_min"][0] == run_jobs({"command": ["park"], "gap": ["6.2"]}).columns()["gap_min"][0]

@@ -181,3 +181,44 @@ def test_a_reader_that_stops_early_ends_ffplan_by_sigpipe_not_exit_1(tmp_path):
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == -signal.SIGPIPE
     assert b"Traceback" not in err
+
+
+def test_a_bug_is_one_line_and_exit_3_never_a_traceback(ffplan, monkeypatch):
+    import ffplan.steering as steering
+
+    def broken(*args, **kwargs):
+        raise ZeroDivisionError("float division by zero")
+
+    monkeypatch.setattr(steering, "x_min_for", broken)
+    run = ffplan("xmin", "--json")
+    assert run.code == 3 and run.out == ""
+    assert run.err_lines == ["ffplan: internal error: ZeroDivisionError: float division by zero "
+                             "(please report it with the command that caused it)"]
+
+
+@pytest.mark.parametrize("args,needles", [
+    (["park", "--gap", "6.2", "--csv", "/proc/no/x.csv"], ["--csv", "does not exist"]),
+    (["park", "--gap", "6.2", "--csv", "/proc/x.csv"], ["cannot write '/proc/x.csv'"]),
+    (["plot", "curves", "-o", "/proc/x.png"], ["cannot write '/proc/x.png'"]),
+    (["park", "--gap", "6.2", "--offset", "1e6"], ["--offset", "between 0.0001 and 10000 m"]),
+    (["park", "--gap", "6.2", "--length", "1e-300"], ["--length", "between 0.0001 and 10000 m"]),
+    (["lanechange", "--speed", "1e300"], ["--speed", "between 0.001 and 1000 m/s"]),
+])
+def test_outputs_that_cannot_be_written_and_values_out_of_range(ffplan_sub, args, needles):
+    assert_input_error(ffplan_sub(*args), *needles)
+
+
+@pytest.mark.parametrize("args", [
+    ["park", "--gap", "6.2", "--steer-rate", "1e-6", "--json"],
+    ["lanechange", "--speed", "0.001", "--json"],
+    ["shift", "--offset", "0.0001", "--space-ahead", "5", "--json"],
+    ["park", "--gap", "6.2", "--max-steer", "89.9999", "--json"],
+    ["park", "--gap", "6.2", "--length", "0.001", "--json"],
+    ["overtake", "--obstacle-length", "4", "--obstacle-speed", "9.999999999", "--json"],
+])
+def test_extreme_but_legal_values_are_answers(ffplan_sub, args):
+    """Slow, tiny or nearly degenerate requests are answered (0 or 1) quickly, not crashed on."""
+    run = ffplan_sub(*args)
+    assert run.code in (0, 1), run.err
+    assert json.loads(run.out)["feasible"] is (run.code == 0)
+    assert "Traceback" not in run.err

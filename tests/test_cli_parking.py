@@ -59,7 +59,10 @@ def test_park_too_short_is_an_answer_with_exit_1_and_numbers(ffplan):
     need = plan_park(resolve_vehicle("car"), 50.0).chosen.gap_min
     run = ffplan("park", "--gap", "4.9")
     assert run.code == 1
-    assert f"gap 4.90 m is {need - 4.9:.2f} m short of the {need:.2f} m the cosine curve needs" in run.out
+    reason = f"gap 4.90 m is {need - 4.9:.2f} m short of the {need:.2f} m the cosine curve needs"
+    assert reason in run.out
+    assert run.err_lines == [f"ffplan: infeasible: {reason}"]
+    assert "Trajectory (eq. 7)" in run.out
     assert "Traceback" not in run.err
     data = json.loads(ffplan("park", "--gap", "4.9", "--json").out)
     assert data["feasible"] is False and "short" in data["reason"]
@@ -143,6 +146,9 @@ def test_moveoff_json_and_exit_codes(ffplan):
     assert {"exit_gap_min", "obstacles", "clearance_ahead", "road_sweep", "kerb_swing"} <= data.keys()
     short = ffplan("moveoff", "--space-ahead", f"{need - 0.05:.3f}")
     assert short.code == 1 and "short of the" in short.out
+    assert short.err_lines == [f"ffplan: infeasible: space ahead {need - 0.05:.2f} m is 0.05 m short of the {need:.2f} m "
+                               "the quintic curve needs"]
+    assert "Trajectory (eq. 7)" in short.out and "duration" in short.out
     assert ffplan("moveoff", "--space-ahead", f"{need + 0.05:.3f}", "--space-behind", "0.3").code == 0
     assert_input_error(ffplan("moveoff", "--space-ahead", "-2"), "--space-ahead")
 

@@ -312,3 +312,16 @@ def test_plan_clearances_match_the_oracle_for_random_vehicles(v, extra, clearanc
     assert plan.clearances.by_name["kerb"] == pytest.approx(got["kerb"], abs=1e-6)
     if plan.feasible:
         assert min(got["car1"], got["car2"], got["kerb"]) >= clearance - 1e-9
+
+
+def test_the_start_must_be_beside_the_parked_cars_not_in_their_line():
+    """The scene starts beside car 1: an offset smaller than the parked width plus c is infeasible."""
+    car, truck = resolve_vehicle("car"), resolve_vehicle("truck")
+    plan = plan_park(car, 12.0, parked=truck)  # Y = 2.4 < 2.5 + 0.05
+    assert not plan.feasible
+    assert plan.reason == ("the offset 2.40 m leaves the start 0.10 m inside the parked line: beside parked cars "
+                           "2.50 m wide the offset must be at least 2.55 m")
+    assert plan_park(car, 12.0, parked=truck, offset=2.55).feasible
+    assert not plan_park(car, 12.0, parked=truck, offset=2.54).feasible
+    assert "less than the clearance" in plan_park(car, 12.0, offset=1.62).reason
+    assert not plan_moveoff(car, offset=1.62).feasible

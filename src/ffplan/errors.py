@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["FfplanError", "InputError", "FieldError", "ProfileError", "OptionError", "EXIT_OK", "EXIT_INFEASIBLE", "EXIT_INPUT"]
+__all__ = ["FfplanError", "InputError", "FieldError", "ProfileError", "OptionError", "EXIT_OK", "EXIT_INFEASIBLE", "EXIT_INPUT", "EXIT_INTERNAL"]
 
 #: Exit code of a feasible answer.
 EXIT_OK = 0
@@ -28,6 +28,8 @@ EXIT_OK = 0
 EXIT_INFEASIBLE = 1
 #: Exit code of bad input (an option, a profile file, a batch file).
 EXIT_INPUT = 2
+#: Exit code of an internal error (a bug): one line on stderr, never a traceback.
+EXIT_INTERNAL = 3
 
 
 class FfplanError(Exception):

@@ -22,6 +22,8 @@ from typing import IO, Any
 
 import numpy as np
 
+from ffplan.errors import InputError
+
 __all__ = ["to_jsonable", "dumps_json", "atomic_writer", "write_text", "csv_text", "write_csv", "fmt"]
 
 
@@ -63,7 +65,10 @@ def atomic_writer(path: Path | str, mode: str = "w", newline: str | None = None)
     """Open a temporary file beside ``path``; rename it to ``path`` only if the block succeeds."""
     target = Path(path)
     directory = target.parent if str(target.parent) else Path(".")
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
+    try:
+        fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
+    except OSError as exc:
+        raise InputError(f"cannot write '{target}': {exc.strerror or exc}") from None
     try:
         if "b" in mode:
             handle: IO[Any] = os.fdopen(fd, mode)
@@ -72,7 +77,10 @@ def atomic_writer(path: Path | str, mode: str = "w", newline: str | None = None)
         with handle:
             yield handle
         os.chmod(tmp_name, _file_mode(target))
-        os.replace(tmp_name, target)
+        try:
+            os.replace(tmp_name, target)
+        except OSError as exc:
+            raise InputError(f"cannot write '{target}': {exc.strerror or exc}") from None
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp_name)

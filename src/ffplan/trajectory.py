@@ -100,6 +100,13 @@ DEFAULT_MAX_TIME_STEP = 0.05
 _STEER_TOL = 1e-9
 #: Relative tolerance for "the speed was lowered by the steering-rate ceiling".
 _SLOW_TOL = 1e-9
+#: The slowest a steering-rate ceiling may bring the vehicle to, m/s: a path whose steering changes
+#: without bound in space (a transfer of a few millimetres) is crept along rather than never finished.
+_CREEP = 1e-6
+#: At most this many samples per leg, however slow or long: the sampling refinements share it out.
+_MAX_SAMPLES = 200_000
+#: At least this many samples per leg, however short: the steering of a short transfer still peaks inside it.
+_MIN_SAMPLES = 33
 
 
 @dataclass(frozen=True, slots=True)
@@ -326,11 +333,16 @@ def _limit(value: float | None, name: str, unit: str) -> float | None:
 
 
 def _subdivide(leg: Leg, wheelbase: float, part: LegSamples, pieces: NDArray[np.int_]) -> LegSamples:
-    """Resample ``part`` with interval i of its frame-x grid cut into ``pieces[i]`` equal pieces."""
+    """Resample ``part`` with interval i of its frame-x grid cut into ``pieces[i]`` equal pieces.
+
+    The pieces are scaled down where they would exceed :data:`_MAX_SAMPLES` in all.
+    """
     if np.all(pieces <= 1):
         return part
     xf = part.x_frame
     pieces = np.maximum(pieces, 1)
+    if pieces.sum() > _MAX_SAMPLES:
+        pieces = np.maximum(np.floor(pieces * (_MAX_SAMPLES / pieces.sum())), 1).astype(int)
     interval = np.repeat(np.arange(pieces.size), pieces)
     first = np.repeat(np.cumsum(pieces) - pieces, pieces)
     fraction = (np.arange(interval.size) - first) / pieces[interval]
@@ -340,8 +352,12 @@ def _subdivide(leg: Leg, wheelbase: float, part: LegSamples, pieces: NDArray[np.
 
 def _sample_leg(leg: Leg, wheelbase: float, step: float, max_steer_step: float) -> LegSamples:
     """Samples every ``step`` m of frame x, subdivided where the steering changes by more than ``max_steer_step``."""
-    coarse = leg.sample(wheelbase, step=step)
-    pieces = np.ceil(np.abs(np.diff(coarse.steer)) / max_steer_step).astype(int)
+    span = leg.shape.x_end - leg.shape.x_start
+    count = int(min(_MAX_SAMPLES // 10, max(_MIN_SAMPLES, math.ceil(span / step) + 1)))
+    coarse = leg.sample(wheelbase, count=count)
+    # samples every ``step`` of frame x, and of path too (a steep transfer covers more path than x)
+    pieces = np.maximum(np.ceil(np.abs(np.diff(coarse.steer)) / max_steer_step),
+                        np.ceil(np.diff(coarse.s) / step)).astype(int)
     return _subdivide(leg, wheelbase, coarse, pieces)
 
 
@@ -457,8 +473,9 @@ def _drive(seg: _Segment, speed: float, accel: float | None, steer_rate: float |
     if steer_rate is None:
         rate_cap = np.full(seg.s.size, np.inf)
     else:
-        with np.errstate(divide="ignore"):
+        with np.errstate(divide="ignore", invalid="ignore"):
             rate_cap = steer_rate / np.abs(seg.dsteer_ds)
+        rate_cap = np.where(np.isnan(rate_cap), _CREEP, np.maximum(rate_cap, _CREEP))
     v = _profile(seg.s, np.minimum(cruise, rate_cap), accel, v_begin, v_end)
     v_free = _profile(seg.s, cruise, accel, v_begin, v_end)
     t = _times(seg.s, v)

@@ -36,14 +36,15 @@ import numpy as np
 from ffplan.batch import commands as _commands  # noqa: F401  (registers xmin, park, moveoff)
 from ffplan.batch.registry import (
     COMMANDS,
+    Cases,
     CellError,
     Command,
+    CommandOutput,
     Option,
     empty_column,
     is_empty,
     parse_cell,
     unknown_column_message,
-    Cases,
 )
 from ffplan.errors import FieldError, InputError, ProfileError
 
@@ -378,6 +379,42 @@ def _unknown_command(name: object) -> str:
     return f"unknown command {name!r}; {hint}batch runs {known}"
 
 
+def _internal(exc: BaseException) -> str:
+    text = " ".join(str(exc).split())
+    return f"internal error: {type(exc).__name__}{': ' + text if text else ''} (please report it with this row)"
+
+
+def _answer_isolating_failures(command: Command, cases: Cases) -> CommandOutput:
+    """``command.answer(cases)``; if it fails, each case alone, so that one bad case fails only its row.
+
+    A case that still fails becomes an error row naming the internal error: every other row is answered.
+    """
+    try:
+        return command.answer(cases)
+    except Exception:
+        pass
+    pieces: list[CommandOutput | None] = []
+    errors: list[str | None] = []
+    for i in range(cases.size):
+        one = Cases(1, {name: array[i : i + 1] for name, array in cases.values.items()}, cases.options)
+        try:
+            pieces.append(command.answer(one))
+            errors.append((pieces[-1].errors or [None])[0])
+        except Exception as exc:
+            pieces.append(None)
+            errors.append(_internal(exc))
+    columns: dict[str, list[object]] = {r.name: [] for r in command.results}
+    feasible = []
+    for piece in pieces:
+        for result in command.results:
+            value = None if piece is None else piece.columns.get(result.name)
+            if value is not None and not isinstance(value, str):
+                value = list(value)[0] if len(value) else None
+            columns[result.name].append(value)
+        feasible.append(True if piece is None or piece.feasible is None else bool(np.asarray(piece.feasible)[0]))
+    return CommandOutput(columns, np.array(feasible, dtype=bool), errors)
+
+
 def _answer_command(
     command: Command,
     index: list[int],
@@ -446,7 +483,7 @@ def _answer_command(
     _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
     inverse = inverse.reshape(-1)
     distinct = {name: array[first] for name, array in values.items()}
-    output = command.answer(Cases(first.size, distinct, command.options))
+    output = _answer_isolating_failures(command, Cases(first.size, distinct, command.options))
     columns: dict[str, np.ndarray] = {}
     for result in command.results:
         produced = output.columns.get(result.name)

@@ -266,19 +266,25 @@ def parse_cell(option: Option, raw: object) -> object:
         With the rule the value breaks, as the command-line option says it.
     """
     kind = option.kind
-    if kind == "length" or kind == "speed":
-        unit = "metres" if kind == "length" else "metres per second"
+    if kind in ("length", "speed", "distance", "coordinate", "signed"):
+        from ffplan.errors import FieldError
+        from ffplan.vehicle import check_distance, check_length, check_speed
+
+        unit = "metres per second" if kind == "speed" else "metres"
         value = _number(raw, f"a number of {unit}")
-        if not math.isfinite(value) or value <= 0.0:
-            raise CellError(f"must be a positive finite number of {unit}, got {raw!r}")
-        return value
-    if kind == "distance":
-        value = _number(raw, "a number of metres")
-        if not math.isfinite(value) or value < 0.0:
-            raise CellError(f"must be a finite number of metres >= 0, got {raw!r}")
-        return value
-    if kind == "coordinate" or kind == "number":
-        value = _number(raw, "a number of metres" if kind == "coordinate" else "a number")
+        check = {
+            "length": check_length,
+            "speed": check_speed,
+            "distance": check_distance,
+            "coordinate": lambda v, n: check_distance(v, n, signed=True),
+            "signed": lambda v, n: check_distance(v, n, signed=True, zero=False),
+        }[kind]
+        try:
+            return check(value, option.name)
+        except FieldError as exc:  # the rule, with the cell as it was written
+            raise CellError(f"{exc.message.rsplit(', got ', 1)[0]}, got {raw!r}") from None
+    if kind == "number":
+        value = _number(raw, "a number")
         if not math.isfinite(value):
             raise CellError(f"must be a finite number, got {raw!r}")
         return value
@@ -291,16 +297,13 @@ def parse_cell(option: Option, raw: object) -> object:
         value = _number(raw, "a speed in m/s")
         if not math.isfinite(value) or value < 0.0:
             raise CellError(f"must be a finite speed in m/s >= 0, got {raw!r}")
+        if value > 1e3:
+            raise CellError(f"must be at most 1000 m/s, got {raw!r}")
         return value
     if kind == "limit":
         value = _number(raw, "a positive number, or inf for no limit")
         if math.isnan(value) or value <= 0.0:
             raise CellError(f"must be a positive number, or inf for no limit, got {raw!r}")
-        return value
-    if kind == "signed":
-        value = _number(raw, "a number of metres")
-        if not math.isfinite(value) or value == 0.0:
-            raise CellError(f"must be a finite, non-zero number of metres (its sign is the side), got {raw!r}")
         return value
     if kind == "flag":
         if isinstance(raw, bool):
@@ -397,8 +400,9 @@ def row_by_row(plan: Callable[..., Any]) -> Callable[[Cases], CommandOutput]:
     command's ``--json`` object) and, where the command can be infeasible, a
     ``feasible`` key in it. Nested values (lists, mappings) are not batch
     columns and are dropped. A :class:`~ffplan.errors.FfplanError` raised for
-    a row makes it an ``error`` row with that message; any other exception is
-    a bug and propagates.
+    a row makes it an ``error`` row with that message; any other exception
+    (a bug) makes it an ``error`` row naming the internal error, and the
+    other rows are still answered.
     """
 
     def answer(cases: Cases) -> CommandOutput:
@@ -411,6 +415,11 @@ def row_by_row(plan: Callable[..., Any]) -> Callable[[Cases], CommandOutput]:
             except FfplanError as exc:
                 rows.append(None)
                 errors.append(" ".join(str(exc).split()))
+            except Exception as exc:  # a bug: this row fails, the others are still answered
+                rows.append(None)
+                text = " ".join(str(exc).split())
+                errors.append(f"internal error: {type(exc).__name__}{': ' + text if text else ''} "
+                              "(please report it with this row)")
             else:
                 rows.append(result)
                 errors.append(None)

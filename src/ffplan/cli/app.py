@@ -9,7 +9,7 @@ from collections.abc import Sequence
 import typer
 
 from ffplan import __version__
-from ffplan.errors import EXIT_INPUT, FfplanError
+from ffplan.errors import EXIT_INPUT, EXIT_INTERNAL, FfplanError
 
 __all__ = ["app", "main", "fail"]
 
@@ -95,4 +95,8 @@ def main(argv: Sequence[str] | None = None) -> None:
         # The reader of stdout went away (``ffplan ... | head``): not an error of ours.
         sys.stderr.close()
         sys.exit(0)
+    except Exception as exc:  # a bug of ours: still one line, and an exit code of its own
+        where = f"{type(exc).__name__}: {_one_line(str(exc))}" if str(exc) else type(exc).__name__
+        sys.stderr.write(f"ffplan: internal error: {where} (please report it with the command that caused it)\n")
+        sys.exit(EXIT_INTERNAL)
     sys.exit(result if isinstance(result, int) else 0)

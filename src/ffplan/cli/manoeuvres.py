@@ -38,11 +38,13 @@ from ffplan.cli.options import (
     MaxSteerOpt,
     VehicleOpt,
     VehiclesDirOpt,
+    finite_length,
     load_vehicle,
     non_negative_length,
     output_file,
     picture_file,
     positive_length,
+    signed_length,
     steer_limit,
 )
 from ffplan.errors import EXIT_INFEASIBLE, FieldError, OptionError
@@ -51,30 +53,14 @@ from ffplan.errors import EXIT_INFEASIBLE, FieldError, OptionError
 PATH_STEP = 0.05
 
 
-def signed_length(value: Optional[float]) -> Optional[float]:
-    """Callback: a finite, non-zero length in metres (a side is its sign)."""
-    if value is None:
-        return None
-    if not math.isfinite(value) or value == 0.0:
-        raise typer.BadParameter(f"must be a finite, non-zero number of metres (negative: to the right), got {value!r}")
-    return value
-
-
 def non_negative_speed(value: Optional[float]) -> Optional[float]:
-    """Callback: a finite speed in m/s, ≥ 0."""
+    """Callback: a finite speed in m/s, ≥ 0 and at most 1000 m/s."""
     if value is None:
         return None
     if not math.isfinite(value) or value < 0.0:
         raise typer.BadParameter(f"must be a finite speed in m/s >= 0, got {value!r}")
-    return value
-
-
-def finite_length(value: Optional[float]) -> Optional[float]:
-    """Callback: a finite length in metres, of either sign."""
-    if value is None:
-        return None
-    if not math.isfinite(value):
-        raise typer.BadParameter(f"must be a finite number of metres, got {value!r}")
+    if value > 1e3:
+        raise typer.BadParameter(f"must be at most 1000 m/s, got {value!r}")
     return value
 
 

@@ -63,12 +63,16 @@ DEFAULT_STEER_RATE_DEG_S = 30.0
 
 
 def speed_value(value: Optional[float]) -> Optional[float]:
-    """Callback: a speed in m/s, positive and finite."""
+    """Callback: a speed in m/s, positive and finite, within ffplan's range (1 mm/s to 1000 m/s)."""
     if value is None:
         return None
-    if not math.isfinite(value) or value <= 0.0:
-        raise typer.BadParameter(f"must be a positive finite speed in m/s, got {value!r}")
-    return value
+    from ffplan.errors import FieldError
+    from ffplan.vehicle import check_speed
+
+    try:
+        return check_speed(value, "value")
+    except FieldError as exc:
+        raise typer.BadParameter(exc.message) from None
 
 
 def limit_value(unit: str):

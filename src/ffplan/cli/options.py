@@ -14,7 +14,7 @@ from typing import Annotated, Optional
 import typer
 
 from ffplan.errors import FieldError, OptionError
-from ffplan.vehicle import Vehicle, check_length, check_steer_deg
+from ffplan.vehicle import Vehicle, check_distance, check_length, check_steer_deg
 
 __all__ = [
     "CurveName",
@@ -26,6 +26,8 @@ __all__ = [
     "JsonOpt",
     "positive_length",
     "non_negative_length",
+    "finite_length",
+    "signed_length",
     "steer_limit",
     "load_vehicle",
     "curve_names",
@@ -72,13 +74,24 @@ def positive_length(value: Optional[float]) -> Optional[float]:
         raise typer.BadParameter(exc.message) from None
 
 
-def non_negative_length(value: Optional[float]) -> Optional[float]:
-    """Callback: a finite length ≥ 0 in metres (a clearance, a distance)."""
-    if value is None:
-        return None
-    if not math.isfinite(value) or value < 0.0:
-        raise typer.BadParameter(f"must be a finite number of metres >= 0, got {value!r}")
-    return value
+def _callback(check):
+    def callback(value: Optional[float]) -> Optional[float]:
+        if value is None:
+            return None
+        try:
+            return check(value)
+        except FieldError as exc:
+            raise typer.BadParameter(exc.message) from None
+
+    return callback
+
+
+#: Callback: a finite length ≥ 0 in metres, up to 10 km (a clearance, a distance).
+non_negative_length = _callback(lambda v: check_distance(v, "value"))
+#: Callback: a finite length in metres of either sign, up to 10 km in size (a start offset, an advance).
+finite_length = _callback(lambda v: check_distance(v, "value", signed=True))
+#: Callback: a finite, non-zero length in metres (a sideways move: its sign is the side).
+signed_length = _callback(lambda v: check_distance(v, "value", signed=True, zero=False))
 
 
 def steer_limit(value: Optional[float]) -> Optional[float]:

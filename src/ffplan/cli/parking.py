@@ -28,6 +28,7 @@ from ffplan.cli.options import (
     OffsetOpt,
     VehicleOpt,
     VehiclesDirOpt,
+    finite_length,
     load_vehicle,
     non_negative_length,
     output_file,
@@ -43,12 +44,6 @@ class ParkCurve(str, Enum):
     cubic = "cubic"
     cosine = "cosine"
     triangular = "triangular"
-
-
-def _finite(value: Optional[float]) -> Optional[float]:
-    if value is not None and not math.isfinite(value):
-        raise typer.BadParameter(f"must be a finite number of metres, got {value!r}")
-    return value
 
 
 ClearanceOpt = Annotated[
@@ -167,7 +162,7 @@ def park(
     curve: Annotated[ParkCurve, typer.Option("--curve", "-c", case_sensitive=False,
                                              help="auto: the usable curve needing the shortest gap (continuous steering on ties).")] = ParkCurve.auto,
     offset: OffsetOpt = None,
-    start: Annotated[Optional[float], typer.Option("--start", metavar="DX1", callback=_finite,
+    start: Annotated[Optional[float], typer.Option("--start", metavar="DX1", callback=finite_length,
                                                    help="Start offset Δx1: car 1's rear edge ahead of the rear axle at the start, m (default: middle of the feasible window).")] = None,
     length: LengthOpt = None,
     clearance: ClearanceOpt = 0.05,
@@ -297,8 +292,8 @@ def moveoff(
         ]
         out.print(table("Plan", [("", "left"), ("", "left")], rows, show_header=False))
         out.print(_limits_table(plan, "moving off"))
-    if not plan.feasible:
-        raise typer.Exit(EXIT_INFEASIBLE)
+        out.print(motion_table(motion, "Trajectory (eq. 7)"))
+    _exit_if_infeasible(plan)
 
 
 @app.command("table", epilog="Example: ffplan table --clearance 0.05 --json")

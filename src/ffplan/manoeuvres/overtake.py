@@ -65,6 +65,9 @@ __all__ = [
     "plan_overtake",
 ]
 
+#: The longest manoeuvre laid out along the road, m (ffplan's length range).
+_LONGEST_ROAD = 1e4
+
 #: Speed of the overtaking vehicle, m/s (36 km/h: passing a stopped vehicle in town).
 DEFAULT_SPEED = 10.0
 #: Clearance kept between the bodies during both transfers, m. Larger than the
@@ -482,6 +485,12 @@ def plan_overtake(
         at_end_out = x - obstacle_speed * s_out / speed - start_distance
         straight_rel = max(need - at_end_out, 0.0)
         straight = straight_rel / relative
+        if 2 * x + straight > _LONGEST_ROAD:  # an obstacle barely slower: the straight runs on without end
+            reasons.append(
+                f"overtaking an obstacle only {speed - obstacle_speed:.3g} m/s slower needs a straight of "
+                f"{straight:.3g} m ({straight / speed:.3g} s), more than the {_LONGEST_ROAD:g} m ffplan plans with"
+            )
+            straight = None
     legs = [Leg(out, label="pull-out")]
     if straight is not None:
         if straight > 0.0:
@@ -495,7 +504,7 @@ def plan_overtake(
 
     return_gap = end_gap = min_clear = None
     min_leg = None
-    if start_distance is not None:
+    if start_distance is not None and (straight is not None or obstacle_speed >= speed):
         # verify on the trajectory itself: its own times, the obstacle moved on to where it is then
         moving = trajectory.gear != 0
         s_row, t_row = trajectory.s[moving], trajectory.t[moving]

@@ -551,6 +551,23 @@ def _fill_contact(lim: dict[str, FloatArray], chosen: NDArray[np.int_], pair_cod
             v["W"][rows], v["Wp"][rows])
 
 
+def _beside(v: dict[str, FloatArray]) -> NDArray[np.bool_]:
+    """Whether the pose in the road (the start of a park, the end of a move-off) is clear of the parked line.
+
+    That pose lies beside the parked cars at the offset Y from the final pose in the line: the gap
+    between the two is Y − Wp, and it must be at least the clearance c.
+    """
+    return v["Y"] - v["Wp"] >= v["c"] - 1e-9
+
+
+def _beside_words(v: dict[str, FloatArray], i: int, which: str) -> str:
+    gap, c, wp = v["Y"][i] - v["Wp"][i], v["c"][i], v["Wp"][i]
+    where = (f"{-gap:.2f} m inside the parked line" if gap < 0 else
+             f"only {gap:.2f} m from the parked line, less than the clearance {c:.2f} m")
+    return (f"the offset {v['Y'][i]:.2f} m leaves the {which} {where}: beside parked cars {wp:.2f} m wide the "
+            f"offset must be at least {wp + c:.2f} m")
+
+
 def _steer_reason(name: str, length: float, peak: float, limit: float, x_min: float) -> str:
     return (f"the {name} transfer of length {length:.2f} m needs {math.degrees(peak):.1f}° of steering; "
             f"the limit is {math.degrees(limit):g}° (X_min = {x_min:.2f} m)")
@@ -593,7 +610,8 @@ def park_rows(
     chosen, pick = _choose_pairs(v, pair_row, pair_code, lim, fits, "gap_min")
     gap, c, start = v["gap"], v["c"], v["start"]
     low, high = pick["car2_front_min"] - gap, pick["start_offset_max"]
-    feasible = pick["steer_ok"] & pick["kerb_ok"] & (gap >= pick["gap_min"] - 1e-9)
+    beside = _beside(v)
+    feasible = beside & pick["steer_ok"] & pick["kerb_ok"] & (gap >= pick["gap_min"] - 1e-9)
     given = ~np.isnan(start)
     start_at = np.where(given, start, np.where(feasible, 0.5 * (low + high), high))
     outside = given & feasible & ~((start >= low - 1e-9) & (start <= high + 1e-9))
@@ -611,7 +629,9 @@ def park_rows(
     reasons = []
     for i in range(R):
         name = names[i]
-        if not pick["steer_ok"][i]:
+        if not beside[i]:
+            reasons.append(_beside_words(v, i, "start"))
+        elif not pick["steer_ok"][i]:
             reasons.append(_steer_reason(name, pick["length"][i], pick["peak_steer"][i], v["phi"][i], pick["x_min"][i]))
         elif not pick["kerb_ok"][i]:
             reasons.append(_kerb_words(name, pick["length"][i], pick["kerb_swing"][i], v["kerb"][i], c[i]))
@@ -700,7 +720,8 @@ def moveoff_rows(
     D, B, c = v["D"], v["B"], v["c"]
     ok_ahead = np.isnan(D) | (D >= pick["exit_gap_min"] - 1e-9)
     ok_behind = np.isnan(B) | (B >= pick["space_behind_min"] - 1e-9)
-    feasible = pick["steer_ok"] & pick["kerb_ok"] & ok_ahead & ok_behind
+    beside = _beside(v)
+    feasible = beside & pick["steer_ok"] & pick["kerb_ok"] & ok_ahead & ok_behind
     codes_chosen = pair_code[chosen]
     names = [CURVE_CODES[k].name for k in codes_chosen]
     X = pick["length"]
@@ -719,7 +740,9 @@ def moveoff_rows(
     reasons = []
     for i in range(R):
         name = names[i]
-        if not pick["steer_ok"][i]:
+        if not beside[i]:
+            reasons.append(_beside_words(v, i, "end"))
+        elif not pick["steer_ok"][i]:
             reasons.append(_steer_reason(name, X[i], pick["peak_steer"][i], v["phi"][i], pick["x_min"][i]))
         elif not pick["kerb_ok"][i]:
             reasons.append(_kerb_words(name, X[i], pick["kerb_swing"][i], v["kerb"][i], c[i]))

@@ -368,10 +368,9 @@ def test_an_unknown_header_column_is_a_warning_and_its_filled_cells_error_rows(f
     assert [r["status"] for r in read_answers(run.out)] == ["error", "ok"]
 
 
-def test_empty_input_is_a_header_and_exit_0(ffplan, tmp_path):
+def test_no_jobs_is_a_header_and_exit_0_but_a_csv_without_a_header_is_bad_input(ffplan, tmp_path):
     (tmp_path / "empty.csv").write_text("")
-    run = ffplan("batch", "empty.csv")
-    assert run.code == 0 and run.out == HEADER + "\n"
+    assert_input_error(ffplan("batch", "empty.csv"), "empty.csv: empty", "header")
     (tmp_path / "header.csv").write_text("command,vehicle\n")
     assert ffplan("batch", "header.csv").out == HEADER + "\n"
     (tmp_path / "empty.jsonl").write_text("\n")
@@ -838,3 +837,9 @@ def test_a_bug_in_one_row_fails_that_row_only(monkeypatch):
         assert answers.error[1].startswith("row 2: internal error: ")
         assert "please report it" in answers.error[1]
         assert answers.columns()["gap_min"][0] == run_jobs({"command": ["park"], "gap": ["6.2"]}).columns()["gap_min"][0]
+
+
+def test_command_names_are_case_insensitive_like_curve_names():
+    answers = run_jobs({"command": ["PARK", " Park ", "xMin"], "gap": ["6.2", "6.2", ""]})
+    assert answers.status == ["ok", "ok", "ok"]
+    assert answers.commands == ["PARK", " Park ", "xMin"]  # echoed as given

@@ -63,8 +63,9 @@ def test_xmin_overrides_and_alias(ffplan):
         (["--frobnicate"], ["--frobnicate"]),
     ],
 )
-def test_xmin_bad_options(ffplan, args, needles):
-    assert_input_error(ffplan("xmin", *args), *needles)
+def test_xmin_bad_options(ffplan_sub, args, needles):
+    """Through the installed console script, from another directory, as a user runs it."""
+    assert_input_error(ffplan_sub("xmin", *args), *needles)
 
 
 def test_bad_profile_file_is_one_line_naming_file_and_field(ffplan_sub, tmp_path):
@@ -83,6 +84,17 @@ def test_environment_directory_of_profiles(ffplan_sub, tmp_path):
     assert json.loads(run.out)[0]["vehicle"] == "van"
     listing = ffplan_sub("vehicles", "--json", env={"FFPLAN_VEHICLES": str(d)})
     assert {v["name"] for v in json.loads(listing.out)} == {"car", "robot", "truck", "van"}
+
+
+def test_vehicles_list_with_bad_profiles_is_one_line_and_exit_2(ffplan, tmp_path):
+    d = tmp_path / "fleet"
+    d.mkdir()
+    good = "name: {n}\nwidth: 2\nfront_overhang: 0.9\nwheelbase: 3.3\nrear_overhang: 1.1\nmax_steer_deg: 35\noffset: 2.8\n"
+    (d / "van.yaml").write_text(good.format(n="van"))
+    (d / "bad.yaml").write_text(good.format(n="bad").replace("width: 2", "width: -2"))
+    (d / "worse.yaml").write_text(good.format(n="worse").replace("wheelbase", "wheel_base"))
+    assert_input_error(ffplan("vehicles", "--vehicles-dir", str(d)), "bad.yaml: field 'width'", "(and 1 more invalid profile)")
+    assert ffplan("vehicles", "show", "van", "--vehicles-dir", str(d)).code == 0
 
 
 def test_vehicles_list_and_show(ffplan):
@@ -203,6 +215,9 @@ def test_a_bug_is_one_line_and_exit_3_never_a_traceback(ffplan, monkeypatch):
     (["park", "--gap", "6.2", "--offset", "1e6"], ["--offset", "between 0.0001 and 10000 m"]),
     (["park", "--gap", "6.2", "--length", "1e-300"], ["--length", "between 0.0001 and 10000 m"]),
     (["lanechange", "--speed", "1e300"], ["--speed", "between 0.001 and 1000 m/s"]),
+    (["park", "--gap", "6.2", "--json", "--csv", "-"], ["--csv - and --json both write to stdout"]),
+    (["table", "--json", "--csv=-"], ["--csv - and --json both write to stdout"]),
+    (["shift", "--offset", "1", "--space-ahead", "4", "--trajectory", "-", "--json"], ["--trajectory"]),
 ])
 def test_outputs_that_cannot_be_written_and_values_out_of_range(ffplan_sub, args, needles):
     assert_input_error(ffplan_sub(*args), *needles)
@@ -222,3 +237,10 @@ def test_extreme_but_legal_values_are_answers(ffplan_sub, args):
     assert run.code in (0, 1), run.err
     assert json.loads(run.out)["feasible"] is (run.code == 0)
     assert "Traceback" not in run.err
+
+
+@pytest.mark.parametrize("text,field,words", __import__("test_profiles").BAD)
+def test_every_profile_error_through_the_command_line(ffplan_sub, tmp_path, text, field, words):
+    path = tmp_path / "van.yaml"
+    path.write_text(text)
+    assert_input_error(ffplan_sub("xmin", "--vehicle", str(path)), f"{path}: field '{field}'", words)

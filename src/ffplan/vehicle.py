@@ -141,8 +141,8 @@ class Vehicle:
     # -- derived quantities -------------------------------------------------
     @property
     def length(self) -> float:
-        """TL = TF + L + TB, the overall length, m (Table I)."""
-        return self.front_overhang + self.wheelbase + self.rear_overhang
+        """TL = TF + L + TB, the overall length, m (Table I); rounded to 1e-12 m (5.3, not 5.300000000000001)."""
+        return round(self.front_overhang + self.wheelbase + self.rear_overhang, 12)
 
     @property
     def max_steer(self) -> float:

@@ -33,7 +33,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ffplan.batch import commands as _commands  # noqa: F401  (registers xmin, park, moveoff)
+from ffplan.batch import commands as _commands  # noqa: F401  (registers the commands)
 from ffplan.batch.registry import (
     COMMANDS,
     Cases,
@@ -345,7 +345,7 @@ def run_jobs(
     groups: dict[object, list[int]] = {}
     for i, raw in enumerate(commands):
         if error[i] is None:
-            groups.setdefault(raw.strip() if isinstance(raw, str) else raw, []).append(i)
+            groups.setdefault(raw.strip().lower() if isinstance(raw, str) else raw, []).append(i)  # as curves
     answers = Answers(n, list(range(first_row, first_row + n)), commands,
                       {name: jobs.get(name) for name in echo_names()}, status, error)
     for name, index in groups.items():

@@ -111,7 +111,7 @@ def read_csv(stream: TextIO, size: int, *, name: str = "input",
     except (csv.Error, UnicodeDecodeError) as exc:
         raise _source_error(name, reader.line_num, exc) from None
     if first is None:
-        return None, iter(())
+        raise InputError(f"{name}: empty; a CSV of jobs starts with a header naming its columns, e.g. command,vehicle,gap")
     header = _checked_header(first, name)
 
     def chunks() -> Iterator[Chunk]:

@@ -55,6 +55,17 @@ def _one_line(text: str) -> str:
     return " ".join(part.strip() for part in text.strip().splitlines() if part.strip())
 
 
+def _stdout_clash(args: list[str]) -> str | None:
+    """The file option set to '-' (stdout) beside --json, which writes there too, if any."""
+    if "--json" not in args:
+        return None
+    for i, arg in enumerate(args):
+        for option in ("--csv", "--trajectory"):
+            if arg == f"{option}=-" or (arg == option and i + 1 < len(args) and args[i + 1] == "-"):
+                return option
+    return None
+
+
 def main(argv: Sequence[str] | None = None) -> None:
     """Run the CLI; every error is one line on stderr and an exit code, never a traceback."""
     try:  # typer >= 0.26 vendors click
@@ -64,6 +75,10 @@ def main(argv: Sequence[str] | None = None) -> None:
 
     command = typer.main.get_command(app)
     args = list(sys.argv[1:] if argv is None else argv)
+    clash = _stdout_clash(args)
+    if clash:
+        sys.stderr.write(f"ffplan: error: option {clash} - and --json both write to stdout; give {clash} a file\n")
+        sys.exit(EXIT_INPUT)
     if argv is None and hasattr(signal, "SIGPIPE") and "batch" not in args[:1]:
         # A reader that stops early (ffplan table | head) ends ffplan as it ends other Unix tools, by
         # SIGPIPE, rather than as typer would, by a silent exit 1 (our "infeasible"). batch handles it itself.

@@ -127,7 +127,10 @@ def batch(
                                                 help="Processes (default: the number of cores). The output does not depend on it.")] = None,
     vehicles_dir: VehiclesDirOpt = None,
 ) -> None:
-    """Answer many planning jobs: one row per job, with a `command` column (xmin, park, moveoff) and option columns.
+    """Answer many planning jobs: one row per job, with a `command` column and option columns.
+
+    command is any planning command: xmin, park, moveoff, lanechange, overtake,
+    shift, connect (case does not matter).
 
     Columns are named after the command's long options with '-' as '_'
     (vehicle, curve, offset, gap, clearance, max_steer, parked_vehicle, ...);
@@ -135,7 +138,7 @@ def batch(
     inputs (in_<option>) and adds status (ok, infeasible, error), error and
     the command's --json fields, in input order. A summary goes to stderr.
     Exit 0 every row answered, 1 some rows are errors (all still answered),
-    2 the batch could not run.
+    2 the batch could not run, 130 interrupted.
     """
     from ffplan.batch.parallel import default_jobs
     from ffplan.batch.runner import run_batch

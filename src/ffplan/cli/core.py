@@ -92,7 +92,8 @@ def path(
     vehicle: VehicleOpt = "car",
     max_steer: MaxSteerOpt = None,
     step: Annotated[
-        float, typer.Option("--step", metavar="DS", callback=positive_length, help="Sample spacing along x, m.")
+        float, typer.Option("--step", metavar="DS", callback=positive_length,
+                            help="Largest sample spacing along x, m: the samples are evenly spaced, both ends included.")
     ] = 0.1,
     output: Annotated[
         Optional[Path], typer.Option("--output", "-o", metavar="FILE", callback=output_file,
@@ -209,8 +210,10 @@ def vehicles_list(
     from ffplan.profiles import list_profiles
 
     found, errors = list_profiles(vehicles_dir)
-    for error in errors:
-        sys.stderr.write(f"ffplan: error: {error}\n")
+    if errors:  # bad input like any other: one line naming the (first) file and field, nothing on stdout
+        more = f" (and {len(errors) - 1} more invalid profile{'s' if len(errors) > 2 else ''})" if len(errors) > 1 else ""
+        sys.stderr.write(f"ffplan: error: {errors[0]}{more}\n")
+        raise typer.Exit(2)
     if json:
         typer.echo(dumps_json([v.as_dict() for v in found]))
     else:
@@ -237,8 +240,6 @@ def vehicles_list(
                 caption="Lengths in metres; R_min = L / tan φmax.",
             )
         )
-    if errors:
-        raise typer.Exit(2)
 
 
 @vehicles_app.command("show", epilog="Example: ffplan vehicles show truck --json")

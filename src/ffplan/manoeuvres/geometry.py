@@ -317,6 +317,19 @@ class TransferGeometry:
         self._narrow_windows(c, grid, best, best_u, car=1, iterations=iterations)
         return best, best_u
 
+    def body_y_max(self, *, samples: int = SAMPLES, iterations: int = ITERATIONS) -> FloatArray:
+        """The highest y the body reaches over the path (its kerb-side rear corner), per row: the kerb's concern."""
+        grid = np.linspace(0.0, 1.0, samples)
+
+        def lowest_minus(u: FloatArray) -> FloatArray:
+            return -self.vertices(u)["rear_right"][1]
+
+        values = lowest_minus(np.broadcast_to(grid, (self.rows, samples)))
+        i = np.argmin(values, axis=1)
+        _, best = golden_minimise(lowest_minus, grid[np.maximum(i - 1, 0)], grid[np.minimum(i + 1, samples - 1)],
+                                  iterations)
+        return -best
+
     def profiles_at(self, u: ArrayLike, clearance: ArrayLike) -> tuple[FloatArray, FloatArray]:
         """car1(u) and car2(u) of every row at one path parameter per row (shape (R,))."""
         c = np.broadcast_to(np.asarray(clearance, dtype=float), self.X.shape)

@@ -255,10 +255,10 @@ def _merge(out: dict[str, FloatArray], rows: NDArray[np.int_], part: dict[str, F
 def _kerb_length(geometry, rows, X0: FloatArray, kerb_line: FloatArray, c: FloatArray) -> FloatArray:
     """Smallest X in [X0, 4·X0] whose footprint keeps c from the kerb (X0 where even 4·X0 does not)."""
     lo, hi = X0.copy(), 4.0 * X0
-    clear_hi = kerb_line - geometry(rows, hi).limits(c).body_y_max >= c
+    clear_hi = kerb_line - geometry(rows, hi).body_y_max() >= c
     for _ in range(30):
         mid = 0.5 * (lo + hi)
-        ok = kerb_line - geometry(rows, mid).limits(c).body_y_max >= c
+        ok = kerb_line - geometry(rows, mid).body_y_max() >= c
         hi = np.where(ok, mid, hi)
         lo = np.where(ok, lo, mid)
     return np.where(clear_hi, hi, X0)

@@ -302,20 +302,34 @@ def batch(args: argparse.Namespace) -> None:
                 print(f"--jobs {jobs} {label:<16} {a:8.1f} {b:8.1f} {ratio:6.2f} {'ok' if ratio <= 1.2 else 'MISSED'}"
                       + (f"   {1_000_000 / seconds:9.0f}" if label == "whole tree" else ""))
 
-        # identity: a 10k-row mixed batch, --jobs 1 against --jobs 2
+        # identity: a 10k-row mixed batch of every command, --jobs 1 against --jobs 2
+        header = ["command", "vehicle", "curve", "gap", "offset", "clearance", "space_ahead", "kerb", "speed",
+                  "obstacle_length", "from", "to"]
         mixed = []
         for i in range(10_000):
             pick = rng.random()
-            if pick < 0.6:
-                mixed.append(("xmin", rng.choice(vehicles), rng.choice(("quintic", "cubic", "cosine")), "", "", "", ""))
-            elif pick < 0.8:
-                mixed.append(("park", rng.choice(("car", "robot")), "", f"{rng.uniform(2.5, 9):.4f}", "", f"{rng.uniform(0, 0.2):.3f}", ""))
+            row = dict.fromkeys(header, "")
+            if pick < 0.55:
+                row.update(command="xmin", vehicle=rng.choice(vehicles), curve=rng.choice(("quintic", "cubic", "cosine")))
+            elif pick < 0.78:
+                row.update(command="park", vehicle=rng.choice(("car", "robot", "truck")), gap=f"{rng.uniform(2.5, 15):.4f}",
+                           clearance=f"{rng.uniform(0, 0.2):.3f}", kerb=rng.choice(("", f"{rng.uniform(0.1, 0.5):.3f}")))
+            elif pick < 0.93:
+                row.update(command="moveoff", vehicle="car", curve=rng.choice(("", "auto", "cubic")),
+                           space_ahead=f"{rng.uniform(0.3, 3):.3f}")
+            elif pick < 0.955:
+                row.update(command="lanechange", vehicle=rng.choice(("car", "truck")), speed=f"{rng.uniform(3, 35):.2f}")
             elif pick < 0.97:
-                mixed.append(("moveoff", "car", rng.choice(("", "auto", "cubic")), "", "", "", f"{rng.uniform(0.3, 3):.3f}"))
-            else:
-                mixed.append((rng.choice(("lanechange", "park", "xmin")), "car", "", "x", "-1", "", ""))
-        path = _write_jobs(root / "mixed_10k.csv", ["command", "vehicle", "curve", "gap", "offset", "clearance",
-                                                     "space_ahead"], mixed)
+                row.update(command="shift", offset=f"{rng.uniform(-2, 2):.3f}", space_ahead=f"{rng.uniform(0, 6):.2f}")
+            elif pick < 0.985:
+                row.update(command="connect", **{"from": "0,0,0", "to": f"{rng.uniform(5, 15):.2f},{rng.uniform(-3, 3):.2f},"
+                                                                      f"{rng.uniform(-40, 40):.1f}"})
+            elif pick < 0.99:
+                row.update(command="overtake", obstacle_length=f"{rng.uniform(3, 12):.2f}", speed=f"{rng.uniform(8, 30):.1f}")
+            else:  # bad rows: error rows, answered as such
+                row.update(command=rng.choice(("lanechange", "park", "xmin", "uturn")), vehicle="car", gap="x", offset="-1")
+            mixed.append(tuple(row[k] for k in header))
+        path = _write_jobs(root / "mixed_10k.csv", header, mixed)
         digests = {}
         for jobs in (1, 2):
             out = root / f"mixed_{jobs}.csv"
@@ -323,7 +337,8 @@ def batch(args: argparse.Namespace) -> None:
                            stderr=subprocess.DEVNULL, check=False)
             digests[jobs] = hashlib.sha256(out.read_bytes()).hexdigest()
         same = digests[1] == digests[2]
-        print(f"\n## 10,000-row mixed batch, --jobs 1 against --jobs 2: {'identical' if same else 'DIFFERENT'} "
+        print(f"\n## 10,000-row mixed batch of every command, --jobs 1 against --jobs 2: "
+              f"{'identical' if same else 'DIFFERENT'} "
               f"(sha256 {digests[1][:16]}…{'' if same else ' vs ' + digests[2][:16] + '…'})")
 
 

@@ -540,7 +540,8 @@ def test_library_runs_are_identical_for_any_jobs_and_chunk_placement(tmp_path, o
 # --------------------------------------------------------------------------- atomic files
 
 
-def test_an_interrupted_run_leaves_no_file_under_the_final_name(tmp_path):
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_an_interrupted_run_leaves_no_file_under_the_final_name(tmp_path, sig):
     rng = np.random.default_rng(1)
     rows = [{"command": "park", "gap": f"{g:.5f}"} for g in rng.uniform(4.5, 8, 20000)]
     write_csv(tmp_path / "jobs.csv", rows)
@@ -552,7 +553,7 @@ def test_an_interrupted_run_leaves_no_file_under_the_final_name(tmp_path):
         assert proc.poll() is None and time.monotonic() < deadline
         time.sleep(0.02)
     time.sleep(0.5)
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
     assert b"interrupted" in err and b"Traceback" not in err

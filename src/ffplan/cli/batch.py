@@ -166,6 +166,13 @@ def batch(
 
     # Typer turns KeyboardInterrupt into a silent exit 130 and a broken pipe into exit 1 before the app's
     # handler sees them, so both are handled here: the atomic writer has removed its temporary file by then.
+    # A SIGTERM (kill, a job scheduler's timeout) is handled as Ctrl-C is, for the same clean-up.
+    import signal
+
+    def terminated(signum, frame):
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, terminated)
     try:
         if to_stdout:
             summary = run(sys.stdout)
@@ -184,6 +191,7 @@ def batch(
         os.dup2(devnull, sys.stdout.fileno())
         raise typer.Exit(0) from None
     finally:
+        signal.signal(signal.SIGTERM, previous)
         source.close()
     for message in summary.first_errors:
         sys.stderr.write(f"ffplan: {message}\n")

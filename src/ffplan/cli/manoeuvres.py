@@ -64,6 +64,11 @@ def non_negative_speed(value: Optional[float]) -> Optional[float]:
     return value
 
 
+#: The steering limit of the manoeuvres in motion (lane change, overtaking), default 15° (§4.4).
+MaxSteerInMotionOpt = Annotated[
+    float, typer.Option("--max-steer", metavar="DEG", callback=steer_limit,
+                        help="Steering limit in motion, degrees (paper §4.4: 15); capped at the vehicle's.")
+]
 CsvOpt = Annotated[
     Optional[Path],
     typer.Option(
@@ -162,10 +167,7 @@ def lanechange(
         float, typer.Option("--max-lat-accel", metavar="A", callback=limit_value("m/s²"),
                             help="Lateral acceleration limit v²κ, m/s² (2 ≈ 0.2 g, comfortable); inf for none.")
     ] = 2.0,
-    max_steer: Annotated[
-        float, typer.Option("--max-steer", metavar="DEG", callback=steer_limit,
-                            help="Steering limit in motion, degrees (paper §4.4: 15); capped at the vehicle's.")
-    ] = 15.0,
+    max_steer: MaxSteerInMotionOpt = 15.0,
     curve: Annotated[
         CurveName, typer.Option("--curve", "-c", case_sensitive=False,
                                 help="Fitting curve; only the quintic has continuous steering, as driving needs.")
@@ -240,10 +242,7 @@ def overtake(
         float, typer.Option("--obstacle-speed", metavar="VO", callback=non_negative_speed,
                             help="Speed of the obstacle, m/s, in the same direction; 0 = stationary.")
     ] = 0.0,
-    max_steer: Annotated[
-        float, typer.Option("--max-steer", metavar="DEG", callback=steer_limit,
-                            help="Steering limit in motion, degrees (paper §4.4: 15); capped at the vehicle's.")
-    ] = 15.0,
+    max_steer: MaxSteerInMotionOpt = 15.0,
     max_lat_accel: Annotated[
         float, typer.Option("--max-lat-accel", metavar="A", callback=limit_value("m/s²"),
                             help="Lateral acceleration limit, m/s²; inf for the paper's X (steering limit only).")

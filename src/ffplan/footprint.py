@@ -19,13 +19,12 @@ overlap, so that it is continuous through contact and zero at a graze.
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ffplan.minimise import minimize_along  # noqa: F401  (re-exported: the manoeuvres search along legs)
 from ffplan.vehicle import Vehicle
 
 __all__ = [
@@ -206,37 +205,3 @@ def rect_box_signed_distance(
         np.minimum(np.minimum(front - along_lo, along_hi + rear), np.minimum(half - across_lo, across_hi + half)),
     )
     return np.where(overlap > 0.0, -overlap, apart)
-
-
-def minimize_along(
-    func: Callable[[FloatArray], FloatArray], lo: float, hi: float, samples: int = 401, iterations: int = 60
-) -> tuple[float, float]:
-    """Minimum of a piecewise-smooth ``func`` over [lo, hi]: (argmin, min).
-
-    ``func`` maps an array of parameters to an array of values. A uniform grid
-    of ``samples`` brackets the smallest value; golden-section search refines
-    it within the neighbouring grid cells.
-    """
-    grid = np.linspace(lo, hi, samples)
-    values = func(grid)
-    i = int(np.argmin(values))
-    best_t, best_v = float(grid[i]), float(values[i])
-    a, b = float(grid[max(i - 1, 0)]), float(grid[min(i + 1, samples - 1)])
-    ratio = (math.sqrt(5.0) - 1.0) / 2.0
-    c, d = b - ratio * (b - a), a + ratio * (b - a)
-    fc, fd = func(np.array([c, d]))
-    for _ in range(iterations):
-        if fc < fd:
-            b, d, fd = d, c, fc
-            c = b - ratio * (b - a)
-            fc = float(func(np.array([c]))[0])
-        else:
-            a, c, fc = c, d, fd
-            d = a + ratio * (b - a)
-            fd = float(func(np.array([d]))[0])
-        if b - a < 1e-13 * max(1.0, abs(a)):
-            break
-    for t, v in ((c, fc), (d, fd)):
-        if v < best_v:
-            best_t, best_v = float(t), float(v)
-    return best_t, best_v

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from enum import Enum
 from pathlib import Path
 from typing import Annotated, Optional
@@ -24,7 +23,7 @@ from ffplan.cli.options import (
     picture_file,
     positive_length,
 )
-from ffplan.errors import EXIT_INFEASIBLE, EXIT_OK
+from ffplan.errors import EXIT_INFEASIBLE
 
 
 @app.command(epilog="Example: ffplan xmin --vehicle truck --curve all --json")

@@ -6,7 +6,6 @@ naming the option and what would be valid (exit 2).
 
 from __future__ import annotations
 
-import math
 from enum import Enum
 from pathlib import Path
 from typing import Annotated, Optional

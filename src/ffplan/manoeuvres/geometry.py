@@ -40,13 +40,13 @@ points, to ~1e-9 m.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ffplan.curves import CURVES, Curve, get_curve
+from ffplan.minimise import golden_minimise
 
 __all__ = ["TransferGeometry", "Limits", "golden_minimise", "CURVE_CODES", "curve_codes", "distinct", "run_starts"]
 
@@ -108,40 +108,6 @@ SAMPLES = 32
 ITERATIONS = 30
 #: Below this many rows a vectorised step costs its numpy call overhead, not its arithmetic.
 _FEW_ROWS = 64
-_GOLDEN = (math.sqrt(5.0) - 1.0) / 2.0
-
-
-def golden_minimise(func, lo: FloatArray, hi: FloatArray, iterations: int) -> tuple[FloatArray, FloatArray]:
-    """Golden-section search, vectorised: minimise ``func`` over [lo, hi] elementwise.
-
-    ``func`` takes an array of parameters shaped like ``lo`` and returns values
-    of the same shape. Returns (argmin, min) after ``iterations`` steps (the
-    bracket shrinks by 0.618 per step); the bracket's ends are candidates too.
-    """
-    a, b = lo.copy(), hi.copy()
-    c = b - _GOLDEN * (b - a)
-    d = a + _GOLDEN * (b - a)
-    fc, fd = func(c), func(d)
-    for _ in range(iterations):
-        left = fc < fd  # the minimum lies in [a, d]
-        b = np.where(left, d, b)
-        a = np.where(left, a, c)
-        keep = np.where(left, c, d)  # the surviving interior point
-        fkeep = np.where(left, fc, fd)
-        new = np.where(left, b - _GOLDEN * (b - a), a + _GOLDEN * (b - a))
-        fnew = func(new)
-        c = np.where(left, new, keep)
-        fc = np.where(left, fnew, fkeep)
-        d = np.where(left, keep, new)
-        fd = np.where(left, fkeep, fnew)
-    best_u = np.where(fc < fd, c, d)
-    best_f = np.minimum(fc, fd)
-    for end in (lo, hi):
-        f_end = func(end)
-        better = f_end < best_f
-        best_u = np.where(better, end, best_u)
-        best_f = np.where(better, f_end, best_f)
-    return best_u, best_f
 
 
 def _vertex_reach(vx: FloatArray, vy: FloatArray, ya: FloatArray, yb: FloatArray, c: FloatArray, side: float) -> FloatArray:

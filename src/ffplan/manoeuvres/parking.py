@@ -28,15 +28,16 @@ Terms (the paper's symbols in brackets; metres):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ffplan.curves import CURVES, Curve, ParallelTransfer, get_curve
+from ffplan.curves import Curve, ParallelTransfer, get_curve
 from ffplan.errors import FieldError
 from ffplan.footprint import Rect, body_corners, rect_box_signed_distance
-from ffplan.manoeuvres.geometry import CURVE_CODES, TransferGeometry, curve_codes, distinct, golden_minimise, run_starts
+from ffplan.manoeuvres.geometry import CURVE_CODES, TransferGeometry, curve_codes, distinct, run_starts
+from ffplan.minimise import golden_minimise
 from ffplan.route import Leg, Route
 from ffplan.steering import x_min_array
 from ffplan.vehicle import Vehicle

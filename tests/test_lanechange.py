@@ -18,10 +18,10 @@ RATE = math.radians(30.0)
 
 
 def dense_peaks(curve: str, length: float, offset: float, wheelbase: float) -> tuple[float, float]:
-    """(max |κ|, max |dφ/ds|) by brute force on a fine grid, from y', y'', y''' of the curve, in its own frame."""
+    """(max |κ|, max |dφ/ds|) by brute force on a fine grid, from y', y'' of the curve, in its own frame."""
     transfer = ParallelTransfer(get_curve(curve), length, offset)
     x = np.linspace(0.0, length, 200_001)
-    d1, d2, d3 = transfer.dy(x), transfer.d2y(x), transfer.d3y(x)
+    d1, d2 = transfer.dy(x), transfer.d2y(x)
     kappa = d2 / (1 + d1**2) ** 1.5
     # dφ/ds by finite differences of φ = atan(Lκ) over arc length: independent of the route's formula
     phi = np.arctan(wheelbase * kappa)

@@ -341,6 +341,152 @@ def batch(args: argparse.Namespace) -> None:
               f"(sha256 {digests[1][:16]}…{'' if same else ' vs ' + digests[2][:16] + '…'})")
 
 
+# --------------------------------------------------------------------------- speed (issue 12)
+
+
+def _median_call(func, number: int, repeat: int) -> float:
+    """Median seconds per call of ``func`` over ``repeat`` timings of ``number`` calls."""
+    import timeit
+
+    func()
+    return statistics.median(timeit.repeat(func, number=number, repeat=repeat)) / number
+
+
+def _rsplan_path():
+    """One rsplan ``path()`` on the two poses a car's park joins (start in the lane, parked pose), or None."""
+    try:
+        import rsplan
+    except ImportError:
+        return None
+    # the park of the car: X 5.82 m back and Y 2.4 m to the kerb side, heading 0 at both ends
+    return lambda: rsplan.path((0.0, 0.0, 0.0), (-5.82, -2.4, 0.0), 2.86, 0.0, 0.05)
+
+
+@section("speed")
+def speed(args: argparse.Namespace) -> None:
+    """Issue 12: one answer in-process, a park row, the quintic's X_min, batch streaming, against rsplan."""
+    import csv
+    import io
+    import random
+
+    import numpy as np
+
+    import ffplan.manoeuvres.parking as parking
+    from ffplan.profiles import resolve_vehicle
+    from ffplan.steering import x_min_array
+
+    rs = _rsplan_path()
+    if rs is None:
+        print("\n## Speed (issue 12): rsplan is not installed (pip install '.[bench]'); skipped")
+        return
+    car = resolve_vehicle("car")
+    repeat = max(5, args.repeat)
+    rs_s = _median_call(rs, 200, repeat)
+    print("\n## Speed (issue 12): in-process, against one rsplan path() measured in the same run")
+    print(f"rsplan.path() on the car's park poses (step 0.05 m): {rs_s * 1e3:.3f} ms")
+    print(f"{'figure':<58} {'median':>10} {'x rsplan':>9} {'target':>7}")
+
+    def line(name: str, seconds: float, target: float | None, unit_ms: bool = True) -> None:
+        ratio = seconds / rs_s
+        mark = "" if target is None else (" ok" if ratio <= target else " MISSED")
+        shown = f"{seconds * 1e3:8.3f} ms" if unit_ms else f"{seconds * 1e6:8.2f} us"
+        print(f"{name:<58} {shown:>10} {ratio:9.2f} {('<= %g' % target) if target else '':>7}{mark}")
+
+    try:
+        from ffplan.trajectory import plan_trajectory
+    except ImportError:  # pragma: no cover
+        plan_trajectory = None
+
+    line("one park (car, gap 6.2, curve auto), no trajectory", _median_call(lambda: parking.plan_park(car, 6.2), 10, repeat), 15)
+    if plan_trajectory is not None:
+        def park_traj():
+            plan = parking.plan_park(car, 6.2)
+            return plan_trajectory(plan.route, car, speed=1.0, accel=0.5, steer_rate=np.radians(30.0))
+        line("one park with its trajectory", _median_call(park_traj, 5, repeat), 25)
+    line("one moveoff (car, space ahead 1.8), no trajectory",
+         _median_call(lambda: parking.plan_moveoff(car, space_ahead=1.8, curve="auto"), 10, repeat), 15)
+    try:
+        from ffplan.manoeuvres.lanechange import plan_lanechange
+        line("one lane change (car, 25 m/s)", _median_call(lambda: plan_lanechange(car, speed=25.0), 10, repeat), 15)
+    except (ImportError, TypeError) as exc:  # the signature may differ
+        print(f"lane change: not measured ({exc})")
+
+    rng = np.random.default_rng(12)
+    n = 2048
+    gaps = rng.uniform(4.5, 9.0, n)
+    offsets = rng.uniform(1.5, 3.0, n)
+
+    def rows():
+        return parking.park_rows(wheelbase=2.4, front_overhang=0.6, rear_overhang=0.8, width=1.6,
+                                 max_steer=np.radians(40.0), parked_width=1.6, parked_length=3.8,
+                                 offset=offsets, gap=gaps, clearance=0.05)
+    line(f"a park row in a {n}-row chunk (park_rows, curve auto)", _median_call(rows, 1, repeat) / n, 0.25)
+    Y = rng.uniform(0.5, 4.0, 100_000)
+    L = rng.uniform(0.5, 7.0, 100_000)
+    phi = np.radians(rng.uniform(20.0, 45.0, 100_000))
+    per = _median_call(lambda: x_min_array("quintic", L, Y, phi), 1, repeat) / Y.size
+    print(f"{'the quintic X_min per row (x_min_array, 100k rows)':<58} {per * 1e6:8.3f} us {'':>9} {'<= 1 us'}"
+          f"{' ok' if per <= 1e-6 else ' MISSED'}")
+
+    # batch streaming: ffplan batch of 100k distinct xmin rows against the csv module alone
+    pyrng = random.Random(20261214)
+    with tempfile.TemporaryDirectory() as tmp:
+        root = Path(tmp)
+        jobs = root / "xmin.csv"
+        with jobs.open("w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["command", "vehicle", "curve", "offset"])
+            for _ in range(100_000):
+                w.writerow(["xmin", pyrng.choice(("car", "truck", "robot")), pyrng.choice(("quintic", "cubic", "cosine")),
+                            f"{pyrng.uniform(0.5, 4.0):.9f}"])
+        out = root / "out.csv"
+        exe = ffplan_exe()
+        t_batch = statistics.median(wall([*exe, "batch", str(jobs), "--jobs", "1", "-o", str(out)], tmp)
+                                    for _ in range(max(3, repeat // 2)))
+        columns = len(next(csv.reader(out.open())))
+
+        def bare(width: int):
+            """Read, parse (the offset as a float) and write ``width`` columns per row with the csv module."""
+            buf = io.StringIO()
+            w = csv.writer(buf)
+            with jobs.open(newline="") as f:
+                r = csv.reader(f)
+                next(r)
+                for row in r:
+                    value = float(row[3])
+                    cells = [*row, *(repr(value) for _ in range(5))]
+                    w.writerow(cells + [""] * (width - len(cells)))
+        t_bare9 = statistics.median(timeit_once(lambda: bare(9)) for _ in range(3))
+        t_bare = statistics.median(timeit_once(lambda: bare(columns)) for _ in range(3))
+        print(f"\n## ffplan batch of 100,000 distinct xmin rows, --jobs 1 (wall, start-up included)")
+        print(f"ffplan batch: {t_batch:.2f} s = {100_000 / t_batch:,.0f} rows/s (target >= 200,000)"
+              f"{' ok' if 100_000 / t_batch >= 200_000 else ' MISSED'}")
+        print(f"csv module alone, read + parse + write 9 columns: {t_bare9 * 10:.1f} us/row; "
+              f"all {columns} output columns: {t_bare * 10:.1f} us/row")
+        print(f"ratio ffplan batch / bare csv streaming of the same {columns} columns: {t_batch / t_bare:.2f} "
+              f"(the issue's bound is on the batch's own I/O share: <= 2)")
+
+def timeit_once(func) -> float:
+    start = time.perf_counter()
+    func()
+    return time.perf_counter() - start
+
+
+@section("startup12")
+def startup12(args: argparse.Namespace) -> None:
+    """Issue 12: cold starts of park --json, xmin and --help against the import baseline."""
+    exe = ffplan_exe()
+    commands = {
+        "baseline: python -c 'import numpy, typer, rich, yaml'": [sys.executable, "-c", "import numpy, typer, rich, yaml"],
+        "ffplan park --gap 6.2 --json": [*exe, "park", "--gap", "6.2", "--json"],
+        "ffplan xmin": [*exe, "xmin"],
+        "ffplan --help": [*exe, "--help"],
+    }
+    medians = cold_start(commands, args.repeat)
+    names = list(commands)
+    report("Cold start (issue 12)", medians, names[0], {names[1]: 1.3, names[2]: 1.1, names[3]: 1.1})
+
+
 def main() -> None:
     if sys.argv[1:2] == ["_memory"]:
         _measure_memory(sys.argv[2:])

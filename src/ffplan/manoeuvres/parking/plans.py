@@ -1,0 +1,288 @@
+"""The plan objects of one park or one move-off: route, obstacles, clearances and the JSON answer."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ffplan.curves import Curve, ParallelTransfer, get_curve
+from ffplan.errors import FieldError
+from ffplan.footprint import Rect, body_corners
+from ffplan.manoeuvres.geometry import CURVE_CODES
+from ffplan.manoeuvres.parking.limits import CurveLimits
+from ffplan.manoeuvres.parking.rows import AUTO, Rows, moveoff_rows, park_rows
+from ffplan.route import Leg, Route
+from ffplan.vehicle import Vehicle
+
+#: Depth of the pavement drawn (and reported as a rectangle) beyond the kerb line, m.
+KERB_DEPTH = 0.3
+
+
+def _json_value(value: object) -> object:
+    if isinstance(value, (np.floating, float)):
+        number = float(value)
+        return None if math.isnan(number) else number
+    if isinstance(value, np.bool_):
+        return bool(value)
+    return value
+
+
+def _row(rows: Rows, i: int = 0) -> dict[str, object]:
+    return {k: _json_value(a[i]) for k, a in rows.columns.items()}
+
+
+@dataclass(frozen=True)
+class Clearances:
+    """Shortest distances from the body to each obstacle over the manoeuvre, m (negative: overlap)."""
+
+    by_name: dict[str, float]
+    worst_name: str | None
+    worst_u: float | None  # where along the leg (0 start, 1 end) the smallest clearance occurs
+
+
+@dataclass(frozen=True)
+class _Plan:
+    """Common to the plans: the row of answers, the curves' limits, the route and the obstacles."""
+
+    vehicle: Vehicle
+    parked: Vehicle
+    values: dict[str, object]
+    limits: tuple[CurveLimits, ...]
+    route: Route
+    obstacles: tuple[Rect, ...]
+    clearances: Clearances
+    motion: dict[str, object] = field(default_factory=dict)
+
+    @property
+    def feasible(self) -> bool:
+        return bool(self.values["feasible"])
+
+    @property
+    def reason(self) -> str:
+        return str(self.values["reason"])
+
+    @property
+    def curve(self) -> Curve:
+        return get_curve(str(self.values["curve"]))
+
+    @property
+    def chosen(self) -> CurveLimits:
+        return next(lim for lim in self.limits if lim.curve is self.curve)
+
+    @property
+    def length(self) -> float:
+        return float(self.values["length"])
+
+    @property
+    def offset(self) -> float:
+        return float(self.values["offset"])
+
+    @property
+    def clearance(self) -> float:
+        return float(self.values["clearance"])
+
+    def as_dict(self) -> dict[str, object]:
+        return {
+            "feasible": self.feasible,
+            "reason": self.reason,
+            "vehicle": self.vehicle.name,
+            "parked_vehicle": self.parked.name,
+            **{k: v for k, v in self.values.items() if k not in ("feasible", "reason")},
+            "obstacles": [r.as_dict() for r in self.obstacles],
+            "curves": [lim.as_dict() for lim in self.limits],
+            **self.motion,
+        }
+
+
+class ParkPlan(_Plan):
+    """The answer to "can this vehicle park in this gap, and how" (see the module docstring for terms).
+
+    ``route`` is the reverse transfer in the scene frame; ``obstacles`` the
+    parked cars (and kerb) in that frame; ``limits`` every curve considered.
+    """
+
+    @property
+    def gap(self) -> float:
+        return float(self.values["gap"])
+
+    @property
+    def start_offset(self) -> float:
+        return float(self.values["start_offset"])
+
+    @property
+    def start_window(self) -> tuple[float, float]:
+        return float(self.values["start_offset_min"]), float(self.values["start_offset_max"])
+
+
+class MoveOffPlan(_Plan):
+    """Moving off forwards from behind a parked car (Fig. 12), the time reverse of a park.
+
+    Frame: the origin at the start position of the rear-axle midpoint, x
+    forwards, y towards the road; the transfer goes from (0, 0) to (X, Y).
+    The car ahead spans x ≥ L + TF + space_ahead; the kerb is on the right (−y).
+    """
+
+
+def _vehicle_rows(vehicle: Vehicle, parked: Vehicle) -> dict[str, float]:
+    return dict(wheelbase=vehicle.wheelbase, front_overhang=vehicle.front_overhang,
+                rear_overhang=vehicle.rear_overhang, width=vehicle.width, max_steer=vehicle.max_steer,
+                parked_width=parked.width, parked_length=parked.length)
+
+
+def _curve_code(curve: str | Curve) -> int:
+    if not isinstance(curve, Curve) and str(curve).lower() == "auto":
+        return AUTO
+    return CURVE_CODES.index(get_curve(curve))
+
+
+def _nan(value: float | None) -> float:
+    return np.nan if value is None else value
+
+
+def _check_inputs(**values: float | None) -> None:
+    positive = ("gap", "offset", "length", "space_ahead")
+    non_negative = ("clearance", "kerb", "space_behind")
+    for name, value in values.items():
+        if value is None:
+            continue
+        if not math.isfinite(value):
+            raise FieldError(name, f"must be a finite number of metres, got {value!r}")
+        if name in positive and value <= 0:
+            raise FieldError(name, f"must be a positive number of metres, got {value!r}")
+        if name in non_negative and value < 0:
+            raise FieldError(name, f"must be a number of metres >= 0, got {value!r}")
+
+
+def _worst(rows: Rows, names: list[str]) -> tuple[str | None, float | None]:
+    k = int(rows.worst_obstacle[0])
+    return (names[k], float(rows.worst_u[0])) if k < len(names) else (None, None)
+
+
+def plan_park(
+    vehicle: Vehicle,
+    gap: float,
+    *,
+    curve: str | Curve = "auto",
+    offset: float | None = None,
+    start: float | None = None,
+    length: float | None = None,
+    clearance: float = 0.05,
+    kerb: float | None = None,
+    parked: Vehicle | None = None,
+) -> ParkPlan:
+    """Plan a reverse park into ``gap`` (Fig. 8): curve, length, start, clearances, or why not.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    gap : float
+        Δx2, from car 1's rear edge to car 2's front edge, m.
+    curve : str or Curve
+        ``auto`` (the usable curve with the shortest gap_min; continuous
+        steering on ties), or a curve name.
+    offset : float, optional
+        Y, m (default: the vehicle's).
+    start : float, optional
+        Δx1, m (default: the middle of the feasible window).
+    length : float, optional
+        X, m (default: X_min, or longer where that is better).
+    clearance : float
+        c, kept to car 1, car 2 and the kerb, m (eq. 29's 0.05 by default).
+    kerb : float, optional
+        Distance of the kerb beyond the parked cars' kerb-side edge, m.
+    parked : Vehicle, optional
+        The parked cars (default: the same as ``vehicle``).
+    """
+    parked = vehicle if parked is None else parked
+    offset = vehicle.offset if offset is None else offset
+    _check_inputs(gap=gap, offset=offset, start=start, length=length, clearance=clearance, kerb=kerb)
+    rows = park_rows(**_vehicle_rows(vehicle, parked), offset=offset, gap=gap, clearance=clearance, kerb=_nan(kerb),
+                     start=_nan(start), length=_nan(length), curve=_curve_code(curve))
+    values = _row(rows)
+    limits = tuple(rows.limits_of(0))
+    chosen = get_curve(str(values["curve"]))
+    X, at = float(values["length"]), float(values["start_offset"])
+    route = Route([Leg(ParallelTransfer(chosen, X, offset), reverse=True, label="reverse transfer")])
+    extent = (at - parked.length - vehicle.length, at + gap + parked.length + vehicle.length)
+    obstacles = _parked_rects(vehicle, parked, offset, at, gap, kerb, extent)
+    names = [r.name for r in obstacles]
+    by_name = {"car1": values["clearance_car1"], "car2": values["clearance_car2"]}
+    if kerb is not None:
+        by_name["kerb"] = values["clearance_kerb"]
+    worst_name, worst_u = _worst(rows, names)
+    if worst_name == "kerb":
+        worst_u = _highest_point_u(route.legs[0], vehicle)
+    return ParkPlan(vehicle, parked, values, limits, route, tuple(obstacles), Clearances(by_name, worst_name, worst_u))
+
+
+def _highest_point_u(leg: Leg, vehicle: Vehicle) -> float:
+    """Where along the leg the body reaches highest (towards the kerb of a park), u in [0, 1]."""
+    u = np.linspace(0.0, 1.0, 2001)
+    x, y, heading = leg.poses(leg.shape.x_start + (leg.shape.x_end - leg.shape.x_start) * u)
+    top = body_corners(vehicle, x, y, heading)[..., 1].max(axis=-1)
+    return float(u[int(np.argmax(top))])
+
+
+def _parked_rects(vehicle: Vehicle, parked: Vehicle, offset: float, car1_rear: float, gap: float,
+                  kerb: float | None, extent: tuple[float, float]) -> list[Rect]:
+    top = offset + 0.5 * vehicle.width
+    bottom = top - parked.width
+    rects = [
+        Rect("car1", car1_rear - parked.length, car1_rear, bottom, top),
+        Rect("car2", car1_rear + gap, car1_rear + gap + parked.length, bottom, top),
+    ]
+    if kerb is not None:
+        rects.append(Rect("kerb", extent[0], extent[1], top + kerb, top + kerb + KERB_DEPTH))
+    return rects
+
+
+def plan_moveoff(
+    vehicle: Vehicle,
+    *,
+    space_ahead: float | None = None,
+    space_behind: float | None = None,
+    curve: str | Curve = "quintic",
+    offset: float | None = None,
+    length: float | None = None,
+    clearance: float = 0.05,
+    kerb: float | None = None,
+    parked: Vehicle | None = None,
+) -> MoveOffPlan:
+    """Plan moving off from behind a parked car (Fig. 12); quintic by default, as the paper advises.
+
+    Without ``space_ahead``, the answer is the space needed (``exit_gap_min``).
+    ``space_behind`` places a car behind (none when not given).
+    """
+    parked = vehicle if parked is None else parked
+    offset = vehicle.offset if offset is None else offset
+    _check_inputs(space_ahead=space_ahead, space_behind=space_behind, offset=offset, length=length,
+                  clearance=clearance, kerb=kerb)
+    rows = moveoff_rows(**_vehicle_rows(vehicle, parked), offset=offset, clearance=clearance,
+                        space_ahead=_nan(space_ahead), space_behind=_nan(space_behind), kerb=_nan(kerb),
+                        length=_nan(length), curve=_curve_code(curve))
+    values = _row(rows)
+    limits = tuple(rows.limits_of(0))
+    chosen = get_curve(str(values["curve"]))
+    X = float(values["length"])
+    route = Route([Leg(ParallelTransfer(chosen, X, offset), label="forward transfer")])
+    ahead = float(values["exit_gap_min"]) if space_ahead is None else space_ahead
+    front = vehicle.front_reach + ahead
+    kerb_side = -0.5 * vehicle.width
+    obstacles = [Rect("car_ahead", front, front + parked.length, kerb_side, kerb_side + parked.width)]
+    by_name = {"car_ahead": values["clearance_ahead"]}
+    names = ["car_ahead", "car_behind", "kerb"]
+    if space_behind is not None:
+        rear = -vehicle.rear_overhang - space_behind
+        obstacles.append(Rect("car_behind", rear - parked.length, rear, kerb_side, kerb_side + parked.width))
+        by_name["car_behind"] = values["clearance_behind"]
+    if kerb is not None:
+        obstacles.append(Rect("kerb", -vehicle.length - parked.length, front + parked.length + vehicle.length,
+                              kerb_side - kerb - KERB_DEPTH, kerb_side - kerb))
+        by_name["kerb"] = values["clearance_kerb"]
+    worst_name, worst_u = _worst(rows, names)
+    if worst_name == "kerb":
+        worst_u = 1.0 - _highest_point_u(Leg(ParallelTransfer(chosen, X, offset), reverse=True), vehicle)
+    return MoveOffPlan(vehicle, parked, values, limits, route, tuple(obstacles),
+                       Clearances(by_name, worst_name, worst_u))

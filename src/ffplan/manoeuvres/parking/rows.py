@@ -188,6 +188,47 @@ def _beside(v: dict[str, FloatArray]) -> NDArray[np.bool_]:
     return v["Y"] - v["Wp"] >= v["c"] - 1e-9
 
 
+def _scene(v: dict[str, FloatArray], pick: dict[str, FloatArray], codes_chosen: NDArray[np.int_],
+           car1_rear: FloatArray, car2_front: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Clearances of the chosen transfers to the parked cars: car 1 ending at ``car1_rear``, car 2 starting at
+    ``car2_front`` (parking frame, m). Returns (distance, u), shape (R, 2)."""
+    geometry = TransferGeometry(codes_chosen, pick["length"], v["Y"], v["L"], v["TF"], v["TB"], v["W"], v["Wp"])
+    ya, yb = geometry.strip_low, geometry.strip_high
+    boxes = np.stack([
+        np.stack([car1_rear - v["TLp"], car1_rear, ya, yb], axis=-1),
+        np.stack([car2_front, car2_front + v["TLp"], ya, yb], axis=-1),
+    ], axis=1)
+    return _clearance_rows(geometry, boxes)
+
+
+def _first_reason(v: dict[str, FloatArray], pick: dict[str, FloatArray], beside: NDArray[np.bool_], i: int,
+                  name: str, which: str) -> str | None:
+    """The reason shared by park and moveoff when row ``i`` fails before its spaces matter: the pose
+    beside the parked line, the steering limit, the kerb (None when none of them fails)."""
+    if not beside[i]:
+        return _beside_words(v, i, which)
+    if not pick["steer_ok"][i]:
+        return _steer_reason(name, pick["length"][i], pick["peak_steer"][i], v["phi"][i], pick["x_min"][i])
+    if not pick["kerb_ok"][i]:
+        return _kerb_words(name, pick["length"][i], pick["kerb_swing"][i], v["kerb"][i], v["c"][i])
+    return None
+
+
+def _worst_obstacle(dist: FloatArray, where: FloatArray, kerb_clear: FloatArray,
+                    backwards: bool) -> tuple[NDArray[np.int_], FloatArray]:
+    """Where the smallest clearance is, for the picture: car 1 (0), car 2 (1), then the kerb (2, at the body's
+    highest point); u along the command's leg (``backwards``: it runs the parking path backwards)."""
+    R = dist.shape[0]
+    present = np.where(np.isnan(dist), np.inf, dist)
+    worst = np.argmin(present, axis=1)
+    worst_value = present[np.arange(R), worst]
+    worst_u = where[np.arange(R), worst]
+    if backwards:
+        worst_u = 1.0 - worst_u
+    worst = np.where(~np.isnan(kerb_clear) & (kerb_clear < worst_value), 2, worst)
+    return worst, worst_u
+
+
 def park_rows(
     *,
     wheelbase: ArrayLike,
@@ -228,23 +269,14 @@ def park_rows(
     codes_chosen = pair_code[chosen]
     names = [CURVE_CODES[k].name for k in codes_chosen]
     # clearances of the plan: to car 1 and car 2 exactly; to the kerb line from the body's highest point
-    geometry = TransferGeometry(codes_chosen, pick["length"], v["Y"], v["L"], v["TF"], v["TB"], v["W"], v["Wp"])
-    ya, yb = geometry.strip_low, geometry.strip_high
-    boxes = np.stack([
-        np.stack([start_at - v["TLp"], start_at, ya, yb], axis=-1),
-        np.stack([start_at + gap, start_at + gap + v["TLp"], ya, yb], axis=-1),
-    ], axis=1)
-    dist, where = _clearance_rows(geometry, boxes)
+    dist, where = _scene(v, pick, codes_chosen, start_at, start_at + gap)
     kerb_clear = pick["kerb_clearance"]
     reasons = []
     for i in range(R):
         name = names[i]
-        if not beside[i]:
-            reasons.append(_beside_words(v, i, "start"))
-        elif not pick["steer_ok"][i]:
-            reasons.append(_steer_reason(name, pick["length"][i], pick["peak_steer"][i], v["phi"][i], pick["x_min"][i]))
-        elif not pick["kerb_ok"][i]:
-            reasons.append(_kerb_words(name, pick["length"][i], pick["kerb_swing"][i], v["kerb"][i], c[i]))
+        first = _first_reason(v, pick, beside, i, name, "start")
+        if first is not None:
+            reasons.append(first)
         elif not feasible[i]:
             d = _digits(pick["gap_min"][i] - gap[i])
             reasons.append(f"gap {_m(gap[i], d)} m is {_m(pick['gap_min'][i] - gap[i], d)} m short of the "
@@ -286,12 +318,7 @@ def park_rows(
         "road_sweep": pick["road_sweep"],
         "kerb_swing": pick["kerb_swing"],
     }
-    # where the smallest clearance is, for the picture: car 1, car 2, then the kerb (at the body's highest point)
-    worst = np.argmin(dist, axis=1)
-    worst_u = where[np.arange(R), worst]
-    worst_value = dist[np.arange(R), worst]
-    kerb_worse = ~np.isnan(kerb_clear) & (kerb_clear < worst_value)
-    worst = np.where(kerb_worse, 2, worst)
+    worst, worst_u = _worst_obstacle(dist, where, kerb_clear, backwards=False)
     return Rows(columns, pair_row, pair_code, lim, chosen, worst, worst_u)
 
 
@@ -335,27 +362,16 @@ def moveoff_rows(
     codes_chosen = pair_code[chosen]
     names = [CURVE_CODES[k].name for k in codes_chosen]
     X = pick["length"]
-    geometry = TransferGeometry(codes_chosen, X, v["Y"], v["L"], v["TF"], v["TB"], v["W"], v["Wp"])
-    ya, yb = geometry.strip_low, geometry.strip_high
     ahead_used = np.where(np.isnan(D), pick["exit_gap_min"], D)
-    car1_rear = X - v["L"] - v["TF"] - ahead_used
     behind_used = np.where(np.isnan(B), 1e6, B)  # no car behind: far away
-    car2_front = X + v["TB"] + behind_used
-    boxes = np.stack([
-        np.stack([car1_rear - v["TLp"], car1_rear, ya, yb], axis=-1),
-        np.stack([car2_front, car2_front + v["TLp"], ya, yb], axis=-1),
-    ], axis=1)
-    dist, where = _clearance_rows(geometry, boxes)
+    dist, where = _scene(v, pick, codes_chosen, X - v["L"] - v["TF"] - ahead_used, X + v["TB"] + behind_used)
     dist[:, 1] = np.where(np.isnan(B), np.nan, dist[:, 1])
     reasons = []
     for i in range(R):
         name = names[i]
-        if not beside[i]:
-            reasons.append(_beside_words(v, i, "end"))
-        elif not pick["steer_ok"][i]:
-            reasons.append(_steer_reason(name, X[i], pick["peak_steer"][i], v["phi"][i], pick["x_min"][i]))
-        elif not pick["kerb_ok"][i]:
-            reasons.append(_kerb_words(name, X[i], pick["kerb_swing"][i], v["kerb"][i], c[i]))
+        first = _first_reason(v, pick, beside, i, name, "end")
+        if first is not None:
+            reasons.append(first)
         elif not ok_ahead[i]:
             d = _digits(pick["exit_gap_min"][i] - D[i])
             reasons.append(f"space ahead {_m(D[i], d)} m is {_m(pick['exit_gap_min'][i] - D[i], d)} m short of the "
@@ -392,10 +408,5 @@ def moveoff_rows(
         "road_sweep": pick["road_sweep"],
         "kerb_swing": pick["kerb_swing"],
     }
-    present = np.where(np.isnan(dist), np.inf, dist)
-    worst = np.argmin(present, axis=1)
-    worst_value = present[np.arange(R), worst]
-    worst_u = 1.0 - where[np.arange(R), worst]  # the move-off leg runs the parking path backwards
-    kerb_clear = pick["kerb_clearance"]
-    worst = np.where(~np.isnan(kerb_clear) & (kerb_clear < worst_value), 2, worst)
+    worst, worst_u = _worst_obstacle(dist, where, pick["kerb_clearance"], backwards=True)
     return Rows(columns, pair_row, pair_code, lim, chosen, worst, worst_u)

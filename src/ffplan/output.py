@@ -23,26 +23,9 @@ from typing import IO, Any
 import numpy as np
 
 from ffplan.errors import InputError
+from ffplan.jsonable import to_jsonable
 
 __all__ = ["to_jsonable", "dumps_json", "atomic_writer", "write_text", "csv_text", "write_csv", "fmt"]
-
-
-def to_jsonable(value: Any) -> Any:
-    """Convert numpy scalars and arrays, tuples and non-finite floats (to None) for JSON."""
-    if isinstance(value, Mapping):
-        return {str(k): to_jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [to_jsonable(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return [to_jsonable(v) for v in value.tolist()]
-    if isinstance(value, (bool, np.bool_)):
-        return bool(value)
-    if isinstance(value, (int, np.integer)):
-        return int(value)
-    if isinstance(value, (float, np.floating)):
-        number = float(value)
-        return number if math.isfinite(number) else None
-    return value
 
 
 def dumps_json(value: Any, *, indent: int | None = 2) -> str:

@@ -1,7 +1,7 @@
 """The batch entries of ``xmin``, ``park`` and ``moveoff``: vectorised over rows.
 
 Each answer function maps the options exactly as the command line does
-(:mod:`ffplan.cli.core`, :mod:`ffplan.cli.parking`) and calls the same row
+(the commands of :mod:`ffplan.cli`) and calls the same row
 functions as the one-case planners (``x_min_array``, ``park_rows``,
 ``moveoff_rows``), so a batch row holds the numbers of the single command's
 ``--json`` output.
@@ -16,6 +16,7 @@ import math
 
 import numpy as np
 
+from ffplan import defaults
 from ffplan.batch.registry import (
     Cases,
     Command,
@@ -31,21 +32,24 @@ __all__ = ["VEHICLE", "OFFSET", "MAX_STEER", "VEHICLES_DIR", "CLEARANCE", "KERB"
            "MOTION", "XMIN", "PARK", "MOVEOFF", "LANECHANGE", "OVERTAKE", "SHIFT", "CONNECT"]
 
 # Options shared by several commands (the same names and rules as the command line's).
-VEHICLE = Option("vehicle", "vehicle", default="car", help="profile name or YAML file (default car)")
+VEHICLE = Option("vehicle", "vehicle", default=defaults.VEHICLE,
+                 help=f"profile name or YAML file (default {defaults.VEHICLE})")
 OFFSET = Option("offset", "length", help="lateral offset Y, m (default: the profile's)")
 MAX_STEER = Option("max_steer", "angle", help="steering limit, degrees in (0, 90) (default: the profile's)")
 VEHICLES_DIR = Option("vehicles_dir", "directory",
                       help="directory of profiles for this row (default: ffplan batch --vehicles-dir, or $FFPLAN_VEHICLES)")
-CLEARANCE = Option("clearance", "distance", default=0.05, help="clearance kept to every obstacle, m (default 0.05)")
+CLEARANCE = Option("clearance", "distance", default=defaults.CLEARANCE,
+                   help=f"clearance kept to every obstacle, m (default {defaults.CLEARANCE:g})")
 KERB = Option("kerb", "distance", help="kerb beyond the parked cars' kerb-side edge, m (default: none)")
 LENGTH = Option("length", "length", help="transfer length X, m (default: X_min or longer where better)")
 PARKED_VEHICLE = Option("parked_vehicle", "vehicle", help="profile of the parked cars (default: the vehicle)")
 
-# The trajectory options of the manoeuvres from rest (ffplan.cli.motion). A park or moveoff row gets its
+# The trajectory options of the manoeuvres from rest (ffplan.motion). A park or moveoff row gets its
 # trajectory figures only when it gives one of them: a trajectory costs ~1 ms, five park rows' worth.
-SPEED = Option("speed", "speed", help="speed limit along the path, m/s (default 1.0)")
-ACCEL = Option("accel", "limit", help="acceleration limit, m/s², inf for none (default 0.5)")
-STEER_RATE = Option("steer_rate", "limit", help="steering-rate limit, deg/s, inf for none (default 30)")
+SPEED = Option("speed", "speed", help=f"speed limit along the path, m/s (default {defaults.SPEED:.1f})")
+ACCEL = Option("accel", "limit", help=f"acceleration limit, m/s², inf for none (default {defaults.ACCEL:g})")
+STEER_RATE = Option("steer_rate", "limit",
+                    help=f"steering-rate limit, deg/s, inf for none (default {defaults.STEER_RATE_DEG_S:g})")
 MOTION = (SPEED, ACCEL, STEER_RATE)
 #: The scalar trajectory figures merged into every manoeuvre's --json (Trajectory.summary without its list).
 MOTION_RESULTS = (
@@ -101,7 +105,7 @@ XMIN = register(Command(
     summary="X_min of one curve for a vehicle and offset (paper §4.2)",
     options=(
         VEHICLE,
-        Option("curve", "curve", default="quintic",
+        Option("curve", "curve", default=defaults.XMIN_CURVE,
                help="quintic (default), cubic, cosine or triangular; one curve per row"),
         OFFSET,
         MAX_STEER,
@@ -142,7 +146,7 @@ def _with_names(rows, scene) -> CommandOutput:
 
 def _limits(cases: Cases, i: int) -> dict[str, float]:
     """The trajectory limits of row i as the command line takes them (its defaults where not given)."""
-    from ffplan.cli.motion import DEFAULT_ACCEL, DEFAULT_SPEED, DEFAULT_STEER_RATE_DEG_S
+    from ffplan.motion import DEFAULT_ACCEL, DEFAULT_SPEED, DEFAULT_STEER_RATE_DEG_S
 
     def given(name: str, default: float) -> float:
         value = float(cases[name][i])
@@ -154,7 +158,7 @@ def _limits(cases: Cases, i: int) -> dict[str, float]:
 
 def _motion(cases: Cases, output: CommandOutput, reverse: bool) -> CommandOutput:
     """Add the trajectory figures to the rows that give a trajectory option (the others leave them empty)."""
-    from ffplan.cli.motion import motion_report
+    from ffplan.motion import motion_report
     from ffplan.curves import ParallelTransfer, get_curve
     from ffplan.route import Leg, Route
 
@@ -194,7 +198,7 @@ PARK = register(Command(
     options=(
         VEHICLE,
         Option("gap", "length", required=True, help="the space from car 1's rear to car 2's front, m (required)"),
-        Option("curve", "curve", default="auto", auto=True, help="auto (default) or a curve"),
+        Option("curve", "curve", default=defaults.PARK_CURVE, auto=True, help="auto (default) or a curve"),
         OFFSET,
         Option("start", "coordinate", help="start offset, m (default: the middle of the feasible window)"),
         LENGTH,
@@ -230,7 +234,8 @@ MOVEOFF = register(Command(
         VEHICLE,
         Option("space_ahead", "length", help="space to the car ahead, m (default: report the space needed)"),
         Option("space_behind", "distance", help="space to a car behind, m (default: none)"),
-        Option("curve", "curve", default="quintic", auto=True, help="quintic (default), another curve, or auto"),
+        Option("curve", "curve", default=defaults.MOVEOFF_CURVE, auto=True,
+               help="quintic (default), another curve, or auto"),
         OFFSET,
         LENGTH,
         CLEARANCE,
@@ -250,12 +255,12 @@ MOVEOFF = register(Command(
 
 # --------------------------------------------------------------------------- issue 4: one case at a time
 # The planners of lane change, overtaking, shift and connect answer one case; row_by_row maps them over the
-# rows, with the options converted exactly as ffplan.cli.manoeuvres converts the command line's.
+# rows, with the options converted exactly as the command line converts its own.
 
 
 def _rate_limits(accel: float | None, steer_rate: float | None, default: bool = True) -> dict[str, float | None]:
     """Command-line limits (m/s², deg/s; inf: none) → the planners' (m/s², rad/s or None)."""
-    from ffplan.cli.motion import DEFAULT_ACCEL, DEFAULT_STEER_RATE_DEG_S, limits
+    from ffplan.motion import DEFAULT_ACCEL, DEFAULT_STEER_RATE_DEG_S, limits
 
     a, r = limits(DEFAULT_ACCEL if accel is None else accel,
                   DEFAULT_STEER_RATE_DEG_S if steer_rate is None else steer_rate)
@@ -288,7 +293,7 @@ def _overtake(vehicle, obstacle_length, obstacle_width, offset, speed, obstacle_
 
 
 def _shift(vehicle, offset, space_ahead, space_behind, advance, curve, max_steer, speed, accel, steer_rate):
-    from ffplan.cli.motion import DEFAULT_SPEED
+    from ffplan.motion import DEFAULT_SPEED
     from ffplan.manoeuvres.shift import plan_shift
 
     if max_steer is not None:
@@ -298,7 +303,7 @@ def _shift(vehicle, offset, space_ahead, space_behind, advance, curve, max_steer
 
 
 def _connect(vehicle, **options):
-    from ffplan.cli.motion import DEFAULT_SPEED
+    from ffplan.motion import DEFAULT_SPEED
     from ffplan.manoeuvres.connect import plan_connect
 
     if options["max_steer"] is not None:
@@ -309,10 +314,13 @@ def _connect(vehicle, **options):
                         **_rate_limits(options["accel"], options["steer_rate"]))
 
 
-MAX_STEER_IN_MOTION = Option("max_steer", "angle", default=15.0,
-                             help="steering limit in motion, degrees (default 15, §4.4; capped at the vehicle's)")
-MAX_LAT_ACCEL = Option("max_lat_accel", "limit", default=2.0, help="lateral acceleration limit, m/s², inf for none (default 2)")
-ACCEL_IN_MOTION = Option("accel", "limit", default=None, help="acceleration limit, m/s², inf for none (default 0.5)")
+MAX_STEER_IN_MOTION = Option("max_steer", "angle", default=defaults.MAX_STEER_IN_MOTION_DEG,
+                             help=f"steering limit in motion, degrees (default {defaults.MAX_STEER_IN_MOTION_DEG:g}, "
+                                  "§4.4; capped at the vehicle's)")
+MAX_LAT_ACCEL = Option("max_lat_accel", "limit", default=defaults.MAX_LAT_ACCEL,
+                       help=f"lateral acceleration limit, m/s², inf for none (default {defaults.MAX_LAT_ACCEL:g})")
+ACCEL_IN_MOTION = Option("accel", "limit", default=None,
+                         help=f"acceleration limit, m/s², inf for none (default {defaults.ACCEL:g})")
 
 LANECHANGE = register(Command(
     name="lanechange",
@@ -320,7 +328,7 @@ LANECHANGE = register(Command(
     options=(
         VEHICLE,
         Option("speed", "speed", required=True, help="speed, m/s (required)"),
-        Option("lane_width", "length", default=3.5, help="lane width Y, m (default 3.5)"),
+        Option("lane_width", "length", default=defaults.LANE_WIDTH, help=f"lane width Y, m (default {defaults.LANE_WIDTH:g})"),
         MAX_LAT_ACCEL,
         MAX_STEER_IN_MOTION,
         Option("curve", "curve", default="quintic", help="quintic (default); cubic and cosine cannot be driven in motion"),
@@ -342,13 +350,16 @@ OVERTAKE = register(Command(
         VEHICLE,
         Option("obstacle_length", "length", required=True, help="length of the obstacle, m (required)"),
         Option("obstacle_width", "length", help="width of the obstacle, m (default: the vehicle's)"),
-        Option("offset", "length", default=3.5, help="lateral offset to the passing lane, m (default 3.5)"),
-        Option("speed", "speed", default=10.0, help="speed, m/s (default 10)"),
-        Option("obstacle_speed", "speed0", default=0.0, help="speed of the obstacle, m/s (default 0: stationary)"),
+        Option("offset", "length", default=defaults.OVERTAKE_OFFSET,
+               help=f"lateral offset to the passing lane, m (default {defaults.OVERTAKE_OFFSET:g})"),
+        Option("speed", "speed", default=defaults.OVERTAKE_SPEED, help=f"speed, m/s (default {defaults.OVERTAKE_SPEED:g})"),
+        Option("obstacle_speed", "speed0", default=defaults.OBSTACLE_SPEED, help="speed of the obstacle, m/s (default 0: stationary)"),
         MAX_STEER_IN_MOTION,
         MAX_LAT_ACCEL,
-        Option("clearance", "distance", default=0.5, help="clearance kept between the bodies, m (default 0.5)"),
-        Option("gap_ahead", "distance", default=1.0, help="gap past the obstacle before returning, m (default 1)"),
+        Option("clearance", "distance", default=defaults.OVERTAKE_CLEARANCE,
+               help=f"clearance kept between the bodies, m (default {defaults.OVERTAKE_CLEARANCE:g})"),
+        Option("gap_ahead", "distance", default=defaults.GAP_AHEAD,
+               help=f"gap past the obstacle before returning, m (default {defaults.GAP_AHEAD:g})"),
         ACCEL_IN_MOTION,
         STEER_RATE,
         VEHICLES_DIR,

@@ -53,6 +53,7 @@ from ffplan.batch.core import (
 )
 from ffplan.batch.registry import COMMANDS, is_empty
 from ffplan.errors import InputError
+from ffplan.jsonable import to_jsonable
 
 __all__ = ["FORMATS", "Chunk", "read_csv", "read_jsonl", "decode", "csv_header", "format_csv", "format_jsonl",
            "format_chunk"]
@@ -265,12 +266,7 @@ def format_csv(answers: Answers) -> str:
     return buffer.getvalue()
 
 
-def _json_value(value: object) -> object:
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, np.generic):
-        return _json_value(value.item())
-    return value
+_json_value = to_jsonable  # one JSON conversion (ffplan.jsonable)
 
 
 def format_jsonl(answers: Answers) -> str:

@@ -8,6 +8,7 @@ from typing import Annotated, Optional
 
 import typer
 
+from ffplan import defaults
 from ffplan.cli.app import app, fail
 from ffplan.cli.options import (
     CurveName,
@@ -28,7 +29,7 @@ from ffplan.errors import EXIT_INFEASIBLE
 
 @app.command(epilog="Example: ffplan xmin --vehicle truck --curve all --json")
 def xmin(
-    vehicle: VehicleOpt = "car",
+    vehicle: VehicleOpt = defaults.VEHICLE,
     curve: Annotated[
         CurveOrAll, typer.Option("--curve", "-c", case_sensitive=False, help="Fitting curve, or all three.")
     ] = CurveOrAll.all,
@@ -88,7 +89,7 @@ def path(
         typer.Option("--length", "-x", metavar="X", callback=positive_length, help="Transfer length X, m (default: X_min of the curve)."),
     ] = None,
     offset: OffsetOpt = None,
-    vehicle: VehicleOpt = "car",
+    vehicle: VehicleOpt = defaults.VEHICLE,
     max_steer: MaxSteerOpt = None,
     step: Annotated[
         float, typer.Option("--step", metavar="DS", callback=positive_length,
@@ -157,7 +158,7 @@ def plot(
     kind: Annotated[PlotKind, typer.Argument(case_sensitive=False, help="curves (Fig. 3), heading (Fig. 4), steering (Fig. 5) or k1k2 (Fig. 7).")],
     output: Annotated[Path, typer.Option("--output", "-o", metavar="FILE", callback=picture_file,
                                          help="Output file: .png, .svg or .pdf.")],
-    vehicle: VehicleOpt = "car",
+    vehicle: VehicleOpt = defaults.VEHICLE,
     length: Annotated[
         float, typer.Option("--length", "-x", metavar="X", callback=positive_length, help="Transfer length X, m (the paper's figures use 6).")
     ] = 6.0,

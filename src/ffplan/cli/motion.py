@@ -1,5 +1,8 @@
 """Command-line options and helpers for trajectories (paper §2, eq. 7), shared by every manoeuvre.
 
+The defaults and :func:`motion_report` live in the core (:mod:`ffplan.defaults`, :mod:`ffplan.motion`);
+they are re-exported here for the commands.
+
 Options, in command-line units::
 
     --speed V            speed limit along the path (cruise speed), m/s
@@ -30,11 +33,12 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Annotated, Any, Optional
+from typing import Annotated, Optional
 
 import typer
 
 from ffplan.cli.options import output_file
+from ffplan.motion import DEFAULT_ACCEL, DEFAULT_SPEED, DEFAULT_STEER_RATE_DEG_S, limits, motion_report, write_trajectory
 
 __all__ = [
     "DEFAULT_SPEED",
@@ -53,14 +57,6 @@ __all__ = [
     "motion_rows",
     "motion_table",
 ]
-
-#: Default speed limit for manoeuvres from rest, m/s.
-DEFAULT_SPEED = 1.0
-#: Default acceleration limit, m/s².
-DEFAULT_ACCEL = 0.5
-#: Default steering-rate limit of the road wheels, deg/s.
-DEFAULT_STEER_RATE_DEG_S = 30.0
-
 
 def speed_value(value: Optional[float]) -> Optional[float]:
     """Callback: a speed in m/s, positive and finite, within ffplan's range (1 mm/s to 1000 m/s)."""
@@ -134,62 +130,6 @@ TrajectoryOpt = Annotated[
         ),
     ),
 ]
-
-
-def limits(accel: float | None, steer_rate_deg_s: float | None) -> tuple[float | None, float | None]:
-    """Command-line limits (m/s², deg/s; inf or None: none) → core limits (m/s², rad/s or None)."""
-    a = None if accel is None or math.isinf(accel) else float(accel)
-    r = None if steer_rate_deg_s is None or math.isinf(steer_rate_deg_s) else math.radians(steer_rate_deg_s)
-    return a, r
-
-
-def write_trajectory(trajectory: Any, path: Path | str | None) -> None:
-    """Write ``trajectory.columns()`` as CSV to ``path`` (atomically); nothing when ``path`` is None."""
-    if path is None:
-        return
-    from ffplan.output import write_csv
-
-    write_csv(trajectory.columns(), path)
-
-
-def motion_report(
-    route: Any,
-    vehicle: Any,
-    speed: float,
-    accel: float | None,
-    steer_rate: float | None,
-    trajectory_path: Path | str | None = None,
-    **kw: Any,
-) -> dict[str, object]:
-    """Plan the trajectory along ``route``, write it when asked, and return its summary.
-
-    Parameters
-    ----------
-    route : ffplan.route.Route
-    vehicle : ffplan.vehicle.Vehicle
-    speed : float
-        m/s (the ``--speed`` value).
-    accel : float or None
-        m/s² as given by ``--accel`` (inf or None: instantaneous).
-    steer_rate : float or None
-        **deg/s** as given by ``--steer-rate`` (inf or None: no limit).
-    trajectory_path : path or None
-        The ``--trajectory`` file.
-    **kw
-        Passed to :func:`ffplan.trajectory.plan_trajectory` (``start_speed``,
-        ``end_speed``, ``start_steer``, ``end_steer``, ``step``).
-
-    Returns
-    -------
-    dict
-        :meth:`ffplan.trajectory.Trajectory.summary`, to merge into the command's JSON.
-    """
-    from ffplan.trajectory import plan_trajectory
-
-    a, r = limits(accel, steer_rate)
-    trajectory = plan_trajectory(route, vehicle, speed=speed, accel=a, steer_rate=r, **kw)
-    write_trajectory(trajectory, trajectory_path)
-    return trajectory.summary()
 
 
 def motion_rows(summary: dict[str, object]) -> list[tuple[str, str, str]]:

@@ -184,10 +184,9 @@ def test_registered_results_are_the_scalar_fields_of_the_single_commands_json():
     def scalars(data: dict) -> list[str]:
         return [k for k, v in data.items() if not isinstance(v, (list, dict))]
 
-    motion = sorted(MOTION_KEYS, key=PARK_RESULTS.index)  # merged by the command line after the plan's fields
-    assert [r.name for r in COMMANDS["park"].results] == scalars(plan_park(car, 6.2, kerb=0.3).as_dict()) + motion
-    assert [r.name for r in COMMANDS["moveoff"].results] == (
-        scalars(plan_moveoff(car, space_behind=1.0).as_dict()) + motion)
+    # the plans' as_dict ends with the trajectory's summary, as the command's --json does
+    assert [r.name for r in COMMANDS["park"].results] == scalars(plan_park(car, 6.2, kerb=0.3).as_dict())
+    assert [r.name for r in COMMANDS["moveoff"].results] == scalars(plan_moveoff(car, space_behind=1.0).as_dict())
     assert [r.name for r in COMMANDS["xmin"].results] == scalars(x_min_for(car, "quintic").as_dict())
 
 
@@ -735,8 +734,11 @@ def test_the_row_by_row_adapter_registers_a_one_case_planner(monkeypatch):
     adapted = run_jobs({"command": ["park1"] * 4, **cases}).columns()
     assert adapted["status"] == ["ok", "infeasible", "ok", "error"]
     assert adapted["error"][3] == "row 4: field 'gap': longer than any street here"
+    # a plan's as_dict carries its trajectory (default limits); a vectorised park row only when it gives limits
     for key in PARK_RESULTS:
-        assert adapted[key][:3] == vectorised[key][:3], key
+        if key not in MOTION_KEYS:
+            assert adapted[key][:3] == vectorised[key][:3], key
+    assert adapted["speed_limit"][:3] == [1.0, 1.0, 1.0] and vectorised["speed_limit"][:3] == [None, None, None]
 
 
 def test_columns_in_columns_out_and_the_text_formats_agree():

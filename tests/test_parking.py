@@ -49,7 +49,7 @@ def test_paper_corner_test_is_computed_as_eq_27_28(profile):
     for curve in CURVES:
         lim = limits_of(v, curve, 0.0)
         assert lim.start_offset_max_corner == pytest.approx(oracle.corner_test(dims(v), curve, lim.length, v.offset), abs=1e-7)
-        # for the paper's three vehicles corner P against corner Q is what binds (NOTES.md)
+        # for the paper's three vehicles corner P against corner Q is what binds
         assert lim.corner_test_binding is True
 
 
@@ -230,7 +230,7 @@ def test_moveoff_clearance_to_the_car_ahead_matches_the_parking_frame():
 def test_kerb_clearance_and_the_kerb_that_is_too_close():
     car = resolve_vehicle("car")
     lim = limits_of(car, "cosine", 0.05)
-    assert lim.kerb_swing > 0  # the kerb-side rear corner swings beyond the parked line (NOTES.md)
+    assert lim.kerb_swing > 0  # the kerb-side rear corner swings beyond the parked line
     plan = plan_park(car, 7.0, curve="cosine", kerb=0.3)
     assert plan.clearances.by_name["kerb"] == pytest.approx(0.3 - plan.chosen.kerb_swing, abs=1e-9)
     tight = plan_park(car, 7.0, curve="cosine", kerb=lim.kerb_swing + 0.04, length=lim.length)

@@ -114,7 +114,7 @@ def test_cosine_always_beats_cubic(profile):
 
 
 def test_quintic_peak_sits_where_eq_20_says():
-    """Eq. 20 returns k2 for the k1 at which the peak sits (NOTES: k2 = 2.4732 ↔ k1 = 0.17167)."""
+    """Eq. 20 returns k2 for the k1 at which the peak sits (recomputed: k2 = 2.4732 ↔ k1 = 0.17167)."""
     for k2 in (0.5, 1.0, 2.4732, 4.0, 10.0):
         k1 = float(QUINTIC.peak_u(1.0 / k2))
         assert 0 < k1 < 0.2114

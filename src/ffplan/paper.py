@@ -2,8 +2,8 @@
 
 Wang & Cartmell (1998), Table I: dimensions of the three typical vehicles and
 R_min, X_min, Δx1_max, Δx2_min, Δx3_min for φmax = 40° and the given Y, per
-curve (quintic, cubic, cosine = "triangular"). Known problems, recomputed in
-NOTES.md: the car's R_min (2.38) is a misprint for 2.860; the quintic X_min
+curve (quintic, cubic, cosine = "triangular"). Known problems, found by recomputing
+them: the car's R_min (2.38) is a misprint for 2.860; the quintic X_min
 values are 0.5-1 % above the exact threshold; the truck's cosine X_min (11.37)
 disagrees with eq. 23 (11.30); the printed Δx2_min equals X_min + TB − Δx1_max
 of the same column (no clearance term).
@@ -41,7 +41,7 @@ TABLE_ONE: dict[str, dict[str, object]] = {
     },
 }
 
-#: What NOTES.md found about the printed columns, for captions.
+#: What recomputing the printed columns shows, for captions.
 TABLE_ONE_NOTES: dict[str, str] = {
     "r_min": "car: printed 2.38 is a misprint (L / tan 40° = 2.860)",
     "x_min": "quintic: printed values sit 0.5-1 % above the exact threshold; truck cosine: eq. 23 gives 11.30, printed 11.37",

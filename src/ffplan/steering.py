@@ -162,6 +162,13 @@ class XMin:
     k1: float
     k2: float
 
+    def __repr__(self) -> str:
+        return (f"XMin({self.vehicle or 'vehicle'}, {self.curve.name}: X_min {self.x_min:.2f} m at Y {self.offset:.2f} m, "
+                f"φmax {self.max_steer_deg:g}°)")
+
+    def __float__(self) -> float:
+        return self.x_min
+
     @property
     def transfer(self) -> ParallelTransfer:
         """The transfer of length X_min."""

@@ -2,7 +2,7 @@
 
 For the three built-in vehicles and the three curves: R_min, Y, X_min,
 Δx1_max, Δx2_min and Δx3_min at X = X_min, with a chosen clearance (default
-0: the geometric limits; the paper's printed columns use none, NOTES.md).
+0: the geometric limits; the paper's printed columns use none).
 """
 
 from __future__ import annotations

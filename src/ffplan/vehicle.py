@@ -10,6 +10,7 @@ is given in degrees (``max_steer_deg``) and used in radians (``max_steer``).
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field, replace
 from numbers import Real
 
@@ -168,6 +169,18 @@ class Vehicle:
     def front_reach(self) -> float:
         """L + TF, the distance from the rear axle to the front bumper, m (eq. 24)."""
         return self.wheelbase + self.front_overhang
+
+    @classmethod
+    def from_yaml(cls, path: "str | os.PathLike[str]") -> "Vehicle":
+        """The vehicle of a YAML profile file (validated; :class:`~ffplan.errors.ProfileError` names the field).
+
+        >>> from ffplan.profiles import builtin_dir
+        >>> Vehicle.from_yaml(builtin_dir() / "truck.yaml").name
+        'truck'
+        """
+        from ffplan.profiles import load_profile
+
+        return load_profile(path)
 
     def with_overrides(self, *, offset: float | None = None, max_steer_deg: float | None = None) -> "Vehicle":
         """This vehicle with a different default offset Y and/or steering limit."""

@@ -17,6 +17,7 @@ from typing import Annotated, Any, Optional
 
 import typer
 
+from ffplan import defaults
 from ffplan.cli.app import app
 from ffplan.cli.motion import (
     DEFAULT_ACCEL,
@@ -50,7 +51,7 @@ from ffplan.cli.options import (
 from ffplan.errors import EXIT_INFEASIBLE, FieldError, OptionError
 
 #: Spacing of the path samples written by --csv, m.
-PATH_STEP = 0.05
+PATH_STEP = defaults.PATH_STEP
 
 
 def non_negative_speed(value: Optional[float]) -> Optional[float]:
@@ -97,7 +98,7 @@ def _path_columns(route: Any, vehicle: Any) -> dict[str, Any]:
 
 
 def _write_files(plan: Any, route: Any, vehicle: Any, csv: Path | None, trajectory: Path | None,
-                 png: Path | None, figure: str, columns: dict[str, Any] | None = None) -> None:
+                 png: Path | None, manoeuvre: str, columns: dict[str, Any] | None = None) -> None:
     from ffplan.output import write_csv
 
     if csv is not None:
@@ -118,9 +119,9 @@ def _write_files(plan: Any, route: Any, vehicle: Any, csv: Path | None, trajecto
             write_csv({k: [] for k in COLUMNS}, trajectory)
     if png is not None:
         from ffplan import plotting
-        from ffplan.plotting import manoeuvres
+        from ffplan.manoeuvres.registry import get
 
-        plotting.save_figure(getattr(manoeuvres, figure)(plan), png)
+        plotting.save_figure(get(manoeuvre).plot(plan), png)
 
 
 
@@ -158,16 +159,16 @@ def lanechange(
         float, typer.Option("--speed", metavar="V", callback=speed_value,
                             help="Speed of the vehicle, m/s, kept throughout.")
     ],
-    vehicle: VehicleOpt = "car",
+    vehicle: VehicleOpt = defaults.VEHICLE,
     lane_width: Annotated[
         float, typer.Option("--lane-width", metavar="Y", callback=positive_length,
                             help="Lane width: the lateral offset Y, m, to the left.")
-    ] = 3.5,
+    ] = defaults.LANE_WIDTH,
     max_lat_accel: Annotated[
         float, typer.Option("--max-lat-accel", metavar="A", callback=limit_value("m/s²"),
                             help="Lateral acceleration limit v²κ, m/s² (2 ≈ 0.2 g, comfortable); inf for none.")
-    ] = 2.0,
-    max_steer: MaxSteerInMotionOpt = 15.0,
+    ] = defaults.MAX_LAT_ACCEL,
+    max_steer: MaxSteerInMotionOpt = defaults.MAX_STEER_IN_MOTION_DEG,
     curve: Annotated[
         CurveName, typer.Option("--curve", "-c", case_sensitive=False,
                                 help="Fitting curve; only the quintic has continuous steering, as driving needs.")
@@ -197,7 +198,7 @@ def lanechange(
         max_steer_deg=max_steer, curve="cosine" if curve.value == "triangular" else curve.value,
         accel=a, steer_rate=r,
     )
-    _write_files(plan, plan.route, car, csv, trajectory, png, "lanechange_figure")
+    _write_files(plan, plan.route, car, csv, trajectory, png, "lanechange")
     data = plan.as_dict()
     choice = plan.choice
     rows = [
@@ -225,7 +226,7 @@ def overtake(
         float, typer.Option("--obstacle-length", metavar="LEN", callback=positive_length,
                             help="Length of the obstacle, m.")
     ],
-    vehicle: VehicleOpt = "car",
+    vehicle: VehicleOpt = defaults.VEHICLE,
     obstacle_width: Annotated[
         Optional[float], typer.Option("--obstacle-width", metavar="W", callback=positive_length,
                                       help="Width of the obstacle, m (default: the vehicle's width).")
@@ -233,28 +234,28 @@ def overtake(
     offset: Annotated[
         float, typer.Option("--offset", "-y", metavar="Y", callback=positive_length,
                             help="Lateral offset to the passing lane, m, to the left (a lane width).")
-    ] = 3.5,
+    ] = defaults.OVERTAKE_OFFSET,
     speed: Annotated[
         float, typer.Option("--speed", metavar="V", callback=speed_value,
                             help="Speed of the vehicle, m/s, kept throughout (default 36 km/h).")
-    ] = 10.0,
+    ] = defaults.OVERTAKE_SPEED,
     obstacle_speed: Annotated[
         float, typer.Option("--obstacle-speed", metavar="VO", callback=non_negative_speed,
                             help="Speed of the obstacle, m/s, in the same direction; 0 = stationary.")
-    ] = 0.0,
-    max_steer: MaxSteerInMotionOpt = 15.0,
+    ] = defaults.OBSTACLE_SPEED,
+    max_steer: MaxSteerInMotionOpt = defaults.MAX_STEER_IN_MOTION_DEG,
     max_lat_accel: Annotated[
         float, typer.Option("--max-lat-accel", metavar="A", callback=limit_value("m/s²"),
                             help="Lateral acceleration limit, m/s²; inf for the paper's X (steering limit only).")
-    ] = 2.0,
+    ] = defaults.MAX_LAT_ACCEL,
     clearance: Annotated[
         float, typer.Option("--clearance", metavar="C", callback=non_negative_length,
                             help="Clearance kept between the bodies throughout, m.")
-    ] = 0.5,
+    ] = defaults.OVERTAKE_CLEARANCE,
     gap_ahead: Annotated[
         float, typer.Option("--gap-ahead", metavar="G", callback=non_negative_length,
                             help="Return only when the rear bumper is G m past the obstacle's front, m.")
-    ] = 1.0,
+    ] = defaults.GAP_AHEAD,
     accel: AccelOpt = DEFAULT_ACCEL,
     steer_rate: SteerRateOpt = DEFAULT_STEER_RATE_DEG_S,
     trajectory: TrajectoryOpt = None,
@@ -284,7 +285,7 @@ def overtake(
     columns = None
     if csv is not None:
         columns = _overtake_columns(plan, car)
-    _write_files(plan, plan.route, car, csv, trajectory, png, "overtake_figure", columns)
+    _write_files(plan, plan.route, car, csv, trajectory, png, "overtake", columns)
     data = plan.as_dict()
     choice = plan.choice
     rows = [
@@ -344,7 +345,7 @@ def shift(
         float, typer.Option("--advance", metavar="DX", callback=finite_length,
                             help="Where the final location is along the vehicle, m (positive ahead).")
     ] = 0.0,
-    vehicle: VehicleOpt = "car",
+    vehicle: VehicleOpt = defaults.VEHICLE,
     curve: Annotated[
         CurveName, typer.Option("--curve", "-c", case_sensitive=False,
                                 help="Fitting curve of both transfers (cosine needs the least space).")
@@ -374,7 +375,7 @@ def shift(
         car, offset=offset, space_ahead=space_ahead, space_behind=space_behind, advance=advance,
         curve="cosine" if curve.value == "triangular" else curve.value, speed=speed, accel=a, steer_rate=r,
     )
-    _write_files(plan, plan.route, car, csv, trajectory, png, "shift_figure")
+    _write_files(plan, plan.route, car, csv, trajectory, png, "shift")
     data = plan.as_dict()
     chosen = plan.chosen
     x3, y3 = chosen.intermediate
@@ -433,7 +434,7 @@ def connect(
     reverse: Annotated[
         bool, typer.Option("--reverse", help="Drive backwards (the headings stay those of the front).")
     ] = False,
-    vehicle: VehicleOpt = "car",
+    vehicle: VehicleOpt = defaults.VEHICLE,
     max_steer: MaxSteerOpt = None,
     speed: SpeedOpt = DEFAULT_SPEED,
     accel: AccelOpt = DEFAULT_ACCEL,
@@ -465,7 +466,7 @@ def connect(
     except FieldError as exc:
         option = {"start": "--from", "goal": "--to"}.get(exc.field, "--from/--to")
         raise OptionError(option, exc.message) from None
-    _write_files(plan, plan.route, car, csv, trajectory, png, "connect_figure")
+    _write_files(plan, plan.route, car, csv, trajectory, png, "connect")
     data = plan.as_dict()
     rows = [
         ("curve", f"{plan.curve} ({'eq. 9-10' if plan.curve == 'quintic' else 'eq. 11'})", ""),

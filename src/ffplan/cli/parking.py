@@ -10,6 +10,7 @@ from typing import Annotated, Any, Optional
 
 import typer
 
+from ffplan import defaults
 from ffplan.cli.app import app
 from ffplan.cli.motion import (
     DEFAULT_ACCEL,
@@ -19,8 +20,8 @@ from ffplan.cli.motion import (
     SpeedOpt,
     SteerRateOpt,
     TrajectoryOpt,
-    motion_report,
     motion_table,
+    write_trajectory,
 )
 from ffplan.cli.options import (
     JsonOpt,
@@ -137,7 +138,7 @@ def _limits_table(plan: Any, gap_label: str):
         rows,
         caption=(f"Metres. Δx1_max(0): exact whole-footprint limit without clearance; corner P-Q: the paper's "
                  f"eq. 27-28 (≠: differs from the exact limit by more than 1 mm). one-move: best gap of any single "
-                 f"reverse move with the same steering limit (NOTES.md). * chosen for {gap_label}."),
+                 f"reverse move with the same steering limit (Choi, Boussard and d'Andréa-Novel, IFAC 2011). * chosen for {gap_label}."),
     )
 
 
@@ -158,20 +159,20 @@ def _park_title(plan: Any) -> str:
 def park(
     gap: Annotated[float, typer.Option("--gap", "-g", metavar="G", callback=positive_length,
                                        help="Length of the space Δx2, from car 1's rear to car 2's front, m.")],
-    vehicle: VehicleOpt = "car",
+    vehicle: VehicleOpt = defaults.VEHICLE,
     curve: Annotated[ParkCurve, typer.Option("--curve", "-c", case_sensitive=False,
-                                             help="auto: the usable curve needing the shortest gap (continuous steering on ties).")] = ParkCurve.auto,
+                                             help="auto: the usable curve needing the shortest gap (continuous steering on ties).")] = ParkCurve(defaults.PARK_CURVE),
     offset: OffsetOpt = None,
     start: Annotated[Optional[float], typer.Option("--start", metavar="DX1", callback=finite_length,
                                                    help="Start offset Δx1: car 1's rear edge ahead of the rear axle at the start, m (default: middle of the feasible window).")] = None,
     length: LengthOpt = None,
-    clearance: ClearanceOpt = 0.05,
+    clearance: ClearanceOpt = defaults.CLEARANCE,
     kerb: KerbOpt = None,
     parked_vehicle: ParkedOpt = None,
     max_steer: MaxSteerOpt = None,
     csv: CsvOpt = None,
     png: PngOpt = None,
-    step: StepOpt = 0.05,
+    step: StepOpt = defaults.PATH_STEP,
     speed: SpeedOpt = DEFAULT_SPEED,
     accel: AccelOpt = DEFAULT_ACCEL,
     steer_rate: SteerRateOpt = DEFAULT_STEER_RATE_DEG_S,
@@ -190,13 +191,14 @@ def park(
 
     car, parked, offset = _vehicles(vehicle, parked_vehicle, vehicles_dir, offset, max_steer)
     plan = plan_park(car, gap, curve=curve.value, offset=offset, start=start, length=length,
-                     clearance=clearance, kerb=kerb, parked=parked)
-    motion = motion_report(plan.route, car, speed, accel, steer_rate, trajectory)
+                     clearance=clearance, kerb=kerb, parked=parked).with_motion(speed, accel, steer_rate)
+    motion = plan.motion
+    write_trajectory(plan.trajectory, trajectory)
     _write_outputs(plan, csv, png, step, _park_title(plan))
     if json:
         from ffplan.output import dumps_json
 
-        typer.echo(dumps_json({**plan.as_dict(), **motion}))
+        typer.echo(dumps_json(plan.as_dict()))
     else:
         from ffplan.output import console, table
 
@@ -230,22 +232,22 @@ class MoveOffCurve(str, Enum):
 
 @app.command(epilog="Example: ffplan moveoff --vehicle car --space-ahead 1.8 --png moveoff.png")
 def moveoff(
-    vehicle: VehicleOpt = "car",
+    vehicle: VehicleOpt = defaults.VEHICLE,
     space_ahead: Annotated[Optional[float], typer.Option("--space-ahead", metavar="D", callback=positive_length,
                                                          help="Space from the vehicle's front to the rear of the car ahead, m (default: report the space needed).")] = None,
     space_behind: Annotated[Optional[float], typer.Option("--space-behind", metavar="B", callback=non_negative_length,
                                                           help="Space from the vehicle's rear to a car behind, m (default: no car behind).")] = None,
     curve: Annotated[MoveOffCurve, typer.Option("--curve", "-c", case_sensitive=False,
-                                                help="Fitting curve; quintic by default for the continuous steering that moving off needs (§4.3).")] = MoveOffCurve.quintic,
+                                                help="Fitting curve; quintic by default for the continuous steering that moving off needs (§4.3).")] = MoveOffCurve(defaults.MOVEOFF_CURVE),
     offset: OffsetOpt = None,
     length: LengthOpt = None,
-    clearance: ClearanceOpt = 0.05,
+    clearance: ClearanceOpt = defaults.CLEARANCE,
     kerb: KerbOpt = None,
     parked_vehicle: ParkedOpt = None,
     max_steer: MaxSteerOpt = None,
     csv: CsvOpt = None,
     png: PngOpt = None,
-    step: StepOpt = 0.05,
+    step: StepOpt = defaults.PATH_STEP,
     speed: SpeedOpt = DEFAULT_SPEED,
     accel: AccelOpt = DEFAULT_ACCEL,
     steer_rate: SteerRateOpt = DEFAULT_STEER_RATE_DEG_S,
@@ -263,8 +265,10 @@ def moveoff(
 
     car, parked, offset = _vehicles(vehicle, parked_vehicle, vehicles_dir, offset, max_steer)
     plan = plan_moveoff(car, space_ahead=space_ahead, space_behind=space_behind, curve=curve.value, offset=offset,
-                        length=length, clearance=clearance, kerb=kerb, parked=parked)
-    motion = motion_report(plan.route, car, speed, accel, steer_rate, trajectory)
+                        length=length, clearance=clearance, kerb=kerb,
+                        parked=parked).with_motion(speed, accel, steer_rate)
+    motion = plan.motion
+    write_trajectory(plan.trajectory, trajectory)
     verdict = "feasible" if plan.feasible else "INFEASIBLE"
     ahead = f"{space_ahead:.2f} m ahead" if space_ahead is not None else f"needs {plan.chosen.exit_gap_min:.2f} m ahead"
     _write_outputs(plan, csv, png, step,
@@ -272,7 +276,7 @@ def moveoff(
     if json:
         from ffplan.output import dumps_json
 
-        typer.echo(dumps_json({**plan.as_dict(), **motion}))
+        typer.echo(dumps_json(plan.as_dict()))
     else:
         from ffplan.output import console, table
 

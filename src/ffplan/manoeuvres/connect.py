@@ -34,8 +34,10 @@ import numpy as np
 from numpy.polynomial import polynomial as P
 from numpy.typing import ArrayLike, NDArray
 
+from ffplan import defaults
 from ffplan.errors import FieldError
 from ffplan.footprint import minimize_along
+from ffplan.results import PlotMixin, verdict
 from ffplan.route import Leg, Pose, Route, wrap_angle
 from ffplan.trajectory import DEFAULT_STEP, Trajectory, empty_summary, plan_trajectory, unavailable_summary
 from ffplan.vehicle import Vehicle
@@ -260,7 +262,7 @@ class ConnectLeg:
 
 
 @dataclass(frozen=True)
-class ConnectPlan:
+class ConnectPlan(PlotMixin):
     """A path between two configurations (§3.1-3.2), or why there is none.
 
     Attributes
@@ -313,6 +315,15 @@ class ConnectPlan:
     @property
     def peak_steer(self) -> float | None:
         return max((c.peak_steer for c in self.legs), default=None)
+
+    def __repr__(self) -> str:
+        def where(c: Configuration) -> str:
+            return f"({c.x:g}, {c.y:g}, {c.heading_deg:g}°)"
+
+        answer = f"{self.curve}, {len(self.legs)} leg{'s' if len(self.legs) != 1 else ''}"
+        if self.trajectory is not None:
+            answer += f", {self.trajectory.duration:.2f} s"
+        return f"ConnectPlan({self.vehicle.name} {where(self.start)} → {where(self.goal)}: {verdict(self, answer)})"
 
     def as_dict(self) -> dict[str, object]:
         """The ``ffplan connect --json`` object."""
@@ -383,7 +394,7 @@ def plan_connect(
     goal: Configuration,
     curve: str | None = None,
     reverse: bool = False,
-    speed: float = 1.0,
+    speed: float = defaults.SPEED,
     accel: float | None = None,
     steer_rate: float | None = None,
     step: float = DEFAULT_STEP,

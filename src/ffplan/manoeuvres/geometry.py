@@ -31,7 +31,7 @@ the body and a car at any moment, as a driver means it):
   the largest x of the inflated body within the strip (the mirror image);
 * Δx2_min(c) = p2_min(c) − Δx1_max(c), the smallest gap: the start offset is
   the largest allowed and car 2 is as close as allowed (eq. 30-31, with the
-  clearance applied consistently; eq. 31's "− 0.05" is a sign slip, NOTES.md).
+  clearance applied consistently; eq. 31's "− 0.05" is a sign slip: the documented correction).
 
 The minimum over the manoeuvre is found on a grid of the path parameter
 u = x/X, then refined by golden-section search between the neighbouring grid

@@ -29,9 +29,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ffplan import defaults
 from ffplan.curves import Curve, ParallelTransfer, get_curve
 from ffplan.errors import FieldError
 from ffplan.footprint import minimize_along
+from ffplan.results import PlotMixin, verdict
 from ffplan.route import Leg, Route
 from ffplan.steering import curvature, peak_steer, x_min_array
 from ffplan.trajectory import DEFAULT_STEP, Trajectory, plan_trajectory
@@ -48,13 +50,11 @@ __all__ = [
     "plan_lanechange",
 ]
 
-#: Lane width, m: the usual width of a motorway or trunk-road lane (3.5-3.75 m in Europe, 12 ft in the US).
-DEFAULT_LANE_WIDTH = 3.5
-#: Lateral acceleration limit, m/s²: about 0.2 g, what drivers use in ordinary lane changes
-#: (comfortable for passengers; 3-4 m/s² is brisk, 8 m/s² the limit of grip).
-DEFAULT_MAX_LAT_ACCEL = 2.0
-#: Steering limit for manoeuvres in motion, degrees (paper §4.4: "φ does not exceed 15°").
-DEFAULT_MAX_STEER_IN_MOTION_DEG = 15.0
+#: The defaults, declared in :mod:`ffplan.defaults`: lane width (m), lateral acceleration limit (m/s²),
+#: steering limit in motion (degrees, paper §4.4).
+DEFAULT_LANE_WIDTH = defaults.LANE_WIDTH
+DEFAULT_MAX_LAT_ACCEL = defaults.MAX_LAT_ACCEL
+DEFAULT_MAX_STEER_IN_MOTION_DEG = defaults.MAX_STEER_IN_MOTION_DEG
 
 #: Governing constraints of X, by the name used in the JSON output.
 GOVERNED_BY = ("steering limit", "lateral acceleration", "steering rate")
@@ -211,7 +211,7 @@ def transfer_length_in_motion(
 
 
 @dataclass(frozen=True)
-class LaneChangePlan:
+class LaneChangePlan(PlotMixin):
     """A lane change at speed (§4.4): the transfer, its figures and its trajectory.
 
     Attributes
@@ -259,6 +259,12 @@ class LaneChangePlan:
     @property
     def transfer(self) -> ParallelTransfer:
         return self.route.legs[0].shape  # type: ignore[return-value]
+
+    def __repr__(self) -> str:
+        answer = (f"{self.curve.name} X {self.choice.length:.2f} m set by the {self.choice.governed_by}, "
+                  f"{self.trajectory.duration:.2f} s")
+        return (f"LaneChangePlan({self.vehicle.name} at {self.speed:g} m/s, lane {self.lane_width:.2f} m: "
+                f"{verdict(self, answer)})")
 
     def as_dict(self) -> dict[str, object]:
         """The ``ffplan lanechange --json`` object (metres, m/s, m/s², degrees)."""

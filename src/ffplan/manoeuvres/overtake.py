@@ -42,6 +42,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ffplan import defaults
 from ffplan.curves import ParallelTransfer, get_curve
 from ffplan.errors import FieldError
 from ffplan.footprint import Rect, body_corners, minimize_along, signed_distance
@@ -52,6 +53,7 @@ from ffplan.manoeuvres.lanechange import (
     TransferLength,
     transfer_length_in_motion,
 )
+from ffplan.results import PlotMixin, verdict
 from ffplan.route import Leg, Route, Straight
 from ffplan.steering import peak_steer
 from ffplan.trajectory import DEFAULT_STEP, Trajectory, plan_trajectory
@@ -68,13 +70,11 @@ __all__ = [
 #: The longest manoeuvre laid out along the road, m (ffplan's length range).
 _LONGEST_ROAD = 1e4
 
-#: Speed of the overtaking vehicle, m/s (36 km/h: passing a stopped vehicle in town).
-DEFAULT_SPEED = 10.0
-#: Clearance kept between the bodies during both transfers, m. Larger than the
-#: paper's 5 cm for parking (eq. 29): the vehicle is moving at speed.
-DEFAULT_CLEARANCE = 0.5
-#: Gap between the obstacle's front edge and the vehicle's rear bumper before the return begins, m.
-DEFAULT_GAP_AHEAD = 1.0
+#: The defaults, declared in :mod:`ffplan.defaults`: speed of the overtaking vehicle (m/s), clearance
+#: between the bodies (m), gap past the obstacle before the return (m).
+DEFAULT_SPEED = defaults.OVERTAKE_SPEED
+DEFAULT_CLEARANCE = defaults.OVERTAKE_CLEARANCE
+DEFAULT_GAP_AHEAD = defaults.GAP_AHEAD
 
 _GRID = 201  # fewest samples of a transfer for the threshold search
 _GRID_MAX = 1601  # most samples
@@ -204,7 +204,7 @@ class _Template:
 
 
 @dataclass(frozen=True)
-class OvertakePlan:
+class OvertakePlan(PlotMixin):
     """Passing a stationary or overtaking a moving obstacle (§4.4, Fig. 13).
 
     All positions are in the scene at the start: the vehicle's rear axle at
@@ -291,6 +291,13 @@ class OvertakePlan:
     def total_length(self) -> float | None:
         """2X + S, the distance covered along the road, m."""
         return None if self.straight_length is None else 2.0 * self.choice.length + self.straight_length
+
+    def __repr__(self) -> str:
+        total = "" if self.total_length is None else f", {self.total_length:.2f} m along the road"
+        answer = f"X {self.choice.length:.2f} m{total}, {self.trajectory.duration:.2f} s"
+        passing = "overtaking" if self.moving else "passing"
+        return (f"OvertakePlan({self.vehicle.name} at {self.speed:g} m/s {passing} a {self.obstacle_length:.2f} m "
+                f"obstacle: {verdict(self, answer)})")
 
     def as_dict(self) -> dict[str, object]:
         """The ``ffplan overtake --json`` object."""
@@ -383,7 +390,7 @@ def plan_overtake(
     obstacle_width: float | None = None,
     offset: float = DEFAULT_LANE_WIDTH,
     speed: float = DEFAULT_SPEED,
-    obstacle_speed: float = 0.0,
+    obstacle_speed: float = defaults.OBSTACLE_SPEED,
     max_steer_deg: float = DEFAULT_MAX_STEER_IN_MOTION_DEG,
     max_lat_accel: float | None = DEFAULT_MAX_LAT_ACCEL,
     clearance: float = DEFAULT_CLEARANCE,

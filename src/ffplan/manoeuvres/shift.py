@@ -36,9 +36,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ffplan import defaults
 from ffplan.curves import Curve, ParallelTransfer, get_curve
 from ffplan.errors import FieldError
 from ffplan.footprint import body_corners, minimize_along
+from ffplan.results import PlotMixin, verdict
 from ffplan.route import Leg, Route, Straight
 from ffplan.steering import peak_steer, x_min_array
 from ffplan.trajectory import DEFAULT_STEP, Trajectory, plan_trajectory
@@ -199,7 +201,7 @@ def _option(strategy: str, curve: Curve, vehicle: Vehicle, offset: float, advanc
 
 
 @dataclass(frozen=True)
-class ShiftPlan:
+class ShiftPlan(PlotMixin):
     """A lateral shift (Fig. 14): the chosen option, the other, and the trajectory.
 
     Attributes
@@ -237,6 +239,10 @@ class ShiftPlan:
     @property
     def route(self) -> Route:
         return self.chosen.route
+
+    def __repr__(self) -> str:
+        answer = f"{self.chosen.strategy}, {self.curve.name}, {self.trajectory.duration:.2f} s"
+        return f"ShiftPlan({self.vehicle.name}, offset {self.offset:.2f} m: {verdict(self, answer)})"
 
     def as_dict(self) -> dict[str, object]:
         """The ``ffplan shift --json`` object."""
@@ -303,7 +309,7 @@ def plan_shift(
     space_behind: float = 0.0,
     advance: float = 0.0,
     curve: Curve | str = "quintic",
-    speed: float = 1.0,
+    speed: float = defaults.SPEED,
     accel: float | None = None,
     steer_rate: float | None = None,
     step: float = DEFAULT_STEP,

@@ -14,13 +14,13 @@ Terms (the paper's symbols in brackets; metres):
   grazing corner Q, no clearance.
 * ``gap_min`` [Δx2_min]: the smallest gap that admits the park with the
   clearance c to both cars (eq. 30-31, with the sign of eq. 31's clearance
-  term corrected, NOTES.md).
+  term corrected: the documented correction).
 * ``exit_gap_min`` [Δx3_min]: the smallest space ahead of a parked vehicle
   (from its front to the next car's rear) for moving off with the same curve
   and clearance; eq. 32 (Δx2_min − TL) when the clearance is zero.
 * ``one_move_limit``: the shortest gap any single reverse manoeuvre with the
   same steering limit can use (arcs of radius R_min; Choi, Boussard and
-  d'Andréa-Novel 2011; NOTES.md), with the same clearance:
+  d'Andréa-Novel, IFAC 2011), with the same clearance:
   TB + c + √((r_P + c)² − (R_min + W/2 − Wp)²), r_P = √((R_min + W/2)² + (L + TF)²),
   which is TB + √((L + TF)² + 2·R_min·W) for c = 0 and parked cars as wide as the vehicle.
 """

@@ -3,30 +3,32 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, replace
+from functools import cached_property
+from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ffplan import defaults
 from ffplan.curves import Curve, ParallelTransfer, get_curve
 from ffplan.errors import FieldError
 from ffplan.footprint import Rect, body_corners
+from ffplan.jsonable import to_jsonable
 from ffplan.manoeuvres.geometry import CURVE_CODES
 from ffplan.manoeuvres.parking.limits import CurveLimits
 from ffplan.manoeuvres.parking.rows import AUTO, Rows, moveoff_rows, park_rows
+from ffplan.results import PlotMixin, verdict
 from ffplan.route import Leg, Route
 from ffplan.vehicle import Vehicle
 
+if TYPE_CHECKING:
+    from ffplan.trajectory import Trajectory
+
 #: Depth of the pavement drawn (and reported as a rectangle) beyond the kerb line, m.
-KERB_DEPTH = 0.3
+KERB_DEPTH = defaults.KERB_DEPTH
 
 
-def _json_value(value: object) -> object:
-    if isinstance(value, (np.floating, float)):
-        number = float(value)
-        return None if math.isnan(number) else number
-    if isinstance(value, np.bool_):
-        return bool(value)
-    return value
+_json_value = to_jsonable  # one JSON conversion (ffplan.jsonable)
 
 
 def _row(rows: Rows, i: int = 0) -> dict[str, object]:
@@ -43,7 +45,7 @@ class Clearances:
 
 
 @dataclass(frozen=True)
-class _Plan:
+class _Plan(PlotMixin):
     """Common to the plans: the row of answers, the curves' limits, the route and the obstacles."""
 
     vehicle: Vehicle
@@ -53,7 +55,27 @@ class _Plan:
     route: Route
     obstacles: tuple[Rect, ...]
     clearances: Clearances
-    motion: dict[str, object] = field(default_factory=dict)
+    #: The trajectory's limits in command-line units (m/s, m/s², deg/s; None or inf: none), ffplan.defaults'.
+    speed: float = defaults.SPEED
+    accel: float | None = defaults.ACCEL
+    steer_rate_deg_s: float | None = defaults.STEER_RATE_DEG_S
+
+    @cached_property
+    def trajectory(self) -> Trajectory:
+        """The trajectory along :attr:`route` with this plan's limits (computed on first use, then kept)."""
+        from ffplan.motion import plan_motion
+
+        return plan_motion(self.route, self.vehicle, self.speed, self.accel, self.steer_rate_deg_s)
+
+    def with_motion(self, speed: float = defaults.SPEED, accel: float | None = defaults.ACCEL,
+                    steer_rate_deg_s: float | None = defaults.STEER_RATE_DEG_S) -> "_Plan":
+        """The same plan with other trajectory limits (m/s, m/s², deg/s; None or inf: none)."""
+        return replace(self, speed=speed, accel=accel, steer_rate_deg_s=steer_rate_deg_s)
+
+    @property
+    def motion(self) -> dict[str, object]:
+        """The trajectory's summary (:meth:`ffplan.trajectory.Trajectory.summary`), as merged into the JSON."""
+        return self.trajectory.summary()
 
     @property
     def feasible(self) -> bool:
@@ -103,6 +125,10 @@ class ParkPlan(_Plan):
     parked cars (and kerb) in that frame; ``limits`` every curve considered.
     """
 
+    def __repr__(self) -> str:
+        answer = f"{self.curve.name} X {self.length:.2f} m, start {self.start_offset:.2f} m"
+        return f"ParkPlan({self.vehicle.name}, gap {self.gap:.2f} m: {verdict(self, answer)})"
+
     @property
     def gap(self) -> float:
         return float(self.values["gap"])
@@ -123,6 +149,12 @@ class MoveOffPlan(_Plan):
     forwards, y towards the road; the transfer goes from (0, 0) to (X, Y).
     The car ahead spans x ≥ L + TF + space_ahead; the kerb is on the right (−y).
     """
+
+    def __repr__(self) -> str:
+        ahead = self.values.get("space_ahead")
+        given = "" if ahead is None else f", {float(ahead):.2f} m ahead"
+        answer = f"{self.curve.name} X {self.length:.2f} m, needs {float(self.values['exit_gap_min']):.2f} m ahead"
+        return f"MoveOffPlan({self.vehicle.name}{given}: {verdict(self, answer)})"
 
 
 def _vehicle_rows(vehicle: Vehicle, parked: Vehicle) -> dict[str, float]:
@@ -168,7 +200,7 @@ def plan_park(
     offset: float | None = None,
     start: float | None = None,
     length: float | None = None,
-    clearance: float = 0.05,
+    clearance: float = defaults.CLEARANCE,
     kerb: float | None = None,
     parked: Vehicle | None = None,
 ) -> ParkPlan:
@@ -246,7 +278,7 @@ def plan_moveoff(
     curve: str | Curve = "quintic",
     offset: float | None = None,
     length: float | None = None,
-    clearance: float = 0.05,
+    clearance: float = defaults.CLEARANCE,
     kerb: float | None = None,
     parked: Vehicle | None = None,
 ) -> MoveOffPlan:

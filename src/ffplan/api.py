@@ -1,0 +1,341 @@
+"""The public functions of ffplan, in the command line's names, units and defaults.
+
+Each function does what the command of the same name does, and its plan's
+``as_dict()`` is that command's ``--json`` object. Lengths are metres,
+speeds m/s, accelerations m/s², angles degrees (``max_steer_deg``) and
+steering rates deg/s (``steer_rate_deg_s``); ``inf`` (or None) for a limit
+means none. The defaults are those of :mod:`ffplan.defaults`. A vehicle is a
+:class:`~ffplan.vehicle.Vehicle`, a built-in profile name (``car``, ``truck``,
+``robot``) or a profile file.
+
+>>> import ffplan
+>>> car = ffplan.vehicle("car")
+>>> plan = ffplan.park(car, gap=6.2)
+>>> plan.feasible, plan.curve.name
+(True, 'cosine')
+>>> round(ffplan.x_min(car, curve="cosine").x_min, 3)
+5.82
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, Union
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ffplan import defaults
+from ffplan.vehicle import Vehicle
+
+__all__ = ["vehicle", "x_min", "park", "moveoff", "lanechange", "overtake", "shift", "connect", "trajectory"]
+
+#: What a vehicle argument may be: a Vehicle, a built-in profile name or a profile file.
+VehicleLike = Union[Vehicle, str, Path]
+
+
+def vehicle(spec: VehicleLike = defaults.VEHICLE, *, vehicles_dir: Path | str | None = None,
+            offset: float | None = None, max_steer_deg: float | None = None) -> Vehicle:
+    """A vehicle: a built-in profile name, a profile name in ``vehicles_dir``, or a profile file.
+
+    Parameters
+    ----------
+    spec : str, Path or Vehicle
+        ``car``, ``truck``, ``robot``, a name found in ``vehicles_dir`` (or
+        ``$FFPLAN_VEHICLES``), or the path of a YAML profile.
+    vehicles_dir : path, optional
+        A directory of profiles searched before the built-in ones.
+    offset : float, optional
+        Replaces the profile's default lateral offset Y, m.
+    max_steer_deg : float, optional
+        Replaces the profile's steering limit, degrees in (0, 90).
+
+    Raises
+    ------
+    ffplan.InputError
+        An unknown name or an invalid profile (the message names the file and field).
+
+    Examples
+    --------
+    >>> car = vehicle("car")
+    >>> car.wheelbase, car.max_steer_deg, car.offset
+    (2.4, 40.0, 2.4)
+    >>> vehicle("car", max_steer_deg=35).max_steer_deg
+    35.0
+    """
+    if isinstance(spec, Vehicle):
+        found = spec
+    else:
+        from ffplan.profiles import resolve_vehicle
+
+        found = resolve_vehicle(str(spec), vehicles_dir)
+    return found.with_overrides(offset=offset, max_steer_deg=max_steer_deg)
+
+
+def _vehicle(spec: VehicleLike, vehicles_dir: Path | str | None = None, max_steer_deg: float | None = None) -> Vehicle:
+    return vehicle(spec, vehicles_dir=vehicles_dir, max_steer_deg=max_steer_deg)
+
+
+def _limit(value: float | None) -> float | None:
+    """A limit of the command line (inf or None: none) as the core takes it (None: none)."""
+    return None if value is None or math.isinf(value) else float(value)
+
+
+def x_min(vehicle: VehicleLike = defaults.VEHICLE, curve: str = defaults.XMIN_CURVE, offset: ArrayLike | None = None,
+          max_steer_deg: ArrayLike | None = None, *, vehicles_dir: Path | str | None = None):
+    """X_min, the shortest parallel transfer of ``curve`` within the steering limit (paper §4.2, eq. 19-23).
+
+    Parameters
+    ----------
+    vehicle : Vehicle, str or Path
+    curve : str
+        ``quintic`` (default, as ``ffplan batch``'s xmin), ``cubic``, ``cosine`` or ``triangular``.
+    offset : float or ndarray, optional
+        Y, m (default: the vehicle's).
+    max_steer_deg : float or ndarray, optional
+        φmax, degrees (default: the vehicle's).
+
+    Returns
+    -------
+    XMin or ndarray
+        For scalars, an :class:`~ffplan.steering.XMin` (``.x_min`` in m; ``as_dict()`` is one element of
+        ``ffplan xmin --json``); when ``offset`` or ``max_steer_deg`` is an array, the X_min values (m) in
+        their broadcast shape.
+
+    Examples
+    --------
+    >>> round(x_min("car", curve="cubic").x_min, 4)
+    6.4177
+    >>> x_min("car", curve="cosine", offset=[1.2, 2.4]).round(3)
+    array([4.116, 5.82 ])
+    """
+    car = _vehicle(vehicle, vehicles_dir)
+    if np.ndim(offset) == 0 and np.ndim(max_steer_deg) == 0:
+        from ffplan.steering import x_min_for
+
+        car = car.with_overrides(max_steer_deg=None if max_steer_deg is None else float(max_steer_deg))
+        return x_min_for(car, curve, None if offset is None else float(offset))
+    from ffplan.curves import get_curve
+    from ffplan.steering import x_min_array
+
+    Y = np.asarray(car.offset if offset is None else offset, dtype=float)
+    phi = np.radians(np.asarray(car.max_steer_deg if max_steer_deg is None else max_steer_deg, dtype=float))
+    shape = np.broadcast_shapes(Y.shape, phi.shape)
+    values, _, _ = x_min_array(get_curve(curve), np.full(shape, car.wheelbase).ravel(), np.broadcast_to(Y, shape).ravel(),
+                               np.broadcast_to(phi, shape).ravel())
+    return np.asarray(values, dtype=float).reshape(shape)
+
+
+def park(vehicle: VehicleLike = defaults.VEHICLE, *, gap: float, curve: str = defaults.PARK_CURVE,
+         clearance: float = defaults.CLEARANCE, kerb: float | None = None, start: float | None = None,
+         offset: float | None = None, length: float | None = None, parked_vehicle: VehicleLike | None = None,
+         max_steer_deg: float | None = None, speed: float = defaults.SPEED, accel: float | None = defaults.ACCEL,
+         steer_rate_deg_s: float | None = defaults.STEER_RATE_DEG_S, vehicles_dir: Path | str | None = None):
+    """Reverse parking into ``gap`` between two parked cars (paper §4.3, Fig. 8): ``ffplan park``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle, str or Path
+    gap : float
+        Δx2, from car 1's rear edge to car 2's front edge, m.
+    curve : str
+        ``auto`` (the usable curve needing the shortest gap; continuous steering on ties) or a curve.
+    clearance : float
+        Kept to car 1, car 2 and the kerb throughout, m (eq. 29's 0.05).
+    kerb : float, optional
+        A kerb this far beyond the parked cars' kerb-side edge, m.
+    start : float, optional
+        Δx1, car 1's rear edge ahead of the rear axle at the start, m (default: mid-window).
+    offset, length : float, optional
+        Y and X, m (defaults: the vehicle's offset; X_min or longer where better).
+    parked_vehicle : Vehicle, str or Path, optional
+        The parked cars (default: the same as ``vehicle``).
+    max_steer_deg : float, optional
+        Replaces the vehicle's steering limit, degrees.
+    speed, accel, steer_rate_deg_s : float
+        The trajectory's limits, m/s, m/s², deg/s (inf: none).
+
+    Returns
+    -------
+    ParkPlan
+        ``feasible``, ``reason``, ``route``, ``trajectory``, ``as_dict()`` (the ``--json``), ``plot()``.
+
+    Examples
+    --------
+    >>> plan = park("car", gap=6.2)
+    >>> plan
+    ParkPlan(car, gap 6.20 m: feasible, cosine X 5.82 m, start 0.89 m)
+    >>> park("car", gap=5.0).reason
+    'gap 5.00 m is 0.37 m short of the 5.37 m the cosine curve needs'
+    """
+    from ffplan.manoeuvres.parking import plan_park
+
+    car = _vehicle(vehicle, vehicles_dir, max_steer_deg)
+    parked = None if parked_vehicle is None else _vehicle(parked_vehicle, vehicles_dir)
+    return plan_park(car, gap, curve=curve, offset=offset, start=start, length=length, clearance=clearance,
+                     kerb=kerb, parked=parked).with_motion(speed, accel, steer_rate_deg_s)
+
+
+def moveoff(vehicle: VehicleLike = defaults.VEHICLE, *, space_ahead: float | None = None,
+            space_behind: float | None = None, curve: str = defaults.MOVEOFF_CURVE,
+            clearance: float = defaults.CLEARANCE, kerb: float | None = None, offset: float | None = None,
+            length: float | None = None, parked_vehicle: VehicleLike | None = None,
+            max_steer_deg: float | None = None, speed: float = defaults.SPEED, accel: float | None = defaults.ACCEL,
+            steer_rate_deg_s: float | None = defaults.STEER_RATE_DEG_S, vehicles_dir: Path | str | None = None):
+    """Moving off forwards from behind a parked car (paper Fig. 12, eq. 32): ``ffplan moveoff``.
+
+    Without ``space_ahead`` the answer is the space needed (``exit_gap_min``, m);
+    ``space_behind`` places a car behind. Other parameters as :func:`park`.
+
+    Examples
+    --------
+    >>> plan = moveoff("car")
+    >>> round(plan.as_dict()["exit_gap_min"], 3)
+    1.682
+    """
+    from ffplan.manoeuvres.parking import plan_moveoff
+
+    car = _vehicle(vehicle, vehicles_dir, max_steer_deg)
+    parked = None if parked_vehicle is None else _vehicle(parked_vehicle, vehicles_dir)
+    return plan_moveoff(car, space_ahead=space_ahead, space_behind=space_behind, curve=curve, offset=offset,
+                        length=length, clearance=clearance, kerb=kerb,
+                        parked=parked).with_motion(speed, accel, steer_rate_deg_s)
+
+
+def lanechange(vehicle: VehicleLike = defaults.VEHICLE, *, speed: float, lane_width: float = defaults.LANE_WIDTH,
+               max_lat_accel: float | None = defaults.MAX_LAT_ACCEL,
+               max_steer_deg: float = defaults.MAX_STEER_IN_MOTION_DEG, curve: str = "quintic",
+               accel: float | None = defaults.ACCEL, steer_rate_deg_s: float | None = defaults.STEER_RATE_DEG_S,
+               vehicles_dir: Path | str | None = None):
+    """A lane change at ``speed`` (m/s) to the lane ``lane_width`` m to the left (paper §4.4): ``ffplan lanechange``.
+
+    X is the shortest transfer within ``max_steer_deg`` (degrees, capped at the vehicle's), the lateral
+    acceleration ``max_lat_accel`` (m/s², inf: none) and ``steer_rate_deg_s`` (deg/s) at that speed.
+
+    Examples
+    --------
+    >>> plan = lanechange("car", speed=20)
+    >>> plan.feasible, plan.choice.governed_by
+    (True, 'lateral acceleration')
+    """
+    from ffplan.manoeuvres.lanechange import plan_lanechange
+    from ffplan.motion import limits
+
+    a, r = limits(accel, steer_rate_deg_s)
+    return plan_lanechange(_vehicle(vehicle, vehicles_dir), speed=speed, lane_width=lane_width,
+                           max_lat_accel=_limit(max_lat_accel), max_steer_deg=max_steer_deg,
+                           curve="cosine" if curve == "triangular" else curve, accel=a, steer_rate=r)
+
+
+def overtake(vehicle: VehicleLike = defaults.VEHICLE, *, obstacle_length: float, obstacle_width: float | None = None,
+             offset: float = defaults.OVERTAKE_OFFSET, speed: float = defaults.OVERTAKE_SPEED,
+             obstacle_speed: float = defaults.OBSTACLE_SPEED, max_steer_deg: float = defaults.MAX_STEER_IN_MOTION_DEG,
+             max_lat_accel: float | None = defaults.MAX_LAT_ACCEL, clearance: float = defaults.OVERTAKE_CLEARANCE,
+             gap_ahead: float = defaults.GAP_AHEAD, accel: float | None = defaults.ACCEL,
+             steer_rate_deg_s: float | None = defaults.STEER_RATE_DEG_S, vehicles_dir: Path | str | None = None):
+    """Pass (``obstacle_speed`` 0) or overtake an obstacle ahead (paper §4.4, Fig. 13): ``ffplan overtake``.
+
+    Examples
+    --------
+    >>> plan = overtake("car", obstacle_length=4.5)
+    >>> plan.feasible
+    True
+    """
+    from ffplan.manoeuvres.overtake import plan_overtake
+    from ffplan.motion import limits
+
+    a, r = limits(accel, steer_rate_deg_s)
+    return plan_overtake(_vehicle(vehicle, vehicles_dir), obstacle_length=obstacle_length,
+                         obstacle_width=obstacle_width, offset=offset, speed=speed, obstacle_speed=obstacle_speed,
+                         max_steer_deg=max_steer_deg, max_lat_accel=_limit(max_lat_accel), clearance=clearance,
+                         gap_ahead=gap_ahead, accel=a, steer_rate=r)
+
+
+def shift(vehicle: VehicleLike = defaults.VEHICLE, *, offset: float, space_ahead: float, space_behind: float = 0.0,
+          advance: float = 0.0, curve: str = "quintic", max_steer_deg: float | None = None,
+          speed: float = defaults.SPEED, accel: float | None = defaults.ACCEL,
+          steer_rate_deg_s: float | None = defaults.STEER_RATE_DEG_S, vehicles_dir: Path | str | None = None):
+    """Move sideways by ``offset`` m with a forward and a backward transfer (paper §4.4, Fig. 14): ``ffplan shift``.
+
+    Examples
+    --------
+    >>> plan = shift("car", offset=1.0, space_ahead=3.0)
+    >>> plan.feasible, plan.chosen.strategy
+    (True, 'forward-reverse')
+    """
+    from ffplan.manoeuvres.shift import plan_shift
+    from ffplan.motion import limits
+
+    a, r = limits(accel, steer_rate_deg_s)
+    return plan_shift(_vehicle(vehicle, vehicles_dir, max_steer_deg), offset=offset, space_ahead=space_ahead,
+                      space_behind=space_behind, advance=advance,
+                      curve="cosine" if curve == "triangular" else curve, speed=speed, accel=a, steer_rate=r)
+
+
+def _configuration(value: Any, name: str):
+    from ffplan.manoeuvres.connect import Configuration
+
+    if isinstance(value, Configuration):
+        return value
+    if isinstance(value, str):
+        return Configuration.parse(value, name)
+    return Configuration.parse(",".join(str(float(v)) for v in value), name)
+
+
+def connect(vehicle: VehicleLike = defaults.VEHICLE, *, start: Any, goal: Any, curve: str = "auto",
+            reverse: bool = False, max_steer_deg: float | None = None, speed: float = defaults.SPEED,
+            accel: float | None = defaults.ACCEL, steer_rate_deg_s: float | None = defaults.STEER_RATE_DEG_S,
+            vehicles_dir: Path | str | None = None):
+    """A path from ``start`` to ``goal`` by function fitting (paper §2, §3.1-3.2): ``ffplan connect``.
+
+    ``start`` and ``goal``: ``"x,y,heading_deg[,steer_deg]"`` as ``--from``/``--to``, a tuple of those
+    numbers, or a :class:`~ffplan.manoeuvres.connect.Configuration`. ``curve``: ``auto`` (quintic
+    when both steering angles are given, else cubic), ``quintic`` or ``cubic``.
+
+    Examples
+    --------
+    >>> plan = connect("car", start=(0, 0, 0), goal=(12, 3, 20))
+    >>> plan.feasible, plan.curve
+    (True, 'cubic')
+    """
+    from ffplan.manoeuvres.connect import plan_connect
+    from ffplan.motion import limits
+
+    a, r = limits(accel, steer_rate_deg_s)
+    return plan_connect(_vehicle(vehicle, vehicles_dir, max_steer_deg), start=_configuration(start, "start"),
+                        goal=_configuration(goal, "goal"), curve=None if curve == "auto" else curve,
+                        reverse=reverse, speed=speed, accel=a, steer_rate=r)
+
+
+def trajectory(plan: Any, *, speed: float | None = None, accel: float | None = defaults.ACCEL,
+               steer_rate_deg_s: float | None = defaults.STEER_RATE_DEG_S):
+    """The trajectory (time along the path, paper eq. 7) of ``plan``'s route with other limits.
+
+    Without arguments it is ``plan.trajectory``. ``speed`` (m/s) defaults to the plan's own (a lane
+    change or overtake keeps its speed at both ends; the others start and end at rest);
+    ``accel`` m/s², ``steer_rate_deg_s`` deg/s, inf or None for none.
+
+    Examples
+    --------
+    >>> plan = park("car", gap=6.2)
+    >>> round(trajectory(plan, speed=0.5).duration, 2) > round(plan.trajectory.duration, 2)
+    True
+    """
+    if speed is None and accel == defaults.ACCEL and steer_rate_deg_s == defaults.STEER_RATE_DEG_S:
+        return plan.trajectory
+    if hasattr(plan, "with_motion"):
+        return plan.with_motion(defaults.SPEED if speed is None else speed, accel, steer_rate_deg_s).trajectory
+    if plan.route is None:
+        return None
+    from ffplan.manoeuvres.connect import ConnectPlan
+    from ffplan.motion import plan_motion
+
+    kw: dict[str, Any] = {}
+    if hasattr(plan, "lane_width") or hasattr(plan, "obstacle_length"):  # in motion: at speed throughout
+        speed = plan.speed if speed is None else speed
+        kw = {"start_speed": speed, "end_speed": speed}
+    if isinstance(plan, ConnectPlan):
+        kw = {"start_steer": plan.start.steer or 0.0, "end_steer": plan.goal.steer or 0.0}
+    return plan_motion(plan.route, plan.vehicle, defaults.SPEED if speed is None else speed, accel,
+                       steer_rate_deg_s, **kw)

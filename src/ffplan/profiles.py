@@ -19,7 +19,9 @@ Profiles are looked up by name in, first, the directory given by
 ``--vehicles-dir`` (or else the directories in ``FFPLAN_VEHICLES``, separated
 by ``os.pathsep``), then the built-in profiles shipped inside the package.
 A ``--vehicle`` value that names an existing file, or ends in ``.yaml``/``.yml``,
-is read as a path.
+is read as a path. Vehicle files of Autoware, CommonRoad and MATLAB
+(``vehicleDimensions``) are recognised from their content and mapped by
+:mod:`ffplan.formats`.
 """
 
 from __future__ import annotations
@@ -48,6 +50,7 @@ __all__ = [
     "resolve_vehicle",
     "list_profiles",
     "builtin_names",
+    "import_file",
 ]
 
 ENV_VAR = "FFPLAN_VEHICLES"
@@ -204,7 +207,12 @@ def vehicle_from_mapping(data: object, source: str | Path) -> Vehicle:
 
 @functools.lru_cache(maxsize=256)
 def _load_cached(path: str, _mtime_ns: int, _size: int, label: str) -> Vehicle:
-    vehicle = vehicle_from_mapping(_read_yaml(Path(path)), path)
+    data = _read_yaml(Path(path))
+    from ffplan import formats  # Autoware, CommonRoad, MATLAB files: recognised from the content
+
+    if formats.detect(data) is not None:
+        return formats.import_vehicle(data, path)[0]
+    vehicle = vehicle_from_mapping(data, path)
     if label == "built-in":
         vehicle = replace(vehicle, source="built-in")
     return vehicle
@@ -304,6 +312,19 @@ def list_profiles(vehicles_dir: Path | str | None = None) -> tuple[list[Vehicle]
             except ProfileError as exc:
                 errors.append(exc)
     return vehicles, errors
+
+
+def import_file(path: Path | str, *, name: str | None = None,
+                name_note: str | None = None):  # -> (Vehicle, formats.Imported | None)
+    """Read a profile or a foreign vehicle file (:mod:`ffplan.formats`): the Vehicle and, if foreign, how it was mapped."""
+    from ffplan import formats
+
+    path = Path(path)
+    load_profile(path)  # the file's own checks (exists, is a file, readable, valid)
+    data = _read_yaml(path)
+    if formats.detect(data) is None:
+        return vehicle_from_mapping(data if name is None else {**data, "name": name}, path), None
+    return formats.import_vehicle(data, path, name=name, name_note=name_note)
 
 
 def builtin_names() -> list[str]:

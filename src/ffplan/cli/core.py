@@ -253,8 +253,9 @@ def vehicles_show(
 
     parent_dir = (ctx.obj or {}).get("vehicles_dir")
     car = load_vehicle(name, vehicles_dir or parent_dir, option="NAME")
+    imported = _imported(name, car)
     if json:
-        typer.echo(dumps_json(car.as_dict()))
+        typer.echo(dumps_json(car.as_dict() if imported is None else {**car.as_dict(), "import": imported.as_dict()}))
         return
     rows = [
         ["description", car.description or "—", ""],
@@ -269,4 +270,59 @@ def vehicles_show(
         ["track", fmt(car.track_width), "rear track, m" + (" (= width: not given)" if car.track is None else "")],
         ["r_min", fmt(car.r_min), "R_min = L / tan φmax, m (eq. 3)"],
     ]
-    console().print(table(f"Vehicle {car.name}", [("field", "left"), "value", ("meaning", "left")], rows))
+    if imported is None:
+        console().print(table(f"Vehicle {car.name}", [("field", "left"), "value", ("meaning", "left")], rows))
+        return
+    for row in rows:
+        row.append(imported.notes.get(row[0], "derived" if row[0] in ("length", "r_min") else ""))
+    console().print(table(
+        f"Vehicle {car.name}, mapped from {imported.format_name}",
+        [("field", "left"), "value", ("meaning", "left"), ("where the value comes from", "left")], rows,
+        caption=f"Defaulted or assumed (not in the file): {', '.join(imported.defaulted)}. "
+                "Lengths in metres, angles in degrees"
+                + (" (the file's radians converted)." if imported.format != "matlab" else "."),
+    ))
+
+
+def _imported(spec: str, car):  # -> ffplan.formats.Imported | None
+    """How a foreign vehicle file (Autoware, CommonRoad, MATLAB) was mapped, or None for a profile."""
+    if car.source == "built-in" or not car.source:
+        return None
+    from ffplan.profiles import import_file
+
+    return import_file(car.source)[1]
+
+
+@vehicles_app.command("import", epilog="Example: ffplan vehicles import vehicle_info.param.yaml --name ego -o ego.yaml")
+def vehicles_import(
+    file: Annotated[Path, typer.Argument(metavar="FILE", help="An Autoware vehicle_info.param.yaml, a CommonRoad "
+                                         "vehicle parameter YAML, a MATLAB vehicleDimensions table (YAML or JSON), "
+                                         "or an ffplan profile.")],
+    name: Annotated[Optional[str], typer.Option("--name", metavar="N",
+                                                help="Profile name (default: the name of the -o file, else of FILE, without extension).")] = None,
+    output: Annotated[Optional[Path], typer.Option("--output", "-o", metavar="PROFILE.yaml", callback=output_file,
+                                                   help="Write the profile here (default: stdout).")] = None,
+) -> None:
+    """Write a vehicle file of another tool as an ffplan profile (YAML), each value commented with its origin.
+
+    The profile loads back to the same vehicle. Defaults: the name from the file name, the
+    transfer offset 1.5 × the width; CommonRoad's overhangs are assumed equal, (l − a − b) / 2;
+    a MATLAB vehicleDimensions table has no steering limit: 40°.
+    """
+    from ffplan.errors import OptionError, ProfileError
+    from ffplan.formats import profile_text
+    from ffplan.output import write_text
+    from ffplan.profiles import import_file
+
+    if not file.is_file():
+        raise fail(f"argument FILE: no such file '{file}'")
+    option, note = "--name", None
+    if name is None and output is not None:  # a profile is found by its file name: <name>.yaml
+        name, option, note = output.stem, "--output", "from the --output file name (profiles are found as <name>.yaml)"
+    try:
+        car, imported = import_file(file, name=name, name_note=note)
+    except ProfileError as exc:
+        if name is not None and exc.field == "name":
+            raise OptionError(option, exc.message) from None
+        raise
+    write_text(profile_text(car, imported, file.name), output)

@@ -17,6 +17,7 @@ from typing import Annotated, Any, Optional
 
 import typer
 
+from ffplan.cli.animate import DEFAULT_PLAYBACK, GifOpt, PlaybackOpt, write_animation
 from ffplan.cli.app import app
 from ffplan.cli.motion import (
     DEFAULT_ACCEL,
@@ -177,6 +178,8 @@ def lanechange(
     trajectory: TrajectoryOpt = None,
     csv: CsvOpt = None,
     png: PngOpt = None,
+    gif: GifOpt = None,
+    playback: PlaybackOpt = DEFAULT_PLAYBACK,
     vehicles_dir: VehiclesDirOpt = None,
     json: JsonOpt = False,
 ) -> None:
@@ -213,6 +216,7 @@ def lanechange(
     if plan.end_steer_jump_deg > 1e-9:
         rows.append(("steering jump at each end", _fmt(plan.end_steer_jump_deg, 2), "deg (eq. 8; at standstill only)"))
     title = f"Lane change: {car.name} at {speed:g} m/s, {plan.curve.name}, lane {lane_width:g} m"
+    write_animation("lanechange", plan, plan.trajectory, gif, playback, title)
     _finish(plan, data, json, title, rows)
 
 
@@ -260,6 +264,8 @@ def overtake(
     trajectory: TrajectoryOpt = None,
     csv: CsvOpt = None,
     png: PngOpt = None,
+    gif: GifOpt = None,
+    playback: PlaybackOpt = DEFAULT_PLAYBACK,
     vehicles_dir: VehiclesDirOpt = None,
     json: JsonOpt = False,
 ) -> None:
@@ -301,6 +307,7 @@ def overtake(
     ]
     what = f"moving at {obstacle_speed:g} m/s" if obstacle_speed > 0 else "stationary"
     title = f"Overtaking: {car.name} at {speed:g} m/s, obstacle {obstacle_length:g} m {what}"
+    write_animation("overtake", plan, plan.trajectory, gif, playback, title)
     _finish(plan, data, json, title, rows)
 
 
@@ -356,6 +363,8 @@ def shift(
     trajectory: TrajectoryOpt = None,
     csv: CsvOpt = None,
     png: PngOpt = None,
+    gif: GifOpt = None,
+    playback: PlaybackOpt = DEFAULT_PLAYBACK,
     vehicles_dir: VehiclesDirOpt = None,
     json: JsonOpt = False,
 ) -> None:
@@ -391,6 +400,7 @@ def shift(
         ("space behind: needed / free", f"{chosen.needed_behind:.3f} / {plan.space_behind:.3f}", "m"),
     ]
     title = f"Lateral shift: {car.name}, Y = {offset:g} m" + (f", advance {advance:g} m" if advance else "")
+    write_animation("shift", plan, plan.trajectory, gif, playback, title)
     _finish(plan, data, json, title, rows)
 
 
@@ -441,6 +451,8 @@ def connect(
     trajectory: TrajectoryOpt = None,
     csv: CsvOpt = None,
     png: PngOpt = None,
+    gif: GifOpt = None,
+    playback: PlaybackOpt = DEFAULT_PLAYBACK,
     vehicles_dir: VehiclesDirOpt = None,
     json: JsonOpt = False,
 ) -> None:
@@ -483,4 +495,5 @@ def connect(
     rows.append(("peak steering", _fmt(data["peak_steer_deg"], 2), f"deg (limit {car.max_steer_deg:g})"))
     title = f"Connect: {car.name} from ({plan.start.x:g}, {plan.start.y:g}, {plan.start.heading_deg:g}°) " \
             f"to ({plan.goal.x:g}, {plan.goal.y:g}, {plan.goal.heading_deg:g}°)" + (" in reverse" if reverse else "")
+    write_animation("connect", plan, plan.trajectory, gif, playback, title)
     _finish(plan, data, json, title, rows)

@@ -10,6 +10,7 @@ from typing import Annotated, Any, Optional
 
 import typer
 
+from ffplan.cli.animate import DEFAULT_PLAYBACK, GifOpt, PlaybackOpt, drive, write_animation
 from ffplan.cli.app import app
 from ffplan.cli.motion import (
     DEFAULT_ACCEL,
@@ -171,6 +172,8 @@ def park(
     max_steer: MaxSteerOpt = None,
     csv: CsvOpt = None,
     png: PngOpt = None,
+    gif: GifOpt = None,
+    playback: PlaybackOpt = DEFAULT_PLAYBACK,
     step: StepOpt = 0.05,
     speed: SpeedOpt = DEFAULT_SPEED,
     accel: AccelOpt = DEFAULT_ACCEL,
@@ -193,6 +196,8 @@ def park(
                      clearance=clearance, kerb=kerb, parked=parked)
     motion = motion_report(plan.route, car, speed, accel, steer_rate, trajectory)
     _write_outputs(plan, csv, png, step, _park_title(plan))
+    if gif is not None:
+        write_animation("park", plan, drive(plan.route, car, speed, accel, steer_rate), gif, playback, _park_title(plan))
     if json:
         from ffplan.output import dumps_json
 
@@ -245,6 +250,8 @@ def moveoff(
     max_steer: MaxSteerOpt = None,
     csv: CsvOpt = None,
     png: PngOpt = None,
+    gif: GifOpt = None,
+    playback: PlaybackOpt = DEFAULT_PLAYBACK,
     step: StepOpt = 0.05,
     speed: SpeedOpt = DEFAULT_SPEED,
     accel: AccelOpt = DEFAULT_ACCEL,
@@ -267,8 +274,10 @@ def moveoff(
     motion = motion_report(plan.route, car, speed, accel, steer_rate, trajectory)
     verdict = "feasible" if plan.feasible else "INFEASIBLE"
     ahead = f"{space_ahead:.2f} m ahead" if space_ahead is not None else f"needs {plan.chosen.exit_gap_min:.2f} m ahead"
-    _write_outputs(plan, csv, png, step,
-                   f"{car.name} moves off ({ahead}): {plan.curve.name}, X = {plan.length:.2f} m — {verdict}")
+    title = f"{car.name} moves off ({ahead}): {plan.curve.name}, X = {plan.length:.2f} m — {verdict}"
+    _write_outputs(plan, csv, png, step, title)
+    if gif is not None:
+        write_animation("moveoff", plan, drive(plan.route, car, speed, accel, steer_rate), gif, playback, title)
     if json:
         from ffplan.output import dumps_json
 

@@ -185,7 +185,7 @@ def plot(
 
 
 vehicles_app = typer.Typer(
-    help="List the vehicle profiles found, or show one.",
+    help="List the vehicle profiles found, show one, or import a vehicle file of Autoware, CommonRoad or MATLAB.",
     invoke_without_command=True,
     no_args_is_help=False,
     context_settings={"help_option_names": ["-h", "--help"]},
@@ -305,9 +305,7 @@ def vehicles_import(
 ) -> None:
     """Write a vehicle file of another tool as an ffplan profile (YAML), each value commented with its origin.
 
-    The profile loads back to the same vehicle. Defaults: the name from the file name, the
-    transfer offset 1.5 × the width; CommonRoad's overhangs are assumed equal, (l − a − b) / 2;
-    a MATLAB vehicleDimensions table has no steering limit: 40°.
+    The profile loads back to the same vehicle. Defaults: the name from the file name, the transfer offset 1.5 × the width; CommonRoad's overhangs are assumed equal, (l − a − b) / 2; a MATLAB vehicleDimensions table has no steering limit: 40°.
     """
     from ffplan.errors import OptionError, ProfileError
     from ffplan.formats import profile_text

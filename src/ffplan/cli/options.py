@@ -129,7 +129,11 @@ VehicleOpt = Annotated[
         "--vehicle",
         "-v",
         metavar="NAME|FILE",
-        help="Vehicle profile: a built-in name (car, truck, robot), a name in --vehicles-dir, or a YAML file.",
+        help=(
+            "Vehicle profile: a built-in name (car, truck, robot), a name in --vehicles-dir, or a file: an ffplan "
+            "YAML profile, Autoware vehicle_info.param.yaml, CommonRoad vehicle parameters or MATLAB "
+            "vehicleDimensions (YAML/JSON), recognised from the content (see 'ffplan vehicles show FILE')."
+        ),
     ),
 ]
 VehiclesDirOpt = Annotated[

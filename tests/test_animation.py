@@ -12,7 +12,7 @@ from conftest import assert_input_error
 from ffplan.plotting.animation import MAX_FRAMES, frame_times
 
 
-def _gif(path):
+def _gif(path, every=False):
     from PIL import Image
 
     image = Image.open(path)
@@ -21,9 +21,14 @@ def _gif(path):
     for i in range(image.n_frames):
         image.seek(i)
         durations.append(image.info["duration"])
-        if i in (0, image.n_frames - 1):
-            frames.append(np.asarray(image.convert("RGB")))
+        if every or i in (0, image.n_frames - 1):
+            frames.append(np.asarray(image.convert("RGB")).astype(int))
     return image.n_frames, sum(durations), durations, frames
+
+
+def _red_pixels(frame):
+    """Pixels of matplotlib's tab:red (214, 39, 40), the colour of a collision."""
+    return int(np.sum(np.all(np.abs(frame - np.array([214, 39, 40])) < 40, axis=-1)))
 
 
 # --------------------------------------------------------------------------- timing
@@ -61,6 +66,23 @@ def test_park_gif_frames_and_duration_match_the_trajectory(ffplan, tmp_path):
     assert abs(total_ms / 1000 - duration / 4) <= 0.05 + 1e-9  # within half a frame
     assert not np.array_equal(first, last)  # the vehicle moved
     assert not list(tmp_path.glob(".park.gif.*"))  # written atomically: no temporary file left
+
+
+def test_collisions_are_shown_in_red_only_when_the_body_overlaps(ffplan, tmp_path):
+    good = ffplan("park", "--gap", "6.2", "--gif", "good.gif", "--playback", "5")
+    bad = ffplan("park", "--gap", "4", "--start", "1.3", "--gif", "bad.gif", "--playback", "5")
+    assert good.code == 0 and bad.code == 1  # 4 m is 1.37 m short of the gap the car needs
+    assert max(_red_pixels(f) for f in _gif(tmp_path / "good.gif", every=True)[3]) == 0
+    assert max(_red_pixels(f) for f in _gif(tmp_path / "bad.gif", every=True)[3]) > 200  # the outline, the COLLISION clock
+
+
+def test_the_library_draws_only_when_asked():
+    import subprocess
+    import sys
+
+    code = ("import sys, ffplan.formats, ffplan.plotting.animation, ffplan.cli.animate; "
+            "assert 'matplotlib' not in sys.modules and 'PIL' not in sys.modules")
+    assert subprocess.run([sys.executable, "-c", code]).returncode == 0
 
 
 def test_lanechange_gif_at_real_time(ffplan, tmp_path):

@@ -5,7 +5,9 @@ or an MP4 (ffmpeg, where it is installed) of a trajectory: the body and its
 wheels (the front wheels turned by the steering angle φ) at each frame, the
 footprint trail it leaves, the rear-axle path ahead and behind, the obstacles
 (parked cars, kerb, a moving obstacle), lane lines or space limits, and a clock
-with the steering angle and the speed.
+with the steering angle and the speed. The body is outlined in red, and the
+clock says COLLISION, in the frames where it overlaps an obstacle (the exact
+signed distance of :func:`ffplan.footprint.signed_distance` below 0).
 
 Timing
 ------
@@ -34,7 +36,7 @@ from typing import Any
 import numpy as np
 
 from ffplan.errors import InputError
-from ffplan.footprint import Rect, body_corners
+from ffplan.footprint import Rect, body_corners, signed_distance
 
 __all__ = [
     "ANIMATION_SUFFIXES",
@@ -259,6 +261,13 @@ def animate(
     else:
         raise InputError("nothing to animate: the plan has no path")
     bodies = body_corners(vehicle, fx, fy, fh)  # (n, 4, 2)
+    # The clearance of the body at each frame to the nearest obstacle (where it is then), m: < 0 is a collision.
+    gaps = [signed_distance(bodies, rect) for rect in obstacles]
+    if obstacle_at is not None:
+        where = [obstacle_at(float(t)) for t in times.t]
+        gaps += [np.array([signed_distance(bodies[k][None], r)[0] if r is not None else np.inf
+                           for k, r in enumerate(where)])]
+    clearance = np.min(gaps, axis=0) if gaps else np.full(times.t.size, np.inf)
     every = body_corners(vehicle, path_x, path_y, path_h).reshape(-1, 2)
     pts = [every, bodies.reshape(-1, 2)]
     pts += [r.corners() for r in obstacles if r.name != "kerb"]
@@ -342,6 +351,8 @@ def animate(
     for gear in [g for g in (1, -1) if np.any(fgear == g)] or [1]:
         ax.plot([], [], "s", color=_GEAR_COLOUR[gear], alpha=0.6, markeredgecolor="k",
                 label=f"vehicle, {_GEAR_WORD[gear]}")
+    if np.any(clearance < 0.0):
+        ax.plot([], [], color="tab:red", linewidth=2.4, label="body overlapping an obstacle")
     handles, labels = ax.get_legend_handles_labels()
     figure.legend(handles, labels, loc="lower center", ncols=min(4, len(labels)), fontsize="small", frameon=False,
                   bbox_to_anchor=(0.5, 0.0))
@@ -368,6 +379,9 @@ def animate(
             ax.set_xlim(left, left + view_x)
         body.set_xy(bodies[k])
         body.set_facecolor(_GEAR_COLOUR.get(gear, "0.45"))
+        hit = clearance[k] < 0.0
+        body.set_edgecolor("tab:red" if hit else "k")
+        body.set_linewidth(2.4 if hit else 1.2)
         for wheel, ring in zip(wheels, _wheels(vehicle, fx[k], fy[k], fh[k], fs[k])):
             wheel.set_xy(ring)
         moved = math.hypot(fx[k] - last[0], fy[k] - last[1]) >= trail_step or abs(fh[k] - last[2]) >= trail_turn
@@ -379,7 +393,8 @@ def animate(
             upto = np.searchsorted(t_rows, times.t[k], side="right")
             travelled.set_data(np.append(path_x[:upto], fx[k]), np.append(path_y[:upto], fy[k]))
             clock.set_text(f"t {times.t[k]:5.1f} s   steering {math.degrees(fs[k]):+5.1f}°   "
-                           f"speed {fv[k]:+5.2f} m/s {_GEAR_WORD.get(gear, '')}")
+                           f"speed {fv[k]:+5.2f} m/s {_GEAR_WORD.get(gear, '')}" + ("   COLLISION" if hit else ""))
+            clock.set_color("tab:red" if hit else "k")
         else:
             clock.set_text("not drivable: the path needs more steering than the vehicle has")
         if moving is not None:

@@ -287,15 +287,16 @@ def animate(
     if lanes:
         y0, y1 = min(y0, min(lanes) - 0.4), max(y1, max(lanes) + 0.4)
     span_x, span_y = x1 - x0, y1 - y0
-    # A long thin scene (a lane change, an overtaking at speed) is followed by a camera: a window of
-    # ``view_x`` metres centred ahead of the vehicle, so that the vehicle is not a speck.
+    # A long thin scene (a lane change, an overtaking at speed) is seen through a camera window of
+    # ``view_x`` metres that turns a page when the body nears its edge, so that the vehicle is not a speck
+    # (and the static scene is drawn again only at a page turn).
     view_x = max(30.0, 4.0 * span_y, 4.0 * vehicle.length)
     follow = span_x > 1.25 * view_x
     if not follow:
         view_x = span_x
 
     # -- the figure: the scene to scale, the title and clock above it, the legend below it
-    width, top_in, bottom_in = 9.0, 0.75, 1.0
+    width, top_in, bottom_in = 9.0, 0.95, 1.0
     scene_h = float(np.clip((width - 0.9) * span_y / max(view_x, 1e-9), 1.5, 6.0))
     height = scene_h + top_in + bottom_in
     figure = plt.figure(figsize=(width, height), dpi=dpi)
@@ -359,9 +360,9 @@ def animate(
     figure.text(0.7 / width, 1.0 - 0.12 / height, title, ha="left", va="top", fontsize="small")
     rate = f"×{times.playback:g}" + (f" ({times.fps:.3g} frames/s: at most {max_frames} frames)" if times.capped else "")
     if drivable:
-        figure.text(1.0 - 0.2 / width, 1.0 - 0.45 / height, f"of {duration:.1f} s, playback {rate}", ha="right",
-                    va="top", fontsize="small", color="0.25")
-    clock = figure.text(0.7 / width, 1.0 - 0.42 / height, "", ha="left", va="top", fontsize="medium",
+        figure.text(0.7 / width, 1.0 - 0.68 / height, f"duration {duration:.1f} s, playback {rate}", ha="left",
+                    va="top", fontsize="small", color="0.3")
+    clock = figure.text(0.7 / width, 1.0 - 0.36 / height, "", ha="left", va="top", fontsize="medium",
                         family="monospace")
     animated += [trail, travelled, body, *wheels, clock]
 
@@ -370,13 +371,24 @@ def animate(
     trail_step = 0.3 * vehicle.length  # an outline each time the vehicle has moved this far, m ...
     trail_turn = math.radians(10.0)  # ... or turned this much
 
-    def draw(k: int) -> None:
+    view = [x0]  # left edge of the camera window, m
+
+    def draw(k: int) -> bool:
+        """Set the artists to frame k; True when the camera moved (the static scene must be redrawn)."""
         gear = int(fgear[k])
-        if follow:  # the vehicle a third of the window from the edge it drives away from
-            ahead = math.cos(fh[k]) * (1 if gear >= 0 else -1)
-            centre = fx[k] + (view_x / 6.0) * (1.0 if ahead >= 0 else -1.0)
-            left = float(np.clip(centre - 0.5 * view_x, x0, x1 - view_x))
-            ax.set_xlim(left, left + view_x)
+        changed = False
+        if follow:  # the window turns a page when the body nears its edge, the vehicle 30 % in from the back
+            low, high = float(bodies[k][:, 0].min()), float(bodies[k][:, 0].max())
+            left = view[0]
+            if high > left + 0.9 * view_x or low < left + 0.1 * view_x or k == 0:
+                nxt = min(k + 1, fx.size - 1)
+                forward = fx[nxt] >= fx[k] if nxt != k else True
+                centre = 0.5 * (low + high)
+                left = centre - (0.3 if forward else 0.7) * view_x
+                left = float(np.clip(left, x0, max(x0, x1 - view_x)))
+                changed = left != view[0] or k == 0
+                view[0] = left
+                ax.set_xlim(left, left + view_x)
         body.set_xy(bodies[k])
         body.set_facecolor(_GEAR_COLOUR.get(gear, "0.45"))
         hit = clearance[k] < 0.0
@@ -402,11 +414,12 @@ def animate(
             moving.set_visible(rect is not None)
             if rect is not None:
                 moving.set_bounds(rect.x_min, rect.y_min, rect.x_max - rect.x_min, rect.y_max - rect.y_min)
+        return changed
 
     try:
         with atomic_writer(path, "wb") as handle:
             if suffix == ".gif":
-                _write_gif(figure, [] if follow else animated, draw, times, handle)
+                _write_gif(figure, animated, draw, times, handle)
             else:
                 _write_mp4(figure, draw, times, handle, dpi)
     finally:
@@ -414,8 +427,9 @@ def animate(
     return times
 
 
-def _write_gif(figure: Any, animated: list[Any], draw: Callable[[int], None], times: FrameTimes, handle: Any) -> None:
-    """Render the frames (over a background drawn once, unless ``animated`` is empty), and let Pillow write the GIF."""
+def _write_gif(figure: Any, animated: list[Any], draw: Callable[[int], bool], times: FrameTimes, handle: Any) -> None:
+    """Render the frames, the moving artists over the static scene (drawn again only when the camera moves),
+    and let Pillow write the GIF."""
     from PIL import Image
 
     for artist in animated:
@@ -425,21 +439,19 @@ def _write_gif(figure: Any, animated: list[Any], draw: Callable[[int], None], ti
     background = canvas.copy_from_bbox(figure.bbox)
     frames = []
     for k in range(times.t.size):
-        if animated:  # the static scene drawn once, the moving artists over it
-            canvas.restore_region(background)
-            draw(k)
-            for artist in animated:
-                figure.draw_artist(artist)
-        else:  # a camera that moves: the whole frame
-            draw(k)
+        if draw(k):
             canvas.draw()
+            background = canvas.copy_from_bbox(figure.bbox)
+        canvas.restore_region(background)
+        for artist in animated:
+            figure.draw_artist(artist)
         rgba = np.asarray(canvas.buffer_rgba())
         frames.append(Image.fromarray(rgba[..., :3].copy()).quantize(colors=64, method=Image.Quantize.FASTOCTREE, dither=Image.Dither.NONE))
     frames[0].save(handle, format="GIF", save_all=True, append_images=frames[1:], duration=times.delay_cs * 10,
                    loop=0, optimize=False, disposal=1)
 
 
-def _write_mp4(figure: Any, draw: Callable[[int], None], times: FrameTimes, handle: Any, dpi: int) -> None:
+def _write_mp4(figure: Any, draw: Callable[[int], bool], times: FrameTimes, handle: Any, dpi: int) -> None:
     """ffmpeg through matplotlib, into a scratch file copied to ``handle``."""
     from matplotlib import animation
 

@@ -282,8 +282,11 @@ def animate(
         pts.append(body_corners(vehicle, np.array([goal[0]]), np.array([goal[1]]), np.array([goal[2]]))[0])
     x0, x1, y0, y1 = _extent(np.vstack(pts), 0.6)
     for rect in obstacles:
-        if rect.name == "kerb":  # the kerb runs along the whole scene: show a strip of it
-            y0, y1 = min(y0, rect.y_min if rect.y_max <= y0 + 1.0 else y0), max(y1, rect.y_max if rect.y_min >= y1 - 1.0 else y1)
+        if rect.name == "kerb":  # the kerb runs along the whole scene: show a 0.3 m strip of it
+            if rect.y_min >= 0.5 * (y0 + y1):
+                y1 = max(y1, rect.y_min + 0.3)
+            else:
+                y0 = min(y0, rect.y_max - 0.3)
     if lanes:
         y0, y1 = min(y0, min(lanes) - 0.4), max(y1, max(lanes) + 0.4)
     span_x, span_y = x1 - x0, y1 - y0
@@ -446,7 +449,8 @@ def _write_gif(figure: Any, animated: list[Any], draw: Callable[[int], bool], ti
         for artist in animated:
             figure.draw_artist(artist)
         rgba = np.asarray(canvas.buffer_rgba())
-        frames.append(Image.fromarray(rgba[..., :3].copy()).quantize(colors=64, method=Image.Quantize.FASTOCTREE, dither=Image.Dither.NONE))
+        frame = Image.fromarray(rgba[..., :3].copy())
+        frames.append(frame.quantize(colors=64, method=Image.Quantize.FASTOCTREE, dither=Image.Dither.NONE))
     frames[0].save(handle, format="GIF", save_all=True, append_images=frames[1:], duration=times.delay_cs * 10,
                    loop=0, optimize=False, disposal=1)
 

@@ -11,6 +11,7 @@ from typing import Annotated, Any, Optional
 import typer
 
 from ffplan import defaults
+from ffplan.cli.animate import DEFAULT_PLAYBACK, GifOpt, PlaybackOpt, write_animation
 from ffplan.cli.app import app
 from ffplan.cli.motion import (
     DEFAULT_ACCEL,
@@ -172,6 +173,8 @@ def park(
     max_steer: MaxSteerOpt = None,
     csv: CsvOpt = None,
     png: PngOpt = None,
+    gif: GifOpt = None,
+    playback: PlaybackOpt = DEFAULT_PLAYBACK,
     step: StepOpt = defaults.PATH_STEP,
     speed: SpeedOpt = DEFAULT_SPEED,
     accel: AccelOpt = DEFAULT_ACCEL,
@@ -195,6 +198,8 @@ def park(
     motion = plan.motion
     write_trajectory(plan.trajectory, trajectory)
     _write_outputs(plan, csv, png, step, _park_title(plan))
+    if gif is not None:
+        write_animation("park", plan, plan.trajectory, gif, playback, _park_title(plan))
     if json:
         from ffplan.output import dumps_json
 
@@ -247,6 +252,8 @@ def moveoff(
     max_steer: MaxSteerOpt = None,
     csv: CsvOpt = None,
     png: PngOpt = None,
+    gif: GifOpt = None,
+    playback: PlaybackOpt = DEFAULT_PLAYBACK,
     step: StepOpt = defaults.PATH_STEP,
     speed: SpeedOpt = DEFAULT_SPEED,
     accel: AccelOpt = DEFAULT_ACCEL,
@@ -271,8 +278,10 @@ def moveoff(
     write_trajectory(plan.trajectory, trajectory)
     verdict = "feasible" if plan.feasible else "INFEASIBLE"
     ahead = f"{space_ahead:.2f} m ahead" if space_ahead is not None else f"needs {plan.chosen.exit_gap_min:.2f} m ahead"
-    _write_outputs(plan, csv, png, step,
-                   f"{car.name} moves off ({ahead}): {plan.curve.name}, X = {plan.length:.2f} m — {verdict}")
+    title = f"{car.name} moves off ({ahead}): {plan.curve.name}, X = {plan.length:.2f} m — {verdict}"
+    _write_outputs(plan, csv, png, step, title)
+    if gif is not None:
+        write_animation("moveoff", plan, plan.trajectory, gif, playback, title)
     if json:
         from ffplan.output import dumps_json
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, fields, replace
 from functools import cached_property
 from typing import TYPE_CHECKING
 
@@ -44,13 +44,20 @@ class Clearances:
     worst_u: float | None  # where along the leg (0 start, 1 end) the smallest clearance occurs
 
 
+def column(**kw: object):
+    """A field that is a column of the command's answer (a scalar key of its ``--json``, in this order)."""
+    return field(metadata={"column": True}, **kw)
+
+
 @dataclass(frozen=True)
 class _Plan(PlotMixin):
-    """Common to the plans: the row of answers, the curves' limits, the route and the obstacles."""
+    """Common to the plans: the vehicles, the curves' limits, the route, the obstacles and the trajectory.
+
+    The answer's scalar columns are the subclasses' keyword fields, in the order of the ``--json`` keys.
+    """
 
     vehicle: Vehicle
     parked: Vehicle
-    values: dict[str, object]
     limits: tuple[CurveLimits, ...]
     route: Route
     obstacles: tuple[Rect, ...]
@@ -78,82 +85,120 @@ class _Plan(PlotMixin):
         return self.trajectory.summary()
 
     @property
-    def feasible(self) -> bool:
-        return bool(self.values["feasible"])
-
-    @property
-    def reason(self) -> str:
-        return str(self.values["reason"])
-
-    @property
-    def curve(self) -> Curve:
-        return get_curve(str(self.values["curve"]))
-
-    @property
     def chosen(self) -> CurveLimits:
-        return next(lim for lim in self.limits if lim.curve is self.curve)
+        """The limits of the curve used."""
+        return next(lim for lim in self.limits if lim.curve is self.curve)  # type: ignore[attr-defined]
 
-    @property
-    def length(self) -> float:
-        return float(self.values["length"])
-
-    @property
-    def offset(self) -> float:
-        return float(self.values["offset"])
-
-    @property
-    def clearance(self) -> float:
-        return float(self.values["clearance"])
+    def columns(self) -> dict[str, object]:
+        """The answer's scalar columns (those of ``park_rows`` / ``moveoff_rows``), in order."""
+        out: dict[str, object] = {}
+        for f in fields(self):
+            if f.metadata.get("column"):
+                value = getattr(self, f.name)
+                out[f.name] = value.name if isinstance(value, Curve) else value
+        return out
 
     def as_dict(self) -> dict[str, object]:
+        """The command's ``--json`` object."""
+        values = self.columns()
         return {
-            "feasible": self.feasible,
-            "reason": self.reason,
+            "feasible": values.pop("feasible"),
+            "reason": values.pop("reason"),
             "vehicle": self.vehicle.name,
             "parked_vehicle": self.parked.name,
-            **{k: v for k, v in self.values.items() if k not in ("feasible", "reason")},
+            **values,
             "obstacles": [r.as_dict() for r in self.obstacles],
             "curves": [lim.as_dict() for lim in self.limits],
             **self.motion,
         }
 
+    @classmethod
+    def _from_row(cls, values: dict[str, object], **common: object) -> "_Plan":
+        names = [f.name for f in fields(cls) if f.metadata.get("column")]
+        if list(values) != names:
+            raise AssertionError(f"{cls.__name__}: the rows' columns {list(values)} are not its fields {names}")
+        return cls(**common, **{**values, "curve": get_curve(str(values["curve"]))})
 
+
+@dataclass(frozen=True, kw_only=True, repr=False)
 class ParkPlan(_Plan):
-    """The answer to "can this vehicle park in this gap, and how" (see the module docstring for terms).
+    """The answer to "can this vehicle park in this gap, and how" (see :mod:`ffplan.manoeuvres.parking` for terms).
 
-    ``route`` is the reverse transfer in the scene frame; ``obstacles`` the
-    parked cars (and kerb) in that frame; ``limits`` every curve considered.
+    ``route`` is the reverse transfer in the scene frame; ``obstacles`` the parked cars (and kerb) in that
+    frame; ``limits`` every curve considered. The other fields are the ``park --json`` keys (metres,
+    degrees; None where not applicable, as null in the JSON).
     """
+
+    feasible: bool = column()
+    reason: str = column()
+    curve: Curve = column()
+    offset: float = column()
+    gap: float = column()
+    clearance: float = column()
+    kerb: float | None = column()
+    length: float = column()
+    x_min: float = column()
+    peak_steer_deg: float = column()
+    max_steer_deg: float = column()
+    start_offset: float = column()
+    start_offset_min: float = column()
+    start_offset_max: float = column()
+    start_offset_max_contact: float | None = column()
+    start_offset_max_corner: float | None = column()
+    corner_test_binding: bool | None = column()
+    gap_min: float = column()
+    one_move_limit: float = column()
+    clearance_car1: float | None = column()
+    clearance_car2: float | None = column()
+    clearance_kerb: float | None = column()
+    road_sweep: float = column()
+    kerb_swing: float = column()
 
     def __repr__(self) -> str:
         answer = f"{self.curve.name} X {self.length:.2f} m, start {self.start_offset:.2f} m"
         return f"ParkPlan({self.vehicle.name}, gap {self.gap:.2f} m: {verdict(self, answer)})"
 
     @property
-    def gap(self) -> float:
-        return float(self.values["gap"])
-
-    @property
-    def start_offset(self) -> float:
-        return float(self.values["start_offset"])
-
-    @property
     def start_window(self) -> tuple[float, float]:
-        return float(self.values["start_offset_min"]), float(self.values["start_offset_max"])
+        """The start offsets Δx1 that keep the clearance to both cars, m."""
+        return self.start_offset_min, self.start_offset_max
 
 
+@dataclass(frozen=True, kw_only=True, repr=False)
 class MoveOffPlan(_Plan):
     """Moving off forwards from behind a parked car (Fig. 12), the time reverse of a park.
 
     Frame: the origin at the start position of the rear-axle midpoint, x
     forwards, y towards the road; the transfer goes from (0, 0) to (X, Y).
     The car ahead spans x ≥ L + TF + space_ahead; the kerb is on the right (−y).
+    The other fields are the ``moveoff --json`` keys.
     """
 
+    feasible: bool = column()
+    reason: str = column()
+    curve: Curve = column()
+    offset: float = column()
+    space_ahead: float | None = column()
+    space_behind: float | None = column()
+    clearance: float = column()
+    kerb: float | None = column()
+    length: float = column()
+    x_min: float = column()
+    peak_steer_deg: float = column()
+    max_steer_deg: float = column()
+    exit_gap_min: float = column()
+    exit_gap_min_corner: float | None = column()
+    space_behind_min: float = column()
+    gap_min: float = column()
+    clearance_ahead: float | None = column()
+    clearance_behind: float | None = column()
+    clearance_kerb: float | None = column()
+    road_sweep: float = column()
+    kerb_swing: float = column()
+
     def __repr__(self) -> str:
-        ahead = self.values.get("space_ahead")
-        given = "" if ahead is None else f", {float(ahead):.2f} m ahead"
-        answer = f"{self.curve.name} X {self.length:.2f} m, needs {float(self.values['exit_gap_min']):.2f} m ahead"
+        given = "" if self.space_ahead is None else f", {self.space_ahead:.2f} m ahead"
+        answer = f"{self.curve.name} X {self.length:.2f} m, needs {self.exit_gap_min:.2f} m ahead"
         return f"MoveOffPlan({self.vehicle.name}{given}: {verdict(self, answer)})"
 
 
@@ -246,7 +291,8 @@ def plan_park(
     worst_name, worst_u = _worst(rows, names)
     if worst_name == "kerb":
         worst_u = _highest_point_u(route.legs[0], vehicle)
-    return ParkPlan(vehicle, parked, values, limits, route, tuple(obstacles), Clearances(by_name, worst_name, worst_u))
+    return ParkPlan._from_row(values, vehicle=vehicle, parked=parked, limits=limits, route=route,
+                              obstacles=tuple(obstacles), clearances=Clearances(by_name, worst_name, worst_u))
 
 
 def _highest_point_u(leg: Leg, vehicle: Vehicle) -> float:
@@ -316,5 +362,5 @@ def plan_moveoff(
     worst_name, worst_u = _worst(rows, names)
     if worst_name == "kerb":
         worst_u = 1.0 - _highest_point_u(Leg(ParallelTransfer(chosen, X, offset), reverse=True), vehicle)
-    return MoveOffPlan(vehicle, parked, values, limits, route, tuple(obstacles),
-                       Clearances(by_name, worst_name, worst_u))
+    return MoveOffPlan._from_row(values, vehicle=vehicle, parked=parked, limits=limits, route=route,
+                                 obstacles=tuple(obstacles), clearances=Clearances(by_name, worst_name, worst_u))

@@ -313,20 +313,33 @@ def unavailable_summary(*, speed: float, accel: float | None, steer_rate: float 
 
 
 def _positive(value: float, name: str, unit: str) -> float:
-    number = float(value)
-    if not math.isfinite(number) or number <= 0.0:
-        raise FieldError(name, f"must be a positive finite number of {unit}, got {value!r}")
-    return number
+    """A positive finite number (of ``unit``), through :func:`ffplan.validation.number`."""
+    from ffplan.validation import number, quote
+
+    number_ = number(value, name, f"a number of {unit}")
+    if not math.isfinite(number_) or number_ <= 0.0:
+        raise FieldError(name, f"must be a positive finite number of {unit}, got {quote(value)}")
+    return number_
 
 
 def _limit(value: float | None, name: str, unit: str) -> float | None:
-    """A positive limit; None or +inf mean no limit."""
+    """A positive limit within its documented range (:mod:`ffplan.validation`); None or +inf mean no limit.
+
+    ``accel`` is checked against ``ACCEL`` (m/s²), ``steer_rate`` (rad/s) against ``STEER_RATE_DEG_S``.
+    """
     if value is None:
         return None
-    number = float(value)
-    if number == math.inf:
+    from ffplan.validation import ACCEL, STEER_RATE_DEG_S, number
+
+    number_ = number(value, name, f"a number of {unit}")
+    if number_ == math.inf:
         return None
-    return _positive(number, name, unit)
+    if name == "steer_rate":
+        STEER_RATE_DEG_S.check(math.degrees(_positive(number_, name, unit)), name)
+        return number_
+    if name == "accel":
+        return ACCEL.check(number_, name)
+    return _positive(number_, name, unit)
 
 
 # --------------------------------------------------------------------------- sampling

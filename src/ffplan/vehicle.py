@@ -11,51 +11,33 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
-from numbers import Real
 
+from ffplan import validation
 from ffplan.errors import FieldError
 
 __all__ = ["Vehicle", "check_length", "check_distance", "check_speed", "check_steer_deg", "LENGTH_RANGE", "SPEED_RANGE"]
 
 
-#: The lengths ffplan plans with, m: from a tenth of a millimetre to ten kilometres.
-LENGTH_RANGE = (1e-4, 1e4)
+#: The lengths ffplan plans with, m: from a tenth of a millimetre to ten kilometres (:data:`ffplan.validation.LENGTH`).
+LENGTH_RANGE = (validation.LENGTH.low, validation.LENGTH.high)
 #: The speeds ffplan plans with, m/s: from a millimetre a second to a thousand metres a second.
-SPEED_RANGE = (1e-3, 1e3)
+SPEED_RANGE = (validation.SPEED.low, validation.SPEED.high)
 
 
 def check_distance(value: object, name: str, *, signed: bool = False, zero: bool = True) -> float:
     """A finite distance in metres up to 10 km in size: ≥ 0 (``signed=False``) or of either sign.
 
     ``zero=False`` also refuses 0 (and anything under 0.1 mm in size), for a sideways move whose sign is a side.
+    A thin alias of :mod:`ffplan.validation` (``DISTANCE``, ``COORDINATE``, ``SIGNED_LENGTH``).
     """
-    if isinstance(value, bool) or not isinstance(value, Real):
-        raise FieldError(name, f"must be a number of metres, got {value!r}")
-    number = float(value)
-    low, high = LENGTH_RANGE
-    if not math.isfinite(number):
-        raise FieldError(name, f"must be a finite number of metres, got {value!r}")
-    if not signed and number < 0.0:
-        raise FieldError(name, f"must be a finite number of metres >= 0, got {value!r}")
-    if abs(number) > high:
-        raise FieldError(name, f"must be at most {high:g} m in size, got {value!r}")
-    if not zero and abs(number) < low:
-        raise FieldError(name, f"must be a non-zero number of metres, at least {low:g} in size (its sign is the side), "
-                               f"got {value!r}")
-    return number
+    if not signed:
+        return validation.DISTANCE.check(value, name)
+    return (validation.COORDINATE if zero else validation.SIGNED_LENGTH).check(value, name)
 
 
 def check_speed(value: object, name: str) -> float:
-    """A speed in m/s within :data:`SPEED_RANGE`."""
-    if isinstance(value, bool) or not isinstance(value, Real):
-        raise FieldError(name, f"must be a speed in m/s, got {value!r}")
-    number = float(value)
-    if not math.isfinite(number) or number <= 0.0:
-        raise FieldError(name, f"must be a positive finite speed in m/s, got {value!r}")
-    low, high = SPEED_RANGE
-    if not low <= number <= high:
-        raise FieldError(name, f"must be between {low:g} and {high:g} m/s, got {value!r}")
-    return number
+    """A speed in m/s within :data:`SPEED_RANGE` (:data:`ffplan.validation.SPEED`)."""
+    return validation.SPEED.check(value, name)
 
 
 def check_length(value: object, name: str) -> float:
@@ -66,25 +48,12 @@ def check_length(value: object, name: str) -> float:
     FieldError
         Naming ``name``, when the value is not a number, not finite, not > 0, or out of range.
     """
-    if isinstance(value, bool) or not isinstance(value, Real):
-        raise FieldError(name, f"must be a number of metres, got {value!r}")
-    number = float(value)
-    if not math.isfinite(number) or number <= 0.0:
-        raise FieldError(name, f"must be a positive finite number of metres, got {value!r}")
-    low, high = LENGTH_RANGE
-    if not low <= number <= high:
-        raise FieldError(name, f"must be between {low:g} and {high:g} m, got {value!r}")
-    return number
+    return validation.LENGTH.check(value, name)
 
 
 def check_steer_deg(value: object, name: str) -> float:
-    """Return ``value`` as a float if it is a steering limit strictly between 0° and 90°."""
-    if isinstance(value, bool) or not isinstance(value, Real):
-        raise FieldError(name, f"must be a number of degrees, got {value!r}")
-    number = float(value)
-    if not math.isfinite(number) or not 0.0 < number < 90.0:
-        raise FieldError(name, f"must be between 0 and 90 degrees (exclusive), got {value!r}")
-    return number
+    """Return ``value`` as a float if it is a steering limit strictly between 0° and 90° (:data:`ffplan.validation.STEER_LIMIT_DEG`)."""
+    return validation.STEER_LIMIT_DEG.check(value, name)
 
 
 @dataclass(frozen=True, slots=True)

@@ -246,15 +246,38 @@ def is_empty(raw: object) -> bool:
     return raw is None or (isinstance(raw, str) and not raw.strip())
 
 
+def _quote(raw: object) -> str:
+    from ffplan.validation import quote
+
+    return quote(raw)
+
+
 def _number(raw: object, what: str) -> float:
-    if isinstance(raw, bool) or not isinstance(raw, (int, float, str)):
-        raise CellError(f"must be {what}, got {raw!r}")
-    if isinstance(raw, str):
-        try:
-            return float(raw)
-        except ValueError:
-            raise CellError(f"must be {what}, got {raw!r}") from None
-    return float(raw)
+    """A cell as a number, by :func:`ffplan.validation.number` (the rules of profiles and options)."""
+    from ffplan.errors import FieldError
+    from ffplan.validation import number
+
+    try:
+        return number(raw, "cell", what)
+    except FieldError as exc:
+        raise CellError(exc.message) from None
+
+
+#: Option kind → the range of :mod:`ffplan.validation` its cells are checked against.
+def _range_of(kind: str):
+    from ffplan import validation
+
+    return {
+        "length": validation.LENGTH,
+        "speed": validation.SPEED,
+        "distance": validation.DISTANCE,
+        "coordinate": validation.COORDINATE,
+        "signed": validation.SIGNED_LENGTH,
+        "number": validation.NUMBER,
+        "angle": validation.STEER_LIMIT_DEG,
+        "speed0": validation.SPEED0,
+        "limit": validation.ACCEL,
+    }[kind]
 
 
 def parse_cell(option: Option, raw: object) -> object:
@@ -266,54 +289,26 @@ def parse_cell(option: Option, raw: object) -> object:
         With the rule the value breaks, as the command-line option says it.
     """
     kind = option.kind
-    if kind in ("length", "speed", "distance", "coordinate", "signed"):
+    if kind in _NUMERIC:
+        from ffplan import validation
         from ffplan.errors import FieldError
-        from ffplan.vehicle import check_distance, check_length, check_speed
 
-        unit = "metres per second" if kind == "speed" else "metres"
-        value = _number(raw, f"a number of {unit}")
-        check = {
-            "length": check_length,
-            "speed": check_speed,
-            "distance": check_distance,
-            "coordinate": lambda v, n: check_distance(v, n, signed=True),
-            "signed": lambda v, n: check_distance(v, n, signed=True, zero=False),
-        }[kind]
+        range_ = _range_of(kind)
+        if kind == "limit" and "steer_rate" in option.name:
+            range_ = validation.STEER_RATE_DEG_S
         try:
-            return check(value, option.name)
+            return range_.check(_number(raw, range_.what), option.name)
         except FieldError as exc:  # the rule, with the cell as it was written
-            raise CellError(f"{exc.message.rsplit(', got ', 1)[0]}, got {raw!r}") from None
-    if kind == "number":
-        value = _number(raw, "a number")
-        if not math.isfinite(value):
-            raise CellError(f"must be a finite number, got {raw!r}")
-        return value
-    if kind == "angle":
-        value = _number(raw, "a number of degrees")
-        if not math.isfinite(value) or not 0.0 < value < 90.0:
-            raise CellError(f"must be between 0 and 90 degrees (exclusive), got {raw!r}")
-        return value
-    if kind == "speed0":
-        value = _number(raw, "a speed in m/s")
-        if not math.isfinite(value) or value < 0.0:
-            raise CellError(f"must be a finite speed in m/s >= 0, got {raw!r}")
-        if value > 1e3:
-            raise CellError(f"must be at most 1000 m/s, got {raw!r}")
-        return value
-    if kind == "limit":
-        value = _number(raw, "a positive number, or inf for no limit")
-        if math.isnan(value) or value <= 0.0:
-            raise CellError(f"must be a positive number, or inf for no limit, got {raw!r}")
-        return value
+            raise CellError(f"{exc.message.rsplit(', got ', 1)[0]}, got {validation.quote(raw)}") from None
     if kind == "flag":
         if isinstance(raw, bool):
             return raw
         flag = _FLAGS.get(str(raw).strip().lower())
         if flag is None:
-            raise CellError(f"must be true or false, got {raw!r}")
+            raise CellError(f"must be true or false, got {_quote(raw)}")
         return flag
     if not isinstance(raw, str):
-        raise CellError(f"must be text, got {raw!r}")
+        raise CellError(f"must be text, got {_quote(raw)}")
     text = raw.strip()
     if kind == "curve":
         key = _CURVE_ALIASES.get(text.lower(), text.lower())
@@ -325,7 +320,7 @@ def parse_cell(option: Option, raw: object) -> object:
         if key == "all":
             raise CellError(f"'all' is not available in batch: a row answers one curve; write one row per curve "
                             f"({valid})")
-        raise CellError(f"unknown curve {raw!r}; valid: {valid}")
+        raise CellError(f"unknown curve {_quote(raw)}; valid: {valid}")
     if kind == "configuration":
         from ffplan.errors import FieldError
         from ffplan.manoeuvres.connect import Configuration

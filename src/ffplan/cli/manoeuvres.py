@@ -55,13 +55,12 @@ PATH_STEP = 0.05
 
 def non_negative_speed(value: Optional[float]) -> Optional[float]:
     """Callback: a finite speed in m/s, ≥ 0 and at most 1000 m/s."""
-    if value is None:
-        return None
-    if not math.isfinite(value) or value < 0.0:
-        raise typer.BadParameter(f"must be a finite speed in m/s >= 0, got {value!r}")
-    if value > 1e3:
-        raise typer.BadParameter(f"must be at most 1000 m/s, got {value!r}")
-    return value
+    from ffplan.validation import SPEED0
+
+    try:
+        return None if value is None else SPEED0.check(value, "value")
+    except FieldError as exc:
+        raise typer.BadParameter(exc.message) from None
 
 
 #: The steering limit of the manoeuvres in motion (lane change, overtaking), default 15° (§4.4).

@@ -64,28 +64,22 @@ DEFAULT_STEER_RATE_DEG_S = 30.0
 
 def speed_value(value: Optional[float]) -> Optional[float]:
     """Callback: a speed in m/s, positive and finite, within ffplan's range (1 mm/s to 1000 m/s)."""
-    if value is None:
-        return None
-    from ffplan.errors import FieldError
-    from ffplan.vehicle import check_speed
+    from ffplan.cli.options import _callback
+    from ffplan.validation import SPEED
 
-    try:
-        return check_speed(value, "value")
-    except FieldError as exc:
-        raise typer.BadParameter(exc.message) from None
+    return _callback(SPEED)(value)
 
 
 def limit_value(unit: str):
-    """A callback for a positive limit in ``unit``, or inf for none."""
+    """A callback for a positive limit in ``unit`` within its documented range, or inf for none.
 
-    def check(value: Optional[float]) -> Optional[float]:
-        if value is None:
-            return None
-        if math.isnan(value) or value <= 0.0:
-            raise typer.BadParameter(f"must be a positive number of {unit}, or inf for no limit, got {value!r}")
-        return value
+    ``unit`` picks the range: ``deg/s`` a steering rate (:data:`ffplan.validation.STEER_RATE_DEG_S`),
+    anything else an acceleration in m/s² (:data:`ffplan.validation.ACCEL`).
+    """
+    from ffplan.cli.options import _callback
+    from ffplan.validation import ACCEL, STEER_RATE_DEG_S
 
-    return check
+    return _callback(STEER_RATE_DEG_S if unit == "deg/s" else ACCEL)
 
 
 SpeedOpt = Annotated[

@@ -6,14 +6,16 @@ naming the option and what would be valid (exit 2).
 
 from __future__ import annotations
 
+import os
 from enum import Enum
 from pathlib import Path
 from typing import Annotated, Optional
 
 import typer
 
+from ffplan import validation
 from ffplan.errors import FieldError, OptionError
-from ffplan.vehicle import Vehicle, check_distance, check_length, check_steer_deg
+from ffplan.vehicle import Vehicle
 
 __all__ = [
     "CurveName",
@@ -32,6 +34,7 @@ __all__ = [
     "curve_names",
     "output_file",
     "picture_file",
+    "vehicles_dir_option",
     "PICTURE_SUFFIXES",
 ]
 
@@ -63,64 +66,110 @@ def curve_names(choice: "CurveOrAll | CurveName") -> list[str]:
     return ["cosine" if choice.value == "triangular" else choice.value]
 
 
-def positive_length(value: Optional[float]) -> Optional[float]:
-    """Callback: a positive, finite length in metres (or None when not given)."""
-    if value is None:
-        return None
-    try:
-        return check_length(value, "value")
-    except FieldError as exc:
-        raise typer.BadParameter(exc.message) from None
+def _callback(range_):
+    """A typer callback checking a number option against a :class:`ffplan.validation.Range` (None: not given)."""
 
-
-def _callback(check):
     def callback(value: Optional[float]) -> Optional[float]:
         if value is None:
             return None
         try:
-            return check(value)
+            return range_.check(value, "value")
         except FieldError as exc:
             raise typer.BadParameter(exc.message) from None
 
     return callback
 
 
+#: Callback: a positive, finite length in metres, 0.1 mm to 10 km (or None when not given).
+positive_length = _callback(validation.LENGTH)
 #: Callback: a finite length ≥ 0 in metres, up to 10 km (a clearance, a distance).
-non_negative_length = _callback(lambda v: check_distance(v, "value"))
+non_negative_length = _callback(validation.DISTANCE)
 #: Callback: a finite length in metres of either sign, up to 10 km in size (a start offset, an advance).
-finite_length = _callback(lambda v: check_distance(v, "value", signed=True))
+finite_length = _callback(validation.COORDINATE)
 #: Callback: a finite, non-zero length in metres (a sideways move: its sign is the side).
-signed_length = _callback(lambda v: check_distance(v, "value", signed=True, zero=False))
+signed_length = _callback(validation.SIGNED_LENGTH)
+#: Callback: a steering limit in degrees, strictly between 0 and 90 (0.01 to 89.99).
+steer_limit = _callback(validation.STEER_LIMIT_DEG)
 
 
-def steer_limit(value: Optional[float]) -> Optional[float]:
-    """Callback: a steering limit in degrees, strictly between 0 and 90."""
+class _Claims:
+    """The files the output options of one command write, so that two options never name the same file."""
+
+    key = "ffplan.outputs"
+
+    @classmethod
+    def claim(cls, ctx: Optional[typer.Context], param: Optional[typer.CallbackParam], path: Path) -> None:
+        if ctx is None:
+            return
+        claims: dict[object, str] = ctx.meta.setdefault(cls.key, {})
+        option = _option_name(param)
+        identity = _identity(path)
+        other = claims.get(identity)
+        if other is not None and other != option:
+            what = "standard output" if identity == "-" else validation.show_path(path)
+            raise typer.BadParameter(f"{what} is also given to {other}; each output needs a file of its own")
+        claims[identity] = option
+
+
+def _option_name(param: Optional[typer.CallbackParam]) -> str:
+    if param is None:
+        return "another option"
+    longs = [o for o in getattr(param, "opts", ()) if o.startswith("--")]
+    return longs[0] if longs else (param.opts[0] if getattr(param, "opts", None) else str(param.name))
+
+
+def _identity(path: Path) -> object:
+    """The same key for every spelling of one file: '-' for stdout, (device, inode) if it exists, else its real path."""
+    if str(path) == "-":
+        return "-"
+    try:
+        st = os.stat(path)
+    except OSError:
+        return os.path.realpath(path)
+    return (st.st_dev, st.st_ino)
+
+
+def output_file(ctx: typer.Context, param: typer.CallbackParam, value: Optional[Path]) -> Optional[Path]:
+    """Callback: a file to write: a name the system allows, not a directory, in a directory that exists,
+    and not the file of another output option of the same command."""
+    if value is None:
+        return None
+    if str(value) != "-":
+        option = _option_name(param)
+        try:
+            validation.check_path(value, option)
+        except OptionError as exc:
+            raise typer.BadParameter(exc.message) from None
+        try:
+            if value.is_dir():
+                raise typer.BadParameter(f"{validation.show_path(value)} is a directory; give a file name")
+            parent = value.parent if str(value.parent) else Path(".")
+            if not parent.is_dir():
+                raise typer.BadParameter(
+                    f"the directory {validation.show_path(parent)} of {validation.show_path(value)} does not exist")
+        except OSError as exc:
+            raise typer.BadParameter(f"{validation.show_path(value)}: {exc.strerror or exc}") from None
+    _Claims.claim(ctx, param, value)
+    return value
+
+
+def picture_file(ctx: typer.Context, param: typer.CallbackParam, value: Optional[Path]) -> Optional[Path]:
+    """Callback: a picture to write (.png, .svg or .pdf) in a directory that exists."""
+    value = output_file(ctx, param, value)
+    if value is not None and value.suffix.lower() not in PICTURE_SUFFIXES:
+        suffix = validation.quote(value.suffix or value.name)
+        raise typer.BadParameter(f"unsupported file type {suffix}; use .png, .svg or .pdf")
+    return value
+
+
+def vehicles_dir_option(value: Optional[str]) -> Optional[Path]:
+    """Callback: the ``--vehicles-dir`` directory: a name the system allows (not empty)."""
     if value is None:
         return None
     try:
-        return check_steer_deg(value, "value")
-    except FieldError as exc:
+        return validation.check_path(value, "--vehicles-dir")
+    except OptionError as exc:
         raise typer.BadParameter(exc.message) from None
-
-
-def output_file(value: Optional[Path]) -> Optional[Path]:
-    """Callback: a file to write: not a directory, in a directory that exists."""
-    if value is None:
-        return None
-    if value.is_dir():
-        raise typer.BadParameter(f"'{value}' is a directory; give a file name")
-    parent = value.parent if str(value.parent) else Path(".")
-    if not parent.is_dir():
-        raise typer.BadParameter(f"the directory '{parent}' of '{value}' does not exist")
-    return value
-
-
-def picture_file(value: Optional[Path]) -> Optional[Path]:
-    """Callback: a picture to write (.png, .svg or .pdf) in a directory that exists."""
-    value = output_file(value)
-    if value is not None and value.suffix.lower() not in PICTURE_SUFFIXES:
-        raise typer.BadParameter(f"unsupported file type '{value.suffix or value.name}'; use .png, .svg or .pdf")
-    return value
 
 
 VehicleOpt = Annotated[
@@ -133,10 +182,11 @@ VehicleOpt = Annotated[
     ),
 ]
 VehiclesDirOpt = Annotated[
-    Optional[Path],
+    Optional[str],
     typer.Option(
         "--vehicles-dir",
         metavar="DIR",
+        callback=vehicles_dir_option,
         help="Directory of extra vehicle profiles (<name>.yaml); replaces $FFPLAN_VEHICLES.",
     ),
 ]
@@ -173,6 +223,8 @@ def load_vehicle(
     """The vehicle named by ``--vehicle``, with ``--offset`` / ``--max-steer`` applied."""
     from ffplan.profiles import resolve_vehicle
 
+    if spec:
+        validation.check_path(spec, option)
     try:
         vehicle = resolve_vehicle(spec, vehicles_dir)
     except FieldError as exc:

@@ -88,23 +88,30 @@ class Configuration:
         FieldError
             Naming ``field`` and saying what is wrong, for anything else.
         """
-        parts = [p.strip() for p in str(text).split(",")]
+        from ffplan.validation import COORDINATE, HEADING_DEG, MAX_DIGITS, STEER_DEG, quote
+
+        text = str(text)
+        if len(text) > 4 * (MAX_DIGITS + 1):
+            raise FieldError(field, f"expected X,Y,HEADING_DEG[,STEER_DEG], got {quote(text)} "
+                                    f"({len(text)} characters)")
+        parts = [p.strip() for p in text.split(",")]
         if len(parts) not in (3, 4):
-            raise FieldError(field, f"expected X,Y,HEADING_DEG or X,Y,HEADING_DEG,STEER_DEG, got {text!r}")
+            raise FieldError(field, f"expected X,Y,HEADING_DEG or X,Y,HEADING_DEG,STEER_DEG, got {quote(text)}")
         names = ("X", "Y", "HEADING_DEG", "STEER_DEG")
+        ranges = (COORDINATE, COORDINATE, HEADING_DEG, STEER_DEG)
         values = []
-        for name, part in zip(names, parts):
+        for name, range_, part in zip(names, ranges, parts):
             try:
-                number = float(part)
+                number = float(part) if len(part) <= MAX_DIGITS else math.nan
             except ValueError:
-                raise FieldError(field, f"{name} must be a number, got {part!r} in {text!r}") from None
+                raise FieldError(field, f"{name} must be a number, got {quote(part)} in {quote(text)}") from None
             if not math.isfinite(number):
-                raise FieldError(field, f"{name} must be finite, got {part!r} in {text!r}")
+                raise FieldError(field, f"{name} must be finite, {range_.describe()}, got {quote(part)}")
+            if not (range_.low <= abs(number) <= range_.high):
+                raise FieldError(field, f"{name} must be {range_.describe()}, got {quote(part)}")
             values.append(number)
         steer = None
         if len(values) == 4:
-            if not -90.0 < values[3] < 90.0:
-                raise FieldError(field, f"STEER_DEG must be between -90 and 90 degrees (exclusive), got {parts[3]}")
             steer = math.radians(values[3])
         return cls(values[0], values[1], math.radians(values[2]), steer)
 

@@ -65,10 +65,13 @@ class ProfileError(InputError):
     """
 
     def __init__(self, source: str | Path, field: str | None, message: str) -> None:
+        from ffplan.validation import escape, show_path
+
         self.source = str(source)
         self.field = field
         self.message = message
-        where = f"{self.source}: field '{field}'" if field else self.source
+        shown = show_path(self.source)[1:-1]  # bounded, control characters escaped
+        where = f"{shown}: field '{escape(field)}'" if field else shown
         super().__init__(f"{where}: {message}")
 
 

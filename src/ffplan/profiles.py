@@ -35,6 +35,7 @@ from pathlib import Path
 import yaml
 
 from ffplan.errors import FieldError, InputError, ProfileError
+from ffplan.validation import check_path, escape, quote, show_path
 from ffplan.vehicle import Vehicle, check_length
 
 __all__ = [
@@ -88,55 +89,135 @@ def profile_dirs(vehicles_dir: Path | str | None = None, environ: dict[str, str]
     env = os.environ if environ is None else environ
     dirs: list[ProfileDir] = []
     if vehicles_dir is not None:
-        path = Path(vehicles_dir)
+        path = check_path(vehicles_dir, "--vehicles-dir")
         if not path.is_dir():
-            raise InputError(f"option --vehicles-dir: no such directory '{path}'")
+            raise InputError(f"option --vehicles-dir: no such directory {show_path(path)}")
         dirs.append(ProfileDir(path, "--vehicles-dir"))
     elif env.get(ENV_VAR):
         for part in env[ENV_VAR].split(os.pathsep):
             if not part:
                 continue
-            path = Path(part)
+            try:
+                path = check_path(part, ENV_VAR)
+            except InputError as exc:
+                raise InputError(f"environment variable {ENV_VAR}: {exc.message}") from None
             if not path.is_dir():
-                raise InputError(f"environment variable {ENV_VAR}: no such directory '{path}'")
+                raise InputError(f"environment variable {ENV_VAR}: no such directory {show_path(path)}")
             dirs.append(ProfileDir(path, ENV_VAR))
     dirs.append(ProfileDir(builtin_dir(), "built-in"))
     return dirs
 
 
+#: Largest profile file read, bytes: a profile is a dozen lines; anything far larger is not one.
+MAX_PROFILE_BYTES = 64 * 1024
+#: Deepest nesting of YAML collections composed (a profile needs 1: one mapping).
+MAX_DEPTH = 16
+#: Longest integer literal read (digits): longer ones stay text and are refused as numbers.
+_MAX_INT_TEXT = 100
+
+
 class _StrictLoader(yaml.SafeLoader):
-    """Safe YAML (no object construction) that refuses duplicate keys."""
+    """Safe YAML (no object construction) that refuses duplicate keys, non-scalar keys, aliases and deep nesting.
+
+    Aliases (``*name``) are refused outright: they are never needed in a profile
+    and are the means of an expansion bomb ("billion laughs"). Nesting deeper
+    than :data:`MAX_DEPTH` is refused before the composer could recurse.
+    """
+
+    _depth = 0
+
+    def compose_node(self, parent, index):  # noqa: ANN001 - PyYAML's signature
+        if self.check_event(yaml.AliasEvent):
+            event = self.peek_event()
+            raise yaml.composer.ComposerError(
+                None, None, "aliases (*name) are not allowed in a profile; write the value out", event.start_mark
+            )
+        if self.check_event(yaml.SequenceStartEvent, yaml.MappingStartEvent):
+            self._depth += 1
+            if self._depth > MAX_DEPTH:
+                event = self.peek_event()
+                raise yaml.composer.ComposerError(
+                    None, None, f"nested more than {MAX_DEPTH} levels deep", event.start_mark
+                )
+            try:
+                return super().compose_node(parent, index)
+            finally:
+                self._depth -= 1
+        return super().compose_node(parent, index)
 
 
 def _construct_mapping(loader: _StrictLoader, node: yaml.MappingNode, deep: bool = False) -> dict:
     seen: dict[object, yaml.Node] = {}
     for key_node, _ in node.value:
+        if not isinstance(key_node, yaml.ScalarNode):
+            raise yaml.constructor.ConstructorError(
+                None, None, "a field name must be a word, not a list or mapping", key_node.start_mark
+            )
         key = loader.construct_object(key_node, deep=deep)
         if key in seen:
             raise yaml.constructor.ConstructorError(
-                None, None, f"duplicate key '{key}'", key_node.start_mark
+                None, None, f"duplicate key {quote(key)}", key_node.start_mark
             )
         seen[key] = key_node
     return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
 
 
+def _construct_int(loader: _StrictLoader, node: yaml.ScalarNode) -> object:
+    """An integer, unless its text is absurdly long: then the text (refused later as "not a number", bounded)."""
+    text = loader.construct_scalar(node)
+    if len(text) > _MAX_INT_TEXT:
+        return text
+    return yaml.SafeLoader.construct_yaml_int(loader, node)
+
+
+def _construct_float(loader: _StrictLoader, node: yaml.ScalarNode) -> object:
+    text = loader.construct_scalar(node)
+    if len(text) > _MAX_INT_TEXT:
+        return text
+    return yaml.SafeLoader.construct_yaml_float(loader, node)
+
+
 _StrictLoader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, _construct_mapping)
+_StrictLoader.add_constructor("tag:yaml.org,2002:int", _construct_int)
+_StrictLoader.add_constructor("tag:yaml.org,2002:float", _construct_float)
+
+
+def _read_bounded(path: Path) -> bytes:
+    """The bytes of ``path``, refused (without reading it whole) when over :data:`MAX_PROFILE_BYTES`."""
+    with open(path, "rb") as handle:
+        size = os.fstat(handle.fileno()).st_size
+        if size > MAX_PROFILE_BYTES:
+            raise ProfileError(path, None, f"is {size} bytes; a profile may be at most {MAX_PROFILE_BYTES} bytes "
+                                           f"({MAX_PROFILE_BYTES // 1024} KiB)")
+        data = handle.read(MAX_PROFILE_BYTES + 1)
+    if len(data) > MAX_PROFILE_BYTES:
+        raise ProfileError(path, None, f"is more than {MAX_PROFILE_BYTES} bytes; a profile may be at most "
+                                       f"{MAX_PROFILE_BYTES} bytes ({MAX_PROFILE_BYTES // 1024} KiB)")
+    return data
 
 
 def _read_yaml(path: Path) -> object:
     try:
-        text = path.read_text(encoding="utf-8")
+        text = _read_bounded(path).decode("utf-8")
     except FileNotFoundError:
         raise ProfileError(path, None, "no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ProfileError(path, None, f"cannot be read ({exc.__class__.__name__}: {exc})") from None
+    except UnicodeDecodeError as exc:
+        raise ProfileError(path, None, f"cannot be read: not UTF-8 text (byte {exc.start + 1})") from None
+    except OSError as exc:
+        raise ProfileError(path, None, f"cannot be read ({exc.__class__.__name__}: {exc.strerror or exc})") from None
     try:
         return yaml.load(text, Loader=_StrictLoader)  # noqa: S506 - a SafeLoader subclass
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
-        raise ProfileError(path, None, f"malformed YAML{where}: {problem}") from None
+        raise ProfileError(path, None, f"malformed YAML{where}: {escape(_cut(str(problem)))}") from None
+    except (ValueError, RecursionError, MemoryError, OverflowError) as exc:  # a YAML value PyYAML cannot hold
+        raise ProfileError(path, None, f"malformed YAML: {type(exc).__name__}: {escape(_cut(str(exc)))}") from None
+
+
+def _cut(text: str, limit: int = 120) -> str:
+    return text if len(text) <= limit else text[: limit - 1] + "…"
 
 
 def _unknown_key_message(key: str) -> str:
@@ -156,22 +237,24 @@ def vehicle_from_mapping(data: object, source: str | Path) -> Vehicle:
     if not isinstance(data, dict):
         kind = "empty" if data is None else f"a {type(data).__name__}"
         raise ProfileError(source, None, f"must be a mapping of field: value, got {kind}")
-    for key in data:
+    for key, value in data.items():
         if not isinstance(key, str):
-            raise ProfileError(source, str(key), "field names must be strings")
+            raise ProfileError(source, None, f"field names must be words, got {quote(key)}")
         if key not in _ALL_FIELDS:
-            raise ProfileError(source, key, _unknown_key_message(key))
+            raise ProfileError(source, escape(key[:60]), _unknown_key_message(key[:200]))
+        if isinstance(value, (list, dict, set, tuple)):
+            raise ProfileError(source, key, f"must be a single value, not {quote(value)}")
     missing = [name for name in REQUIRED_FIELDS if name not in data]
     if missing:
         raise ProfileError(source, missing[0], f"missing (required fields: {', '.join(REQUIRED_FIELDS)})")
     name = data["name"]
     if not isinstance(name, str) or not _NAME_RE.match(name):
-        raise ProfileError(source, "name", f"must be a word of letters, digits, '_', '-' or '.', got {name!r}")
+        raise ProfileError(source, "name", f"must be a word of letters, digits, '_', '-' or '.', got {quote(name)}")
     description = data.get("description", "")
     if description is None:
         description = ""
     if not isinstance(description, str):
-        raise ProfileError(source, "description", f"must be text, got {description!r}")
+        raise ProfileError(source, "description", f"must be text, got {quote(description)}")
     try:
         vehicle = Vehicle(
             name=name,
@@ -225,7 +308,11 @@ def load_profile(path: Path | str, *, label: str = "file") -> Vehicle:
 
 
 def _profile_files(directory: Path) -> Iterator[Path]:
-    for child in sorted(directory.iterdir()):
+    try:
+        children = sorted(directory.iterdir())
+    except OSError as exc:
+        raise InputError(f"the profile directory {show_path(directory)} cannot be read: {exc.strerror or exc}") from None
+    for child in children:
         if child.suffix in _SUFFIXES and child.is_file():
             yield child
 
@@ -271,10 +358,14 @@ def resolve_vehicle(spec: str, vehicles_dir: Path | str | None = None) -> Vehicl
     """
     if not spec:
         raise FieldError("vehicle", "must name a profile or a YAML file")
+    try:
+        check_path(spec, "vehicle")
+    except InputError as exc:
+        raise FieldError("vehicle", getattr(exc, "message", str(exc))) from None
     if _looks_like_path(spec):
         path = Path(spec)
         if not path.exists():
-            raise FieldError("vehicle", f"no such profile file '{spec}'")
+            raise FieldError("vehicle", f"no such profile file {show_path(spec)}")
         return load_profile(path)
     dirs = profile_dirs(vehicles_dir)
     for directory in dirs:
@@ -285,7 +376,7 @@ def resolve_vehicle(spec: str, vehicles_dir: Path | str | None = None) -> Vehicl
     close = difflib.get_close_matches(spec, known, n=1)
     hint = f"did you mean '{close[0]}'? " if close else ""
     raise FieldError(
-        "vehicle", f"no vehicle '{spec}'; {hint}known: {', '.join(known)} (or give a path to a YAML file)"
+        "vehicle", f"no vehicle {quote(spec)}; {hint}known: {', '.join(known)} (or give a path to a YAML file)"
     )
 
 

@@ -193,6 +193,15 @@ vehicles_app = typer.Typer(
 app.add_typer(vehicles_app, name="vehicles")
 
 
+def _safe(text: str) -> str:
+    """Text from a profile for a rich table: terminal control characters escaped, rich markup shown literally."""
+    from rich.markup import escape as markup_escape
+
+    from ffplan.validation import escape
+
+    return markup_escape(escape(text))
+
+
 @vehicles_app.callback(invoke_without_command=True, epilog="Example: ffplan vehicles --vehicles-dir ./my-vehicles")
 def vehicles_list(
     ctx: typer.Context,
@@ -218,8 +227,8 @@ def vehicles_list(
     else:
         rows = [
             [
-                v.name,
-                v.source,
+                _safe(v.name),
+                _safe(v.source),
                 fmt(v.width, 2),
                 fmt(v.wheelbase, 2),
                 fmt(v.front_overhang, 2),
@@ -257,8 +266,8 @@ def vehicles_show(
         typer.echo(dumps_json(car.as_dict()))
         return
     rows = [
-        ["description", car.description or "—", ""],
-        ["source", car.source, ""],
+        ["description", _safe(car.description) or "—", ""],
+        ["source", _safe(car.source), ""],
         ["width", fmt(car.width), "W, m"],
         ["front_overhang", fmt(car.front_overhang), "TF, m"],
         ["wheelbase", fmt(car.wheelbase), "L, m"],

@@ -1,19 +1,24 @@
 """Rendering of result objects: JSON, CSV and rich tables; atomic file writes.
 
 Nothing here plans. JSON goes to stdout with nothing else on it (scripts parse
-it); tables are for people. Files are written atomically: to a temporary file
-in the same directory, renamed over the target only when complete, so that an
-interrupted run never leaves a half-written file under the final name.
+it); tables are for people. Regular files are written atomically: to a
+temporary file in the same directory, fsynced and renamed over the target only
+when complete, so that an interrupted run or a full disk never leaves a
+half-written file under the final name (nor a temporary file). Devices and
+FIFOs are written directly, symbolic links are written through, read-only
+files are refused (:func:`atomic_writer`; docs/limits.md).
 """
 
 from __future__ import annotations
 
 import contextlib
 import csv
+import errno
 import io
 import json
 import math
 import os
+import stat
 import sys
 import tempfile
 from collections.abc import Iterator, Mapping, Sequence
@@ -60,15 +65,80 @@ def _file_mode(target: Path) -> int:
         return 0o666 & ~umask
 
 
+def _write_error(target: Path, exc: OSError, *, direct: bool = False) -> InputError:
+    """The bad-input error for a failed write: 'no space left on PATH' for a full disk or quota."""
+    from ffplan.validation import show_path
+
+    if exc.errno in (errno.ENOSPC, errno.EDQUOT):
+        kept = "" if direct else "; the previous file, if any, is untouched"
+        return InputError(f"no space left on {show_path(target)} ({exc.strerror or exc}){kept}")
+    if exc.errno == errno.EFBIG:
+        return InputError(f"cannot write {show_path(target)}: the file would be too large ({exc.strerror})")
+    return InputError(f"cannot write {show_path(target)}: {exc.strerror or exc}")
+
+
+@contextlib.contextmanager
+def _direct_writer(target: Path, mode: str, newline: str | None) -> Iterator[IO[Any]]:
+    """Write straight into a non-regular file (a character device, a FIFO): never replaced, never truncated."""
+    flags = os.O_WRONLY | getattr(os, "O_NOCTTY", 0)
+    try:
+        fd = os.open(target, flags)
+    except OSError as exc:
+        raise _write_error(target, exc, direct=True) from None
+    handle: IO[Any] = os.fdopen(fd, mode, **(
+        {} if "b" in mode else {"encoding": "utf-8", "newline": newline}))
+    try:
+        with handle:
+            yield handle
+            handle.flush()
+    except OSError as exc:
+        raise _write_error(target, exc, direct=True) from None
+
+
 @contextlib.contextmanager
 def atomic_writer(path: Path | str, mode: str = "w", newline: str | None = None) -> Iterator[IO[Any]]:
-    """Open a temporary file beside ``path``; rename it to ``path`` only if the block succeeds."""
-    target = Path(path)
+    """Open ``path`` for writing so that the previous file is replaced only by a complete new one.
+
+    * A regular file (or a new name) is written to a temporary file in the same
+      directory, flushed to disk (``fsync``) and renamed over the target only
+      when the block succeeds; on any failure (an exception, a full disk,
+      SIGTERM) the temporary file is removed and the previous file is untouched.
+    * A symbolic link is written *through*: its final target is replaced as
+      above, in the target's directory, and the link is kept.
+    * An existing file without write permission is refused, as ``cp`` would.
+    * A non-regular file (a character device such as /dev/null, a FIFO) is
+      written directly: it is never replaced by a regular file.
+
+    Raises
+    ------
+    InputError
+        For a directory, a read-only file, a full disk ("no space left on PATH") or any other
+        write error, naming the path.
+    """
+    from ffplan.validation import show_path
+
+    given = Path(path)
+    target = Path(os.path.realpath(given)) if given.is_symlink() else given
+    try:
+        st = os.stat(target)
+    except FileNotFoundError:
+        st = None
+    except OSError as exc:
+        raise _write_error(given, exc) from None
+    if st is not None and stat.S_ISDIR(st.st_mode):
+        raise InputError(f"cannot write {show_path(given)}: it is a directory")
+    if st is not None and not stat.S_ISREG(st.st_mode):
+        with _direct_writer(target, mode, newline) as handle:
+            yield handle
+        return
+    if st is not None and (not os.access(target, os.W_OK) or not st.st_mode & 0o222):
+        raise InputError(f"cannot write {show_path(given)}: the file is read-only (permission denied); "
+                         "make it writable or choose another name")
     directory = target.parent if str(target.parent) else Path(".")
     try:
-        fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
+        fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name[:200]}.", suffix=".tmp", dir=directory)
     except OSError as exc:
-        raise InputError(f"cannot write '{target}': {exc.strerror or exc}") from None
+        raise _write_error(given, exc) from None
     try:
         if "b" in mode:
             handle: IO[Any] = os.fdopen(fd, mode)
@@ -76,13 +146,16 @@ def atomic_writer(path: Path | str, mode: str = "w", newline: str | None = None)
             handle = os.fdopen(fd, mode, encoding="utf-8", newline=newline)
         with handle:
             yield handle
+            handle.flush()
+            os.fsync(handle.fileno())
         os.chmod(tmp_name, _file_mode(target))
-        try:
-            os.replace(tmp_name, target)
-        except OSError as exc:
-            raise InputError(f"cannot write '{target}': {exc.strerror or exc}") from None
+        os.replace(tmp_name, target)
+    except OSError as exc:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp_name)
+        raise _write_error(given, exc) from None
     except BaseException:
-        with contextlib.suppress(FileNotFoundError):
+        with contextlib.suppress(OSError):
             os.unlink(tmp_name)
         raise
 

@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
+import errno
+import io
+import os
 import signal
 import sys
 from collections.abc import Sequence
@@ -52,7 +56,23 @@ def fail(message: str, code: int = EXIT_INPUT) -> "typer.Exit":
 
 
 def _one_line(text: str) -> str:
-    return " ".join(part.strip() for part in text.strip().splitlines() if part.strip())
+    """One line, control characters escaped (an error message may quote what a user gave)."""
+    from ffplan.validation import escape
+
+    return escape(" ".join(part.strip() for part in text.strip().splitlines() if part.strip()))
+
+
+def _stdout_closed() -> bool:
+    """Whether file descriptor 1 is closed (``>&-``), which Python may not notice until the first write."""
+    try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):
+        return False  # a test's capture buffer or similar: not a closed descriptor
+    try:
+        os.fstat(fd)
+    except OSError:
+        return True
+    return False
 
 
 def _stdout_clash(args: list[str]) -> str | None:
@@ -64,6 +84,62 @@ def _stdout_clash(args: list[str]) -> str | None:
             if arg == f"{option}=-" or (arg == option and i + 1 < len(args) and args[i + 1] == "-"):
                 return option
     return None
+
+
+class _ClosedStdout(io.TextIOBase):
+    """Stands in for a closed standard output (``ffplan table >&-``): writing to it is bad input, exit 2."""
+
+    def writable(self) -> bool:
+        return True
+
+    def isatty(self) -> bool:
+        return False
+
+    def write(self, text: str) -> int:
+        if not text:
+            return 0
+        raise FfplanError("standard output is closed; give it a file or a pipe (or write the answer with --csv FILE)")
+
+    def flush(self) -> None:
+        return None
+
+
+def _terminate(signum: int, _frame: object) -> None:
+    """SIGTERM or SIGHUP during a single command: a clean exit (temporary files are removed on the way out)."""
+    raise _Terminated(signum)
+
+
+class _Terminated(BaseException):
+    """Raised in the main thread by :func:`_terminate`; unwinds every ``with`` block, then exits 128 + signal."""
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _install_signal_handlers() -> None:
+    for name in ("SIGTERM", "SIGHUP"):
+        if hasattr(signal, name):
+            signal.signal(getattr(signal, name), _terminate)
+
+
+def _flush_stdout() -> None:
+    """Flush stdout before exiting, so that a full disk or a closed descriptor is an error, not a lost answer."""
+    stream = sys.stdout
+    if stream is None or isinstance(stream, _ClosedStdout):
+        return
+    try:
+        stream.flush()
+    except BrokenPipeError:
+        raise
+    except (OSError, ValueError) as exc:
+        reason = getattr(exc, "strerror", None) or str(exc)
+        if getattr(exc, "errno", None) in (errno.ENOSPC, errno.EDQUOT):
+            reason = "no space left on device"
+        with contextlib.suppress(Exception):
+            sys.stdout = _ClosedStdout()
+        sys.stderr.write(f"ffplan: error: cannot write standard output: {reason}\n")
+        sys.exit(EXIT_INPUT)
 
 
 def main(argv: Sequence[str] | None = None) -> None:
@@ -79,12 +155,20 @@ def main(argv: Sequence[str] | None = None) -> None:
     if clash:
         sys.stderr.write(f"ffplan: error: option {clash} - and --json both write to stdout; give {clash} a file\n")
         sys.exit(EXIT_INPUT)
+    if sys.stdout is None or _stdout_closed():
+        sys.stdout = _ClosedStdout()
+    if argv is None and "batch" not in args[:1]:
+        _install_signal_handlers()
     if argv is None and hasattr(signal, "SIGPIPE") and "batch" not in args[:1]:
         # A reader that stops early (ffplan table | head) ends ffplan as it ends other Unix tools, by
         # SIGPIPE, rather than as typer would, by a silent exit 1 (our "infeasible"). batch handles it itself.
         signal.signal(signal.SIGPIPE, signal.SIG_DFL)
     try:
         result = command.main(args=args, prog_name="ffplan", standalone_mode=False)
+        _flush_stdout()
+    except _Terminated as exc:
+        sys.stderr.write(f"ffplan: terminated by signal {exc.signum}\n")
+        sys.exit(128 + exc.signum)
     except click_errors.UsageError as exc:
         if type(exc).__name__ == "NoArgsIsHelpError" and exc.ctx is not None:
             sys.stdout.write(exc.ctx.get_help() + "\n")
@@ -100,6 +184,16 @@ def main(argv: Sequence[str] | None = None) -> None:
     except FfplanError as exc:
         sys.stderr.write(f"ffplan: error: {_one_line(str(exc))}\n")
         sys.exit(exc.exit_code)
+    except OSError as exc:  # a write to stdout or a file that failed outside the writers: bad input, not a bug
+        if isinstance(exc, BrokenPipeError):
+            sys.stderr.close()
+            sys.exit(0)
+        from ffplan.validation import show_path
+
+        where = f" {show_path(exc.filename)}" if exc.filename else " standard output"
+        reason = "no space left" if exc.errno in (errno.ENOSPC, errno.EDQUOT) else (exc.strerror or str(exc))
+        sys.stderr.write(f"ffplan: error: cannot write{where}: {reason}\n")
+        sys.exit(EXIT_INPUT)
     except (typer.Abort, click_errors.Abort if hasattr(click_errors, "Abort") else typer.Abort):
         sys.stderr.write("ffplan: interrupted\n")
         sys.exit(130)

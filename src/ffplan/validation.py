@@ -98,7 +98,7 @@ def quote(value: object, limit: int = QUOTE_LIMIT) -> str:
     if isinstance(value, dict):
         return f"a mapping of {len(value)} key{'s' if len(value) != 1 else ''}"
     if isinstance(value, str):
-        return "'" + escape(_cut(value, limit)) + "'"
+        return "'" + _cut(escape(value[: 4 * limit]), limit) + "'"
     if isinstance(value, bool) or value is None:
         return repr(value)
     if isinstance(value, Integral):
@@ -113,7 +113,7 @@ def quote(value: object, limit: int = QUOTE_LIMIT) -> str:
 def show_path(path: object, limit: int = PATH_QUOTE_LIMIT) -> str:
     """A path for a message: quoted, control characters escaped, the middle cut when longer than ``limit``."""
     text = os.fsdecode(path) if isinstance(path, (str, bytes, os.PathLike)) else str(path)
-    return "'" + escape(_cut(text, limit, keep_tail=limit // 2)) + "'"
+    return "'" + _cut(escape(text), limit, keep_tail=limit // 2) + "'"
 
 
 def number(value: object, name: str, what: str = "a number") -> float:

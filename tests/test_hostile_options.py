@@ -19,7 +19,6 @@ from hypothesis import strategies as st
 
 from conftest import assert_input_error
 from hostile import judge, strict
-from ffplan import validation
 
 _SETTINGS = settings(max_examples=40, suppress_health_check=[HealthCheck.function_scoped_fixture])
 
@@ -56,6 +55,11 @@ TARGETS = [
 
 @_SETTINGS
 @given(target=st.sampled_from(TARGETS), value=numbers)
+@example(target=TARGETS[2], value="1e308")
+@example(target=TARGETS[2], value="1e-320")
+@example(target=TARGETS[3], value="1e308")
+@example(target=TARGETS[5], value="1e-320")
+@example(target=TARGETS[0], value="9" * 5000)
 def test_a_hostile_number_in_any_option_is_an_answer_or_one_line_of_bad_input(ffplan, target, value):
     args, option = target
     run = strict(lambda: ffplan(*args, f"{option}={value}"))
@@ -64,6 +68,8 @@ def test_a_hostile_number_in_any_option_is_an_answer_or_one_line_of_bad_input(ff
 
 @_SETTINGS
 @given(part=st.sampled_from(["X", "Y", "HEADING_DEG", "STEER_DEG"]), value=numbers)
+@example(part="X", value="1e308")
+@example(part="HEADING_DEG", value="1e308")
 def test_a_hostile_component_of_a_pose_is_an_answer_or_one_line_of_bad_input(ffplan, part, value):
     pose = {"X": "12", "Y": "3", "HEADING_DEG": "20", "STEER_DEG": "0"}
     pose[part] = value
@@ -93,6 +99,8 @@ def test_the_extreme_values_of_the_issue_are_bad_input(ffplan, args, needles):
 @pytest.mark.parametrize("option", ["--accel", "--steer-rate", "--speed", "--max-steer"])
 def test_both_ends_of_each_documented_range_are_answered_without_a_warning(ffplan, option):
     """The bounds themselves are valid input: the core computes there without a floating-point warning."""
+    from ffplan import validation
+
     rng = {"--accel": validation.ACCEL, "--steer-rate": validation.STEER_RATE_DEG_S,
            "--speed": validation.SPEED, "--max-steer": validation.STEER_LIMIT_DEG}[option]
     for value in (rng.low, rng.high):
@@ -103,6 +111,8 @@ def test_both_ends_of_each_documented_range_are_answered_without_a_warning(ffpla
 
 def test_a_number_means_the_same_in_a_profile_an_option_and_a_batch_cell(tmp_path, ffplan):
     """'2.4e0' (text to YAML 1.1) is 2.4 everywhere; a 400-digit integer is refused everywhere, naming the field."""
+    from ffplan import validation
+
     importlib.import_module("ffplan.batch.commands")  # registers the commands
     from ffplan.batch.registry import COMMANDS, CellError, parse_cell
 
@@ -121,6 +131,8 @@ def test_a_number_means_the_same_in_a_profile_an_option_and_a_batch_cell(tmp_pat
 
 
 def test_quoted_values_are_bounded_and_escaped():
+    from ffplan import validation
+
     text = validation.quote("\x1b[2J" + "x" * 500)
     assert len(text) <= validation.QUOTE_LIMIT + 2 and "\x1b" not in text and text.endswith("…'")
     assert "digits" in validation.quote(10 ** 5000)

@@ -10,12 +10,11 @@ from __future__ import annotations
 import os
 
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from conftest import assert_input_error
 from hostile import judge, strict
-from ffplan.profiles import MAX_DEPTH, MAX_PROFILE_BYTES
 
 _SETTINGS = settings(max_examples=40, suppress_health_check=[HealthCheck.function_scoped_fixture])
 
@@ -51,6 +50,11 @@ def _check(ffplan, path, category: str) -> None:
 
 @_SETTINGS
 @given(field=st.sampled_from(FIELDS), value=scalars)
+@example(field="width", value="9" * 5000)
+@example(field="width", value="9" * 400)
+@example(field="wheelbase", value="2.4e0")
+@example(field="description", value="[[[[[[[[[[[[[[[[[[[[x]]]]]]]]]]]]]]]]]]]]")
+@example(field="description", value='"\e[2J\e[31m[/]"')
 def test_a_hostile_value_in_any_field_is_a_vehicle_or_one_line_naming_the_file(ffplan, tmp_path, field, value):
     path = tmp_path / "hostile.yaml"
     path.write_text(_profile({**GOOD, field: value}), encoding="utf-8")
@@ -93,6 +97,8 @@ def test_an_alias_bomb_is_refused_at_the_first_alias(ffplan, tmp_path):
 
 
 def test_a_file_over_the_size_limit_is_refused_without_reading_it(ffplan, tmp_path):
+    from ffplan.profiles import MAX_PROFILE_BYTES
+
     path = tmp_path / "huge.yaml"
     with open(path, "wb") as handle:
         handle.truncate(1 << 30)  # 1 GiB of NUL bytes, sparse: nothing is written
@@ -108,6 +114,8 @@ def test_a_file_over_the_size_limit_is_refused_without_reading_it(ffplan, tmp_pa
 
 
 def test_nesting_deeper_than_the_limit_is_refused_without_recursion(ffplan, tmp_path):
+    from ffplan.profiles import MAX_DEPTH
+
     path = tmp_path / "deep.yaml"
     path.write_text(_profile(GOOD) + "description: " + "[" * 20000 + "]" * 20000 + "\n")
     assert_input_error(ffplan("vehicles", "show", str(path)), "deep.yaml", f"more than {MAX_DEPTH} levels")

@@ -184,17 +184,19 @@ def test_a_closed_stdout_is_bad_input(ffplan_sub, tmp_path):
         "ffplan: error: standard output is closed; give it a file or a pipe (or write the answer with --csv FILE)"]
 
 
-def test_sigterm_while_writing_leaves_the_previous_file_and_no_temporary(tmp_path):
-    """The signal arrives between the last write and the rename (at the fsync): a clean exit 143."""
+@pytest.mark.parametrize("signame", ["SIGTERM", "SIGHUP"])
+def test_sigterm_while_writing_leaves_the_previous_file_and_no_temporary(tmp_path, signame):
+    """The signal arrives between the last write and the rename (at the fsync): a clean exit 128 + signal."""
+    signum = getattr(signal, signame)
     (tmp_path / "x.csv").write_text("previous\n")
     code = ("import os, signal, sys\n"
             "real = os.fsync\n"
-            "os.fsync = lambda fd: (os.kill(os.getpid(), signal.SIGTERM), real(fd))\n"
+            f"os.fsync = lambda fd: (os.kill(os.getpid(), signal.{signame}), real(fd))\n"
             "sys.argv = ['ffplan', 'path', '-o', 'x.csv']\n"
             "from ffplan.cli import main\n"
             "main()\n")
     proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=120)
-    assert proc.returncode == 128 + signal.SIGTERM, proc.stderr
-    assert proc.stderr.strip() == f"ffplan: terminated by signal {int(signal.SIGTERM)}"
+    assert proc.returncode == 128 + signum, proc.stderr
+    assert proc.stderr.strip() == f"ffplan: terminated by signal {int(signum)}"
     assert sorted(os.listdir(tmp_path)) == ["x.csv"]
     assert (tmp_path / "x.csv").read_text() == "previous\n"

@@ -205,16 +205,25 @@ class Range:
         number_ = number(value, name, self.what)
         if math.isinf(number_) and self.inf_ok and number_ > 0:
             return math.inf
+        wrong_sign = not self.symmetric and (number_ < 0.0 or (self.low > 0.0 and number_ == 0.0))
+        if not math.isfinite(number_) or wrong_sign:
+            rule = self.words or self._kind()
+            raise FieldError(name, f"must be {rule}, got {quote(value)}")
         size = abs(number_) if self.symmetric else number_
-        if not math.isfinite(number_) or not self.low <= size <= self.high:
-            raise FieldError(name, f"must be {self._kind()} {self.describe()}, got {quote(value)}")
+        if not self.low <= size <= self.high:
+            raise FieldError(name, f"must be {self.describe()}, got {quote(value)}")
         return number_
 
     def _kind(self) -> str:
+        """What the value must be, without its bounds: ``a positive finite number of metres``."""
         noun = self.what.removeprefix("a ")
+        if self.inf_ok:
+            return f"a positive {noun}, or inf for no limit"
         if self.symmetric:
             return f"a finite {noun}"
-        return f"a {'positive' if self.low > 0 else 'non-negative'} finite {noun}"
+        if self.low == 0.0:
+            return f"a finite {noun} >= 0"
+        return f"a positive finite {noun}"
 
 
 #: A positive length, m: from 0.1 mm to 10 km (vehicle dimensions, offsets, gaps, transfer lengths).

@@ -54,7 +54,7 @@ def _check(ffplan, path, category: str) -> None:
 @example(field="width", value="9" * 400)
 @example(field="wheelbase", value="2.4e0")
 @example(field="description", value="[[[[[[[[[[[[[[[[[[[[x]]]]]]]]]]]]]]]]]]]]")
-@example(field="description", value='"\e[2J\e[31m[/]"')
+@example(field="description", value='"\\e[2J\\e[31m[/]"')
 def test_a_hostile_value_in_any_field_is_a_vehicle_or_one_line_naming_the_file(ffplan, tmp_path, field, value):
     path = tmp_path / "hostile.yaml"
     path.write_text(_profile({**GOOD, field: value}), encoding="utf-8")

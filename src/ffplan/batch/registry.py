@@ -263,8 +263,8 @@ def _number(raw: object, what: str) -> float:
         raise CellError(exc.message) from None
 
 
-#: Option kind → the range of :mod:`ffplan.validation` its cells are checked against.
 def _range_of(kind: str):
+    """The range of :mod:`ffplan.validation` that the cells of a numeric option kind are checked against."""
     from ffplan import validation
 
     return {

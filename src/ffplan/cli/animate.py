@@ -14,6 +14,7 @@ from typing import Annotated, Any, Optional
 
 import typer
 
+from ffplan import validation
 from ffplan.cli.options import output_file
 
 __all__ = ["GifOpt", "PlaybackOpt", "DEFAULT_PLAYBACK", "PLAYBACK_RANGE", "write_animation"]
@@ -24,19 +25,21 @@ DEFAULT_PLAYBACK = 1.0
 PLAYBACK_RANGE = (0.01, 100.0)
 
 
-def animation_file(value: Optional[Path]) -> Optional[Path]:
-    """Callback: a .gif (or, with ffmpeg installed, .mp4) file in a directory that exists."""
-    value = output_file(value)
+def animation_file(ctx: typer.Context, param: typer.CallbackParam, value: Optional[Path]) -> Optional[Path]:
+    """Callback: a .gif (or, with ffmpeg installed, .mp4) file in a directory that exists, and not the
+    file of another output option of the same command."""
+    value = output_file(ctx, param, value)
     if value is None:
         return None
     suffix = value.suffix.lower()
     if suffix not in (".gif", ".mp4"):
-        raise typer.BadParameter(f"unsupported file type '{value.suffix or value.name}'; use .gif (or .mp4 with ffmpeg)")
+        raise typer.BadParameter(f"unsupported file type {validation.quote(value.suffix or value.name)}; "
+                                 "use .gif (or .mp4 with ffmpeg)")
     if suffix == ".mp4":
         from ffplan.plotting.animation import mp4_available
 
         if not mp4_available():
-            raise typer.BadParameter(f"'{value}': writing .mp4 needs ffmpeg, which is not installed; use a .gif file")
+            raise typer.BadParameter(f"{validation.show_path(value)}: writing .mp4 needs ffmpeg, which is not installed; use a .gif file")
     return value
 
 

@@ -108,7 +108,7 @@ def test_autoware_missing_field_names_it(tmp_path, ffplan, field):
     text = "\n".join(line for line in AUTOWARE_TEXT.splitlines() if not line.strip().startswith(field + ":"))
     path = write(tmp_path, "vehicle_info.param.yaml", text)
     run = ffplan("xmin", "--vehicle", str(path))
-    assert_input_error(run, str(path), f"/**.ros__parameters.{field}", "missing")
+    assert_input_error(run, path.name, f"/**.ros__parameters.{field}", "missing")
 
 
 def test_autoware_steering_in_degrees_is_named_as_such(tmp_path, ffplan):

@@ -10,7 +10,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ffplan.curves import CURVES
+from ffplan.curves import curve_names
 from ffplan.manoeuvres.parking import CurveLimits, curve_limits
 from ffplan.paper import TABLE_ONE
 from ffplan.profiles import resolve_vehicle
@@ -69,8 +69,9 @@ def table_one(clearance: float = 0.0) -> list[TableRow]:
     rows = []
     for name, printed in TABLE_ONE.items():
         vehicle = resolve_vehicle(name)
-        limits = curve_limits(vehicle, list(CURVES), clearance=clearance, length=None)
-        for curve, lim in zip(CURVES, limits):
+        paper = curve_names(paper=True)  # Table I: the paper's three, whatever else is registered
+        limits = curve_limits(vehicle, paper, clearance=clearance, length=None)
+        for curve, lim in zip(paper, limits):
             # the table is at X_min, the paper's convention, even where a longer X would need a shorter gap
             if not math.isclose(lim.length, lim.x_min, rel_tol=1e-12):
                 (lim,) = curve_limits(vehicle, curve, clearance=clearance, length=lim.x_min)

@@ -70,8 +70,13 @@ __all__ = [
 
 #: Curve code of ``auto`` (the same value as :data:`ffplan.manoeuvres.parking.AUTO`).
 CURVE_AUTO = -1
-_CURVE_NAMES = ("quintic", "cubic", "cosine")  # the order of ffplan.manoeuvres.geometry.CURVE_CODES
-_CURVE_ALIASES = {"triangular": "cosine"}
+
+
+def _curve_registry():
+    """The curve registry (:mod:`ffplan.curves`): names in code order, and aliases."""
+    from ffplan.curves import CURVE_ALIASES, CURVES
+
+    return tuple(CURVES), CURVE_ALIASES
 
 #: Option kinds: how a cell is parsed and what the parsed column holds.
 KINDS: dict[str, str] = {
@@ -180,7 +185,7 @@ class Cases:
         kind = next(o.kind for o in self.options if o.name == name)
         item = array[i]
         if kind == "curve":
-            return "auto" if int(item) == CURVE_AUTO else _CURVE_NAMES[int(item)]
+            return "auto" if int(item) == CURVE_AUTO else _curve_registry()[0][int(item)]
         if kind in _NUMERIC:
             number = float(item)
             return None if math.isnan(number) else number
@@ -316,12 +321,13 @@ def parse_cell(option: Option, raw: object) -> object:
         raise CellError(f"must be text, got {raw!r}")
     text = raw.strip()
     if kind == "curve":
-        key = _CURVE_ALIASES.get(text.lower(), text.lower())
+        names, aliases = _curve_registry()
+        key = aliases.get(text.lower(), text.lower())
         if key == "auto" and option.auto:
             return CURVE_AUTO
-        if key in _CURVE_NAMES:
-            return _CURVE_NAMES.index(key)
-        valid = ", ".join([*_CURVE_NAMES, *_CURVE_ALIASES, *(["auto"] if option.auto else [])])
+        if key in names:
+            return names.index(key)
+        valid = ", ".join([*names, *aliases, *(["auto"] if option.auto else [])])
         if key == "all":
             raise CellError(f"'all' is not available in batch: a row answers one curve; write one row per curve "
                             f"({valid})")

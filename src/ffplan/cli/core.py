@@ -30,7 +30,7 @@ from ffplan.errors import EXIT_INFEASIBLE
 def xmin(
     vehicle: VehicleOpt = "car",
     curve: Annotated[
-        CurveOrAll, typer.Option("--curve", "-c", case_sensitive=False, help="Fitting curve, or all three.")
+        CurveOrAll, typer.Option("--curve", "-c", case_sensitive=False, help="Fitting curve, or all (every curve listed by --curve all).")
     ] = CurveOrAll.all,
     offset: OffsetOpt = None,
     max_steer: MaxSteerOpt = None,

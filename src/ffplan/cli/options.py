@@ -30,6 +30,7 @@ __all__ = [
     "steer_limit",
     "load_vehicle",
     "curve_names",
+    "curve_enum",
     "output_file",
     "picture_file",
     "PICTURE_SUFFIXES",
@@ -39,28 +40,31 @@ __all__ = [
 PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
 
 
-class CurveName(str, Enum):
-    """A fitting curve (``triangular`` is the paper's name for ``cosine``)."""
+def curve_enum(name: str, *, first: tuple[str, ...] = (), last: tuple[str, ...] = ()) -> type[Enum]:
+    """A ``str`` Enum of every curve name the registry accepts (canonical names, then aliases), for ``--curve``.
 
-    quintic = "quintic"
-    cubic = "cubic"
-    cosine = "cosine"
-    triangular = "triangular"
+    ``first`` and ``last``: extra choices (``auto``, ``all``) before and after them.
+    """
+    from ffplan.curves import accepted_names
 
-
-class CurveOrAll(str, Enum):
-    quintic = "quintic"
-    cubic = "cubic"
-    cosine = "cosine"
-    triangular = "triangular"
-    all = "all"
+    members = [*first, *accepted_names(), *last]
+    return Enum(name, {m: m for m in members}, type=str)  # type: ignore[return-value]
 
 
-def curve_names(choice: "CurveOrAll | CurveName") -> list[str]:
-    """Canonical curve names selected by a ``--curve`` value."""
-    if choice.value == "all":
-        return ["quintic", "cubic", "cosine"]
-    return ["cosine" if choice.value == "triangular" else choice.value]
+#: A fitting curve (``triangular`` is the paper's name for ``cosine``); generated from the curve registry.
+CurveName = curve_enum("CurveName")
+#: A fitting curve, or ``all`` (every curve registered with ``in_all``).
+CurveOrAll = curve_enum("CurveOrAll", last=("all",))
+
+
+def curve_names(choice: "Enum | str") -> list[str]:
+    """Canonical curve names selected by a ``--curve`` value (``all``: the registry's ``in_all`` curves)."""
+    from ffplan.curves import curve_names as registered, get_curve
+
+    value = getattr(choice, "value", choice)
+    if value == "all":
+        return registered(in_all=True)
+    return [get_curve(value).name]
 
 
 def positive_length(value: Optional[float]) -> Optional[float]:

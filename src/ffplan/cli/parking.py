@@ -32,18 +32,15 @@ from ffplan.cli.options import (
     load_vehicle,
     non_negative_length,
     output_file,
+    curve_enum,
     picture_file,
     positive_length,
 )
 from ffplan.errors import EXIT_INFEASIBLE
 
 
-class ParkCurve(str, Enum):
-    auto = "auto"
-    quintic = "quintic"
-    cubic = "cubic"
-    cosine = "cosine"
-    triangular = "triangular"
+#: ``--curve`` of park: auto (the paper's curves, best gap) or any registered curve.
+ParkCurve = curve_enum("ParkCurve", first=("auto",))
 
 
 ClearanceOpt = Annotated[
@@ -220,12 +217,8 @@ def park(
     _exit_if_infeasible(plan)
 
 
-class MoveOffCurve(str, Enum):
-    quintic = "quintic"
-    cubic = "cubic"
-    cosine = "cosine"
-    triangular = "triangular"
-    auto = "auto"
+#: ``--curve`` of moveoff: any registered curve, or auto.
+MoveOffCurve = curve_enum("MoveOffCurve", last=("auto",))
 
 
 @app.command(epilog="Example: ffplan moveoff --vehicle car --space-ahead 1.8 --png moveoff.png")

@@ -45,13 +45,10 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ffplan.curves import CURVES, Curve, get_curve
+from ffplan.curves import CURVE_CODES, Curve, get_curve
 from ffplan.minimise import golden_minimise
 
 __all__ = ["TransferGeometry", "Limits", "golden_minimise", "CURVE_CODES", "curve_codes", "distinct", "run_starts"]
-
-#: Curves by integer code, for rows that mix curves.
-CURVE_CODES: tuple[Curve, ...] = tuple(CURVES.values())
 
 
 def curve_codes(curves: object, rows: int) -> NDArray[np.int_]:
@@ -77,21 +74,28 @@ def run_starts(ordered: NDArray[np.int_]) -> NDArray[np.int_]:
 
 
 class _Shapes:
-    """g and g' of one curve, or of a curve chosen per row (rows of a mixed batch)."""
+    """g and g' of one curve, or of a curve chosen per row (rows of a mixed batch), for any registered curve.
 
-    def __init__(self, codes: NDArray[np.int_]) -> None:
+    ``ratio`` (shape (R,)) is each row's slope ratio |Y|/X, passed to shapes
+    that change with it (the paper's three ignore it, and stay one numpy
+    expression over all rows).
+    """
+
+    def __init__(self, codes: NDArray[np.int_], ratio: FloatArray) -> None:
         self.codes = codes
+        self.ratio = ratio
         present = distinct(codes)
         self.single = CURVE_CODES[int(present[0])] if present.size == 1 else None
         self.present = [int(k) for k in present]
 
     def _pick(self, method: str, u: FloatArray) -> FloatArray:
+        ratio = self.ratio.reshape((-1,) + (1,) * (u.ndim - 1))
         if self.single is not None:
-            return getattr(self.single, method)(u)
+            return getattr(self.single, method)(u, ratio)
         codes = self.codes.reshape((-1,) + (1,) * (u.ndim - 1))
         out = np.zeros(np.broadcast_shapes(u.shape, codes.shape))
         for k in self.present:
-            out = np.where(codes == k, getattr(CURVE_CODES[k], method)(u), out)
+            out = np.where(codes == k, getattr(CURVE_CODES[k], method)(u, ratio), out)
         return out
 
     def g(self, u: FloatArray) -> FloatArray:
@@ -182,9 +186,9 @@ class TransferGeometry:
                                        (length, offset, wheelbase, front_overhang, rear_overhang, width, parked_width)))
         self.X, self.Y, self.L, self.TF, self.TB, self.W, self.Wp = arrays
         self.codes = curve_codes(curve, self.X.shape[0])
-        self.curve = _Shapes(self.codes)
         if np.any(self.Y <= 0.0) or np.any(self.X <= 0.0):
             raise ValueError("TransferGeometry needs X > 0 and Y > 0 (heading in [0, π/2))")
+        self.curve = _Shapes(self.codes, self.Y / self.X)
         self.strip_low = self.Y + 0.5 * self.W - self.Wp  # y of the parked cars' road-side edge
         self.strip_high = self.Y + 0.5 * self.W  # y of the parked line (kerb-side edge)
 
@@ -398,7 +402,7 @@ class TransferGeometry:
         lo, hi = grid[cells], grid[cells + 1]
         a, l = np.concatenate(pair_a), np.concatenate(pair_l)
         X, Y, ya, yb, cs = self.X[rows], self.Y[rows], self.strip_low[rows], self.strip_high[rows], c[rows]
-        curve = _Shapes(self.codes[rows])
+        curve = _Shapes(self.codes[rows], Y / X)
 
         def contact(points: FloatArray) -> FloatArray:
             slope = Y / X * curve.g1(points)

@@ -401,12 +401,13 @@ AUTO = -1
 
 
 def _pairs(codes: NDArray[np.int_]) -> tuple[NDArray[np.int_], NDArray[np.int_]]:
-    """(row, curve) pairs to evaluate: all three curves for AUTO rows, the given one otherwise."""
-    counts = np.where(codes == AUTO, len(CURVE_CODES), 1)
+    """(row, curve) pairs to evaluate: the ``in_auto`` curves (the paper's three) for AUTO rows, the given one otherwise."""
+    candidates = np.array([k for k, c in enumerate(CURVE_CODES) if c.in_auto], dtype=np.int_)
+    counts = np.where(codes == AUTO, candidates.size, 1)
     pair_row = np.repeat(np.arange(codes.size), counts)
     first = np.cumsum(counts) - counts
     within = np.arange(pair_row.size) - first[pair_row]
-    pair_code = np.where(codes[pair_row] == AUTO, within, codes[pair_row])
+    pair_code = np.where(codes[pair_row] == AUTO, candidates[np.minimum(within, candidates.size - 1)], codes[pair_row])
     return pair_row, pair_code
 
 

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from ffplan.curves import CURVES, ParallelTransfer, quintic_k2_of_k1
+from ffplan.curves import CURVES, ParallelTransfer, curve_colour, paper_curves, quintic_k2_of_k1
 from ffplan.steering import curvature, heading, x_min_for
 from ffplan.vehicle import Vehicle
 
@@ -15,12 +15,11 @@ from ffplan.plotting import axes_or_new as _axes
 
 __all__ = ["plot_curves", "plot_heading", "plot_steering", "plot_k1k2"]
 
-_COLOURS = {"quintic": "tab:blue", "cubic": "tab:orange", "cosine": "tab:green"}
 _SAMPLES = 601
 
 
 def _transfers(vehicle: Vehicle, length: float) -> list[ParallelTransfer]:
-    return [ParallelTransfer(curve, length, vehicle.offset) for curve in CURVES.values()]
+    return [ParallelTransfer(curve, length, vehicle.offset) for curve in paper_curves()]
 
 
 def _label(transfer: ParallelTransfer) -> str:
@@ -37,7 +36,7 @@ def plot_curves(vehicle: Vehicle, *, length: float, ax: Any = None) -> list[Any]
     lines = []
     for transfer in _transfers(vehicle, length):
         x = np.linspace(0.0, length, _SAMPLES)
-        (line,) = ax.plot(x, transfer.y(x), color=_COLOURS[transfer.curve.name], label=_label(transfer))
+        (line,) = ax.plot(x, transfer.y(x), color=curve_colour(transfer.curve), label=_label(transfer))
         lines.append(line)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
@@ -54,7 +53,7 @@ def plot_heading(vehicle: Vehicle, *, length: float, ax: Any = None) -> list[Any
     lines = []
     for transfer in _transfers(vehicle, length):
         x = np.linspace(0.0, length, _SAMPLES)
-        (line,) = ax.plot(x, np.degrees(heading(transfer, x)), color=_COLOURS[transfer.curve.name], label=_label(transfer))
+        (line,) = ax.plot(x, np.degrees(heading(transfer, x)), color=curve_colour(transfer.curve), label=_label(transfer))
         lines.append(line)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("heading θ [deg]")
@@ -73,7 +72,7 @@ def plot_steering(vehicle: Vehicle, *, length: float, ax: Any = None) -> list[An
         steer = np.degrees(np.arctan(vehicle.wheelbase * curvature(transfer, x)))
         xm = x_min_for(vehicle, transfer.curve).x_min
         verdict = "feasible" if length >= xm * (1 - 1e-12) else f"exceeds limit, X_min = {xm:.2f} m"
-        (line,) = ax.plot(x, steer, color=_COLOURS[transfer.curve.name], label=f"{_label(transfer)}: {verdict}")
+        (line,) = ax.plot(x, steer, color=curve_colour(transfer.curve), label=f"{_label(transfer)}: {verdict}")
         lines.append(line)
     for sign in (1.0, -1.0):
         lines.append(ax.axhline(sign * vehicle.max_steer_deg, color="k", linestyle="--", linewidth=0.8))
@@ -96,8 +95,8 @@ def plot_k1k2(vehicle: Vehicle, *, length: float | None = None, ax: Any = None) 
     k1 = np.linspace(0.0, u0 - 1e-4, 800)
     k2 = quintic_k2_of_k1(k1)
     drawn = [
-        ax.plot(k1, k2, color=_COLOURS["quintic"], label="eq. 20")[0],
-        ax.plot(1.0 - k1, k2, color=_COLOURS["quintic"])[0],
+        ax.plot(k1, k2, color=curve_colour("quintic"), label="eq. 20")[0],
+        ax.plot(1.0 - k1, k2, color=curve_colour("quintic"))[0],
     ]
     limit = x_min_for(vehicle, "quintic")
     drawn.append(

@@ -1,10 +1,7 @@
-"""The three fitting curves of the parallel transfer manoeuvre (paper §3, §4.1).
+"""The paper's three fitting curves of the parallel transfer manoeuvre (paper §3, §4.1).
 
-A parallel transfer of length X and lateral offset Y runs from (0, 0) to
-(X, Y) with zero heading at both ends (eq. 13, 15). Each curve is written as
-y = Y·g(u) with u = x/X, so that
-
-    y' = (Y/X)·g'(u),   y'' = (Y/X²)·g''(u),   y''' = (Y/X³)·g'''(u).
+Each is y = Y·g(u), u = x/X, with a fixed g (the slope ratio argument of
+:class:`~ffplan.curves.base.Curve` is ignored):
 
 =========  ===========================  ======  ==================================
 curve      g(u)                         eq.     boundary conditions met exactly
@@ -14,115 +11,28 @@ cubic      3u² − 2u³                    16      y, y' at both ends (eq. 8, 1
 cosine     (1 − cos πu)/2               17      y, y' at both ends (eq. 8, 15)
 =========  ===========================  ======  ==================================
 
-The paper calls the cosine curve "triangular"; both names are accepted.
-
-Everything the steering analysis needs about a curve depends on one
-dimensionless ratio, the slope ratio ``r = Y/X = 1/k2``; the curvature along the
-path is κ(u) = (r²/Y)·g''(u) / (1 + r²·g'(u)²)^{3/2}. Each curve knows where its
-curvature peaks (:meth:`Curve.peak_u`) and the ratio at which the peak steering
-equals a limit (:meth:`Curve.k2_at_limit`), exactly: in closed form for the
-cubic and cosine (eq. 22, 23), by bisection on eq. 19/20 for the quintic.
-All functions take numpy arrays (or scalars) and broadcast.
+The paper calls the cosine curve "triangular"; both names are accepted. Each
+knows where its curvature peaks and the ratio at which the peak steering
+equals a limit exactly: in closed form for the cubic and cosine (eq. 22, 23),
+by bisection on eq. 19/20 for the quintic; these override the numeric route
+of the base class.
 """
 
 from __future__ import annotations
 
 import math
-from abc import ABC, abstractmethod
-from dataclasses import dataclass
-from typing import ClassVar
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
-from ffplan.errors import FieldError
+from ffplan.curves.base import Curve, FloatArray
 
-__all__ = [
-    "Curve",
-    "Quintic",
-    "Cubic",
-    "Cosine",
-    "QUINTIC",
-    "CUBIC",
-    "COSINE",
-    "CURVES",
-    "CURVE_ALIASES",
-    "get_curve",
-    "ParallelTransfer",
-    "quintic_k2_of_k1",
-]
-
-FloatArray = NDArray[np.float64]
+__all__ = ["Quintic", "Cubic", "Cosine", "QUINTIC", "CUBIC", "COSINE", "quintic_k2_of_k1"]
 
 #: Bisection steps for the quintic: the bracket (0, 0.2113) shrinks below one ulp.
 _BISECTION_STEPS = 64
 #: Where the quintic's g''' vanishes: u0 = (3 − √3)/6 ≈ 0.2113 (also the peak of g'').
 _QUINTIC_U0 = (3.0 - math.sqrt(3.0)) / 6.0
-
-
-class Curve(ABC):
-    """A normalised parallel-transfer shape g(u), u ∈ [0, 1], g(0) = 0, g(1) = 1, g'(0) = g'(1) = 0.
-
-    Every shape here is point-symmetric about u = ½ (g(1−u) = 1 − g(u)), so the
-    peak of |curvature| found on [0, ½] repeats mirrored on [½, 1].
-    """
-
-    #: Canonical name, as accepted by ``--curve``.
-    name: ClassVar[str]
-    #: The paper's equation number of the curve.
-    equation: ClassVar[str]
-    #: The paper's equation of X_min for this curve.
-    x_min_equation: ClassVar[str]
-    #: True when y'' = 0 at both ends, so that the steering is continuous (eq. 6);
-    #: False when the steering must be set at standstill at both ends (eq. 8).
-    continuous_steering: ClassVar[bool]
-
-    @abstractmethod
-    def g(self, u: ArrayLike) -> FloatArray:
-        """The shape g(u)."""
-
-    @abstractmethod
-    def g1(self, u: ArrayLike) -> FloatArray:
-        """dg/du."""
-
-    @abstractmethod
-    def g2(self, u: ArrayLike) -> FloatArray:
-        """d²g/du²."""
-
-    @abstractmethod
-    def g3(self, u: ArrayLike) -> FloatArray:
-        """d³g/du³."""
-
-    @abstractmethod
-    def peak_u(self, ratio: ArrayLike) -> FloatArray:
-        """u ∈ [0, ½] where |curvature| is largest, for slope ratio ``ratio`` = Y/X > 0."""
-
-    @abstractmethod
-    def k2_at_limit(self, t: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        """(k2, k1) at which the peak steering equals the limit.
-
-        Parameters
-        ----------
-        t : array_like
-            The dimensionless load ``t = Y·tan φmax / L`` (> 0).
-
-        Returns
-        -------
-        k2 : ndarray
-            X_min / Y.
-        k1 : ndarray
-            x/X at which the peak steering sits, in [0, ½].
-        """
-
-    def peak_curvature_scaled(self, ratio: ArrayLike) -> FloatArray:
-        """Y·|κ|max for slope ratio r: r²·|g''(u*)| / (1 + r²·g'(u*)²)^{3/2} (eq. 4)."""
-        r = np.asarray(ratio, dtype=float)
-        u = self.peak_u(r)
-        r2 = r * r
-        return r2 * np.abs(self.g2(u)) / (1.0 + r2 * self.g1(u) ** 2) ** 1.5
-
-    def __repr__(self) -> str:
-        return f"<curve {self.name} (eq. {self.equation})>"
 
 
 class Quintic(Curve):
@@ -140,20 +50,24 @@ class Quintic(Curve):
     equation = "14"
     x_min_equation = "19-20 (exact threshold; eq. 21 is garbled)"
     continuous_steering = True
+    paper = True
+    in_auto = True
+    colour = "tab:blue"
+    summary = "the paper's quintic: continuous steering, straight wheels at both ends (eq. 6)"
 
-    def g(self, u: ArrayLike) -> FloatArray:
+    def g(self, u: ArrayLike, ratio: ArrayLike | None = None) -> FloatArray:
         u = np.asarray(u, dtype=float)
         return u**3 * (10.0 + u * (-15.0 + 6.0 * u))
 
-    def g1(self, u: ArrayLike) -> FloatArray:
+    def g1(self, u: ArrayLike, ratio: ArrayLike | None = None) -> FloatArray:
         u = np.asarray(u, dtype=float)
         return 30.0 * (u * (1.0 - u)) ** 2
 
-    def g2(self, u: ArrayLike) -> FloatArray:
+    def g2(self, u: ArrayLike, ratio: ArrayLike | None = None) -> FloatArray:
         u = np.asarray(u, dtype=float)
         return 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u)
 
-    def g3(self, u: ArrayLike) -> FloatArray:
+    def g3(self, u: ArrayLike, ratio: ArrayLike | None = None) -> FloatArray:
         u = np.asarray(u, dtype=float)
         return 60.0 + u * (-360.0 + 360.0 * u)
 
@@ -229,20 +143,24 @@ class Cubic(Curve):
     equation = "16"
     x_min_equation = "22"
     continuous_steering = False
+    paper = True
+    in_auto = True
+    colour = "tab:orange"
+    summary = "the paper's cubic: steering set at standstill at both ends (eq. 8)"
 
-    def g(self, u: ArrayLike) -> FloatArray:
+    def g(self, u: ArrayLike, ratio: ArrayLike | None = None) -> FloatArray:
         u = np.asarray(u, dtype=float)
         return u * u * (3.0 - 2.0 * u)
 
-    def g1(self, u: ArrayLike) -> FloatArray:
+    def g1(self, u: ArrayLike, ratio: ArrayLike | None = None) -> FloatArray:
         u = np.asarray(u, dtype=float)
         return 6.0 * u * (1.0 - u)
 
-    def g2(self, u: ArrayLike) -> FloatArray:
+    def g2(self, u: ArrayLike, ratio: ArrayLike | None = None) -> FloatArray:
         u = np.asarray(u, dtype=float)
         return 6.0 - 12.0 * u
 
-    def g3(self, u: ArrayLike) -> FloatArray:
+    def g3(self, u: ArrayLike, ratio: ArrayLike | None = None) -> FloatArray:
         u = np.asarray(u, dtype=float)
         return np.full_like(u, -12.0)
 
@@ -262,20 +180,25 @@ class Cosine(Curve):
     """
 
     name = "cosine"
+    aliases = ("triangular",)
     equation = "17"
     x_min_equation = "23"
     continuous_steering = False
+    paper = True
+    in_auto = True
+    colour = "tab:green"
+    summary = "the paper's cosine (\"triangular\"): steering set at standstill at both ends (eq. 8)"
 
-    def g(self, u: ArrayLike) -> FloatArray:
+    def g(self, u: ArrayLike, ratio: ArrayLike | None = None) -> FloatArray:
         return 0.5 * (1.0 - np.cos(np.pi * np.asarray(u, dtype=float)))
 
-    def g1(self, u: ArrayLike) -> FloatArray:
+    def g1(self, u: ArrayLike, ratio: ArrayLike | None = None) -> FloatArray:
         return 0.5 * np.pi * np.sin(np.pi * np.asarray(u, dtype=float))
 
-    def g2(self, u: ArrayLike) -> FloatArray:
+    def g2(self, u: ArrayLike, ratio: ArrayLike | None = None) -> FloatArray:
         return 0.5 * np.pi**2 * np.cos(np.pi * np.asarray(u, dtype=float))
 
-    def g3(self, u: ArrayLike) -> FloatArray:
+    def g3(self, u: ArrayLike, ratio: ArrayLike | None = None) -> FloatArray:
         return -0.5 * np.pi**3 * np.sin(np.pi * np.asarray(u, dtype=float))
 
     def peak_u(self, ratio: ArrayLike) -> FloatArray:
@@ -289,73 +212,3 @@ class Cosine(Curve):
 QUINTIC = Quintic()
 CUBIC = Cubic()
 COSINE = Cosine()
-
-#: The curves by canonical name, in the paper's order.
-CURVES: dict[str, Curve] = {c.name: c for c in (QUINTIC, CUBIC, COSINE)}
-#: Other accepted names.
-CURVE_ALIASES: dict[str, str] = {"triangular": "cosine"}
-
-
-def get_curve(name: str | Curve) -> Curve:
-    """The curve called ``name`` (``quintic``, ``cubic``, ``cosine`` or ``triangular``)."""
-    if isinstance(name, Curve):
-        return name
-    key = CURVE_ALIASES.get(str(name).strip().lower(), str(name).strip().lower())
-    try:
-        return CURVES[key]
-    except KeyError:
-        valid = ", ".join([*CURVES, *CURVE_ALIASES])
-        raise FieldError("curve", f"unknown curve '{name}'; valid: {valid}") from None
-
-
-@dataclass(frozen=True, slots=True)
-class ParallelTransfer:
-    """A parallel transfer from (0, 0) to (X, Y), zero heading at both ends (eq. 13/15).
-
-    Parameters
-    ----------
-    curve : Curve
-        The fitting curve.
-    length : float
-        X, the manoeuvre length along x, m (> 0).
-    offset : float
-        Y, the lateral offset, m (> 0; a negative offset is the mirror image).
-    """
-
-    curve: Curve
-    length: float
-    offset: float
-
-    @property
-    def ratio(self) -> float:
-        """Slope ratio r = Y/X = 1/k2."""
-        return self.offset / self.length
-
-    @property
-    def x_start(self) -> float:
-        """Where the curve starts along its own x axis (0)."""
-        return 0.0
-
-    @property
-    def x_end(self) -> float:
-        """Where the curve ends along its own x axis (X)."""
-        return self.length
-
-    def _u(self, x: ArrayLike) -> FloatArray:
-        return np.asarray(x, dtype=float) / self.length
-
-    def y(self, x: ArrayLike) -> FloatArray:
-        """y(x), m."""
-        return self.offset * self.curve.g(self._u(x))
-
-    def dy(self, x: ArrayLike) -> FloatArray:
-        """y'(x) = tan θ (eq. 2)."""
-        return self.ratio * self.curve.g1(self._u(x))
-
-    def d2y(self, x: ArrayLike) -> FloatArray:
-        """y''(x), 1/m."""
-        return self.offset / self.length**2 * self.curve.g2(self._u(x))
-
-    def d3y(self, x: ArrayLike) -> FloatArray:
-        """y'''(x), 1/m²."""
-        return self.offset / self.length**3 * self.curve.g3(self._u(x))

@@ -332,6 +332,46 @@ def _limit(value: float | None, name: str, unit: str) -> float | None:
 # --------------------------------------------------------------------------- sampling
 
 
+@dataclass(frozen=True, slots=True)
+class _Window:
+    """The part x_start ≤ x ≤ x_end of a shape; derivatives at an end that is a steering step are taken
+    just inside it (1e-12 of the span), so each piece has its own steering there."""
+
+    shape: object
+    x_start: float
+    x_end: float
+    inner_start: bool
+    inner_end: bool
+
+    def _x(self, x):
+        nudge = 1e-12 * max(abs(self.x_end - self.x_start), 1e-300)
+        lo = self.x_start + nudge if self.inner_start else -np.inf
+        hi = self.x_end - nudge if self.inner_end else np.inf
+        return np.clip(np.asarray(x, dtype=float), lo, hi)
+
+    def y(self, x):
+        return self.shape.y(x)
+
+    def dy(self, x):
+        return self.shape.dy(self._x(x))
+
+    def d2y(self, x):
+        return self.shape.d2y(self._x(x))
+
+    def d3y(self, x):
+        return self.shape.d3y(self._x(x))
+
+
+def _standstill_pieces(leg: Leg) -> list[Leg]:
+    """``leg``, cut where its shape changes the steering at standstill (``standstill_x``: two arcs' middle)."""
+    cuts = [x for x in getattr(leg.shape, "standstill_x", ()) if leg.shape.x_start < x < leg.shape.x_end]
+    if not cuts:
+        return [leg]
+    bounds = [leg.shape.x_start, *cuts, leg.shape.x_end]
+    return [Leg(_Window(leg.shape, a, b, k > 0, k < len(bounds) - 2), leg.origin, leg.angle, leg.reverse, leg.label)
+            for k, (a, b) in enumerate(zip(bounds[:-1], bounds[1:]))]
+
+
 def _subdivide(leg: Leg, wheelbase: float, part: LegSamples, pieces: NDArray[np.int_]) -> LegSamples:
     """Resample ``part`` with interval i of its frame-x grid cut into ``pieces[i]`` equal pieces.
 
@@ -555,8 +595,11 @@ def plan_trajectory(
     end_speed = min(float(end_speed), speed)
     wheelbase = vehicle.wheelbase
 
-    driven = [i for i, leg in enumerate(route.legs) if leg.shape.x_end - leg.shape.x_start > 0.0]
-    legs = [route.legs[i] for i in driven]
+    # legs whose shape steers in steps inside (two arcs) are driven piece by piece, stopping between pieces
+    pieces = [(i, piece) for i, leg in enumerate(route.legs) if leg.shape.x_end - leg.shape.x_start > 0.0
+              for piece in _standstill_pieces(leg)]
+    driven = [i for i, _ in pieces]
+    legs = [piece for _, piece in pieces]
     parts = [_sample_leg(leg, wheelbase, step, max_steer_step) for leg in legs]
 
     def ends(index: int, count: int) -> tuple[float, float]:

@@ -27,6 +27,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from ffplan.curves.base import Curve, FloatArray, ParallelTransfer
+from ffplan.curves.arcs import ARCS, Arcs
 from ffplan.curves.paper import COSINE, CUBIC, QUINTIC, Cosine, Cubic, Quintic, quintic_k2_of_k1
 from ffplan.errors import FieldError
 
@@ -35,6 +36,8 @@ __all__ = [
     "Quintic",
     "Cubic",
     "Cosine",
+    "Arcs",
+    "ARCS",
     "QUINTIC",
     "CUBIC",
     "COSINE",
@@ -135,5 +138,5 @@ def curve_colour(curve: str | Curve) -> str:
     return _PALETTE[unnamed.index(curve) % len(_PALETTE)]
 
 
-for _curve in (QUINTIC, CUBIC, COSINE):
+for _curve in (QUINTIC, CUBIC, COSINE, ARCS):
     register(_curve)

@@ -580,6 +580,21 @@ def _kerb_words(name: str, length: float, swing: float, kerb: float, clearance: 
             f"of {clearance:.2f} m the kerb must be at least {swing + clearance:.3f} m beyond it, not {kerb:.3f} m")
 
 
+def _arcs_short_of_limit(v: dict[str, FloatArray], pick: dict[str, FloatArray], i: int) -> str:
+    """For the two arcs above the one-move limit: the first arc is too short to clear car 1; the offset that is not."""
+    from ffplan.manoeuvres.arcs_limit import LIMIT_TOLERANCE, arcs_limit_offset
+
+    excess = pick["gap_min"][i] - pick["one_move_limit"][i]
+    if not excess > LIMIT_TOLERANCE:
+        return ""
+    needed = arcs_limit_offset(wheelbase=v["L"][i], front_overhang=v["TF"][i], rear_overhang=v["TB"][i],
+                               width=v["W"][i], max_steer=v["phi"][i], parked_width=v["Wp"][i], clearance=v["c"][i])
+    where = "no offset below 2·R_min does" if np.isnan(needed) else f"an offset of {needed:.3f} m reaches it"
+    return (f"; the offset {v['Y'][i]:.3f} m is too small for the first arc to clear car 1: the arcs need "
+            f"{pick['gap_min'][i]:.3f} m, {excess:.3f} m above the one-move limit {pick['one_move_limit'][i]:.3f} m; "
+            f"{where}")
+
+
 def park_rows(
     *,
     wheelbase: ArrayLike,
@@ -650,6 +665,8 @@ def park_rows(
         else:
             reasons.append(f"{name} transfer of {pick['length'][i]:.2f} m from a start offset of {start_at[i]:.2f} m "
                            f"(feasible {low[i]:.2f} to {high[i]:.2f} m)")
+        if beside[i] and name == "arcs":
+            reasons[-1] += _arcs_short_of_limit(v, pick, i)
     corner = pick["start_offset_max_corner"]
     binding = np.where(np.isnan(corner), None, np.abs(corner - pick["start_offset_max_contact"]) <= CORNER_TOLERANCE)
     columns = {

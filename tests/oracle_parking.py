@@ -14,6 +14,9 @@ transfer from (0, 0) to (X, Y), u = x/X:
 * quintic (eq. 14): f = Y(10u³ − 15u⁴ + 6u⁵)
 * cubic   (eq. 16): f = Y(3u² − 2u³)
 * cosine  (eq. 17): f = (Y/2)(1 − cos πu)   ("triangular" in the paper)
+* arcs: two circles of radius R = (X² + Y²)/(4Y), centred at (0, R) and
+  (X, Y − R), meeting at (X/2, Y/2): f = R − √(R² − x²) for x ≤ X/2,
+  f = Y − R + √(R² − (X − x)²) beyond
 
 The vehicle reverses along it: it travels towards +x with its front towards
 −x, front heading ψ = atan f'(x) + π.  A body point (a forward, l to the
@@ -91,7 +94,7 @@ SEMI_INFINITE = 1.0e4
 #: Bisection stops when the bracket on Δx1 (or p) is shorter than this, m.
 BISECT_TOL = 1.0e-10
 
-_CURVE_NAMES = {"quintic": "quintic", "cubic": "cubic", "cosine": "cosine", "triangular": "cosine"}
+_CURVE_NAMES = {"quintic": "quintic", "cubic": "cubic", "cosine": "cosine", "triangular": "cosine", "arcs": "arcs"}
 
 
 # --------------------------------------------------------------------------
@@ -163,6 +166,12 @@ def path(curve: object, X: float, Y: float, x: np.ndarray | float) -> tuple[np.n
     elif name == "cubic":
         f = Y * u**2 * (3.0 - 2.0 * u)
         df = (Y / X) * 6.0 * u * (1.0 - u)
+    elif name == "arcs":
+        R = (X * X + Y * Y) / (4.0 * Y)
+        near = np.where(x <= 0.5 * X, x, X - x)  # distance along x from the nearer end
+        root = np.sqrt(R * R - near * near)
+        f = np.where(x <= 0.5 * X, R - root, Y - R + root)
+        df = near / root
     else:
         f = 0.5 * Y * (1.0 - np.cos(np.pi * u))
         df = 0.5 * Y * (np.pi / X) * np.sin(np.pi * u)

@@ -7,7 +7,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from ffplan.curves import COSINE, CUBIC, CURVES, QUINTIC, ParallelTransfer, get_curve
+from ffplan.curves import COSINE, CUBIC, QUINTIC, ParallelTransfer, get_curve, paper_curves
+
+CURVES = {c.name: c for c in paper_curves()}  # every registered curve: tests/test_curve_family.py
 from ffplan.errors import FieldError
 
 lengths = st.floats(0.5, 50.0)
@@ -76,5 +78,5 @@ def test_triangular_is_the_cosine():
 
 
 def test_unknown_curve_lists_the_valid_names():
-    with pytest.raises(FieldError, match="quintic, cubic, cosine, triangular"):
+    with pytest.raises(FieldError, match="quintic, cubic, cosine, .*triangular"):
         get_curve("spline")

@@ -10,7 +10,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import oracle_parking as oracle
-from ffplan.curves import CURVES
+from ffplan.curves import curve_names
+
+CURVES = curve_names(paper=True)  # the paper's three; arcs and fitted: tests/test_curve_family.py
 from ffplan.manoeuvres.parking import curve_limits, limits_arrays, one_move_limit, plan_moveoff, plan_park
 from ffplan.profiles import resolve_vehicle
 from ffplan.steering import x_min_for

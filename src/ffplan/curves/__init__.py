@@ -26,6 +26,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import numpy as np
+
 from ffplan.curves.base import Curve, FloatArray, ParallelTransfer
 from ffplan.curves.arcs import ARCS, Arcs
 from ffplan.curves.paper import COSINE, CUBIC, QUINTIC, Cosine, Cubic, Quintic, quintic_k2_of_k1
@@ -76,17 +78,39 @@ def register(curve: Curve) -> Curve:
     return curve
 
 
+#: Curves made at planning time (fitted members), by their negative codes −2, −3, … (−1 is ``auto``).
+_MADE: list[Curve] = []
+_MADE_CODES: dict[Curve, int] = {}
+
+
 class _Codes(Sequence):
-    """Curves by integer code (registration order), for rows that mix curves; live, as the registry grows."""
+    """Curves by integer code, for rows that mix curves; live, as the registry grows.
+
+    Codes 0, 1, … are the registered curves in registration order. A curve
+    instance that is not registered (a fitted member, made for one case) gets
+    a negative code −2, −3, … the first time it is looked up, kept for the
+    process, so that the vectorised planners can carry it like any other.
+    """
 
     def __getitem__(self, index):  # type: ignore[override]
+        if isinstance(index, (int, np.integer)) and index <= -2:
+            return _MADE[-int(index) - 2]
         return list(CURVES.values())[index]
 
     def __len__(self) -> int:
         return len(CURVES)
 
     def index(self, curve: object, start: int = 0, stop: int | None = None) -> int:  # type: ignore[override]
-        return list(CURVES.values()).index(curve)
+        registered = list(CURVES.values())
+        for k, known in enumerate(registered):
+            if known is curve:
+                return k
+        if isinstance(curve, Curve):
+            if curve not in _MADE_CODES:
+                _MADE.append(curve)
+                _MADE_CODES[curve] = -len(_MADE) - 1
+            return _MADE_CODES[curve]
+        return registered.index(curve)
 
 
 #: Curves by integer code: ``CURVE_CODES[k]``, ``CURVE_CODES.index(curve)``.

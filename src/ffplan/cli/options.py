@@ -31,6 +31,9 @@ __all__ = [
     "load_vehicle",
     "curve_names",
     "curve_enum",
+    "MaxSteerGradientOpt",
+    "steer_gradient",
+    "sigma_of",
     "output_file",
     "picture_file",
     "PICTURE_SUFFIXES",
@@ -57,6 +60,13 @@ CurveName = curve_enum("CurveName")
 CurveOrAll = curve_enum("CurveOrAll", last=("all",))
 
 
+def sigma_of(deg_per_m: Optional[float]) -> Optional[float]:
+    """``--max-steer-gradient`` in rad/m (None: the default)."""
+    import math
+
+    return None if deg_per_m is None else math.radians(deg_per_m)
+
+
 def curve_names(choice: "Enum | str") -> list[str]:
     """Canonical curve names selected by a ``--curve`` value (``all``: the registry's ``in_all`` curves)."""
     from ffplan.curves import curve_names as registered, get_curve
@@ -65,6 +75,24 @@ def curve_names(choice: "Enum | str") -> list[str]:
     if value == "all":
         return registered(in_all=True)
     return [get_curve(value).name]
+
+
+def steer_gradient(value: Optional[float]) -> Optional[float]:
+    """Callback: a bound on |dφ/ds| in °/m, positive, or inf for none (None when not given)."""
+    if value is None:
+        return None
+    if not value > 0.0:  # NaN fails too
+        raise typer.BadParameter(f"must be a positive number of degrees per metre, or inf for no bound; got {value!r}")
+    return value
+
+
+#: ``--max-steer-gradient``: the bound σ on |dφ/ds| of the ``fitted`` curve.
+MaxSteerGradientOpt = Annotated[
+    Optional[float],
+    typer.Option("--max-steer-gradient", metavar="DEG_PER_M", callback=steer_gradient,
+                 help="Bound on the steering gradient |dφ/ds| the fitted curve may use, °/m; inf: none "
+                      "(default 30 = the steering-rate limit 30 °/s over the speed limit 1 m/s)."),
+]
 
 
 def positive_length(value: Optional[float]) -> Optional[float]:

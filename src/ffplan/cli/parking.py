@@ -32,8 +32,10 @@ from ffplan.cli.options import (
     load_vehicle,
     non_negative_length,
     output_file,
+    MaxSteerGradientOpt,
     curve_enum,
     picture_file,
+    sigma_of,
     positive_length,
 )
 from ffplan.errors import EXIT_INFEASIBLE
@@ -166,6 +168,7 @@ def park(
     kerb: KerbOpt = None,
     parked_vehicle: ParkedOpt = None,
     max_steer: MaxSteerOpt = None,
+    max_steer_gradient: MaxSteerGradientOpt = None,
     csv: CsvOpt = None,
     png: PngOpt = None,
     step: StepOpt = 0.05,
@@ -187,7 +190,7 @@ def park(
 
     car, parked, offset = _vehicles(vehicle, parked_vehicle, vehicles_dir, offset, max_steer)
     plan = plan_park(car, gap, curve=curve.value, offset=offset, start=start, length=length,
-                     clearance=clearance, kerb=kerb, parked=parked)
+                     clearance=clearance, kerb=kerb, parked=parked, max_steer_gradient=sigma_of(max_steer_gradient))
     motion = motion_report(plan.route, car, speed, accel, steer_rate, trajectory)
     _write_outputs(plan, csv, png, step, _park_title(plan))
     if json:
@@ -236,6 +239,7 @@ def moveoff(
     kerb: KerbOpt = None,
     parked_vehicle: ParkedOpt = None,
     max_steer: MaxSteerOpt = None,
+    max_steer_gradient: MaxSteerGradientOpt = None,
     csv: CsvOpt = None,
     png: PngOpt = None,
     step: StepOpt = 0.05,
@@ -256,7 +260,8 @@ def moveoff(
 
     car, parked, offset = _vehicles(vehicle, parked_vehicle, vehicles_dir, offset, max_steer)
     plan = plan_moveoff(car, space_ahead=space_ahead, space_behind=space_behind, curve=curve.value, offset=offset,
-                        length=length, clearance=clearance, kerb=kerb, parked=parked)
+                        length=length, clearance=clearance, kerb=kerb, parked=parked,
+                        max_steer_gradient=sigma_of(max_steer_gradient))
     motion = motion_report(plan.route, car, speed, accel, steer_rate, trajectory)
     verdict = "feasible" if plan.feasible else "INFEASIBLE"
     ahead = f"{space_ahead:.2f} m ahead" if space_ahead is not None else f"needs {plan.chosen.exit_gap_min:.2f} m ahead"

@@ -12,6 +12,7 @@ quintic    eq. 14, continuous steering                          :mod:`.paper`
 cubic      eq. 16, steering set at standstill at both ends      :mod:`.paper`
 cosine     eq. 17 ("triangular"), standstill at both ends       :mod:`.paper`
 arcs       two arcs of radius R, reversed at standstill midway  :mod:`.arcs`
+fitted     quintic + odd terms, optimised for the park gap      :mod:`.fitted`
 =========  ==================================================  ===================
 
 Adding a curve is one class (a subclass of :class:`Curve` with g … g''') and
@@ -30,6 +31,7 @@ import numpy as np
 
 from ffplan.curves.base import Curve, FloatArray, ParallelTransfer
 from ffplan.curves.arcs import ARCS, Arcs
+from ffplan.curves.fitted import FITTED, Fitted
 from ffplan.curves.paper import COSINE, CUBIC, QUINTIC, Cosine, Cubic, Quintic, quintic_k2_of_k1
 from ffplan.errors import FieldError
 
@@ -40,6 +42,8 @@ __all__ = [
     "Cosine",
     "Arcs",
     "ARCS",
+    "Fitted",
+    "FITTED",
     "QUINTIC",
     "CUBIC",
     "COSINE",
@@ -162,5 +166,5 @@ def curve_colour(curve: str | Curve) -> str:
     return _PALETTE[unnamed.index(curve) % len(_PALETTE)]
 
 
-for _curve in (QUINTIC, CUBIC, COSINE, ARCS):
+for _curve in (QUINTIC, CUBIC, COSINE, ARCS, FITTED):
     register(_curve)

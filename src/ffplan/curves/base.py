@@ -41,9 +41,11 @@ FloatArray = NDArray[np.float64]
 _PEAK_GRID = 129
 #: Golden-section steps after it: the bracket (2/128) shrinks below 1e-11 of u.
 _PEAK_ITERATIONS = 48
-#: Bisection steps on log r: the bracket (1e-9 ... max ratio) shrinks below 1e-15 relative.
-_RATIO_STEPS = 90
+#: Bisection steps on log r with the grid's peak: a bracket of ~1e-7 relative.
+_RATIO_STEPS = 60
 _RATIO_LOW = 1e-9
+#: Regula falsi steps on the refined peak after the bracket (superlinear: ~10 reach one ulp).
+_REFINE_STEPS = 40
 
 
 class Curve(ABC):
@@ -167,25 +169,60 @@ class Curve(ABC):
         return best.reshape(r.shape)
 
     def numeric_k2_at_limit(self, t: ArrayLike) -> tuple[FloatArray, FloatArray]:
-        """The ratio r at which Y·|κ|max = t, by bisection on log r; k2 = 1/r.
+        """The ratio r at which Y·|κ|max = t; k2 = 1/r.
 
         Y·|κ|max grows with the slope ratio for every curve here (a steeper
-        transfer turns harder). NaN where even the steepest member of the
-        family (r → :attr:`max_ratio`) stays below t... i.e. where the family
-        cannot bind the limit, or exceeds it at every r.
+        transfer turns harder). A bisection on log r with the peak read off the
+        grid brackets r; regula falsi (Illinois) with the refined peak of
+        :meth:`numeric_peak_u` then converges to it, a bisection step
+        whenever it would stall. NaN where even the steepest member of the
+        family (r → :attr:`max_ratio`) stays below t.
         """
         t = np.asarray(t, dtype=float)
         flat = np.atleast_1d(t).reshape(-1)
         top = min(self.max_ratio, 1e6)
+        grid = np.linspace(0.0, 0.5, _PEAK_GRID)
+
+        def coarse(r: FloatArray) -> FloatArray:
+            return self.scaled_curvature(grid[None, :], r[:, None]).max(axis=1)
+
         lo = np.full(flat.shape, math.log(_RATIO_LOW))
         hi = np.full(flat.shape, math.log(top))
         reachable = self.peak_curvature_scaled(np.full(flat.shape, top)) >= flat
         for _ in range(_RATIO_STEPS):
             mid = 0.5 * (lo + hi)
-            above = self.peak_curvature_scaled(np.exp(mid)) > flat
+            above = coarse(np.exp(mid)) > flat
             hi = np.where(above, mid, hi)
             lo = np.where(above, lo, mid)
-        r = np.exp(0.5 * (lo + hi))
+        # the grid under-reads the peak by O(cell²): widen the bracket until the refined peak brackets t
+        a = np.exp(lo) * (1.0 - 1e-2)
+        b = np.minimum(np.exp(hi) * (1.0 + 1e-2), top)
+        fa = self.peak_curvature_scaled(a) - flat
+        fb = self.peak_curvature_scaled(b) - flat
+        for _ in range(8):
+            bad = (fa > 0.0) | (fb < 0.0)
+            if not bad.any():
+                break
+            a = np.where(fa > 0.0, a * 0.5, a)
+            b = np.where(fb < 0.0, np.minimum(b * 2.0, top), b)
+            fa = self.peak_curvature_scaled(a) - flat
+            fb = self.peak_curvature_scaled(b) - flat
+        side = np.zeros(flat.shape)
+        for _ in range(_REFINE_STEPS):
+            width = b - a
+            if np.all(width <= 4e-16 * b):
+                break
+            with np.errstate(invalid="ignore", divide="ignore"):
+                r = (a * fb - b * fa) / (fb - fa)
+            r = np.where(np.isfinite(r) & (r > a) & (r < b), r, 0.5 * (a + b))
+            fr = self.peak_curvature_scaled(r) - flat
+            left = fr > 0.0  # the root lies in [a, r]
+            b, fb, a, fa = np.where(left, r, b), np.where(left, fr, fb), np.where(left, a, r), np.where(left, fa, fr)
+            # Illinois: halve the value at the end that stayed, so that it cannot stay for ever
+            fa = np.where(left & (side == -1), 0.5 * fa, fa)
+            fb = np.where(~left & (side == 1), 0.5 * fb, fb)
+            side = np.where(left, -1, 1)
+        r = np.where(np.abs(fa) < np.abs(fb), a, b)
         k1 = self.peak_u(r)
         k2 = np.where(reachable, 1.0 / r, np.nan)
         return k2.reshape(t.shape), np.asarray(k1).reshape(t.shape)

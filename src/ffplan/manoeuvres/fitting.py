@@ -35,13 +35,13 @@ from ffplan.curves.fitted import TERMS, Fitted
 __all__ = ["FitResult", "fit_park", "steer_bounds_length", "peak_steer_gradient"]
 
 #: u grid on which the bounds are checked during the search (the final length is exact).
-_GRID = np.linspace(0.0, 1.0, 1201)
-#: Bisection steps on log r.
-_STEPS = 60
+_GRID = np.linspace(0.0, 1.0, 401)
+#: Geometric grids of candidate slope ratios, refined this many times.
+_CANDIDATES, _PASSES = 24, 7
 #: Nelder-Mead evaluations of the gap.
-_EVALUATIONS = 140
-#: Lower-accuracy geometry during the search (the answer is computed at full accuracy).
-_SAMPLES, _ITERATIONS = 24, 18
+_EVALUATIONS = 180
+#: Poses (u = x/X) at which the contacts are evaluated during the search (the answer is computed exactly).
+_POSES = np.linspace(0.0, 1.0, 601)
 #: A body that comes within the clearance of the kerb: this much gap per metre short.
 _KERB_PENALTY = 100.0
 
@@ -70,34 +70,41 @@ class FitResult:
 
 
 def _bounded_ratio(g1, g2, g3, offset, wheelbase, max_steer, sigma):
-    """The largest r = Y/X with max |φ| ≤ φmax and max |dφ/ds| ≤ σ over the samples (arrays of u)."""
+    """The largest r = Y/X with max |φ| ≤ φmax and max |dφ/ds| ≤ σ over the samples (arrays of u).
+
+    Both peaks grow with r: candidates on a geometric grid bracket the largest
+    feasible r, and the bracket is gridded again (5 passes: ~1e-9 relative).
+    """
     t = offset * math.tan(max_steer) / wheelbase
+    g1, g2, g3 = g1[None, :], np.abs(g2)[None, :], g3[None, :]
+    g1sq, g1g2sq = g1 * g1, g1 * g2 * g2
 
-    def ok(r: float) -> bool:
+    def ok(r: np.ndarray) -> np.ndarray:
+        r = r[:, None]
         r2 = r * r
-        grow = 1.0 + r2 * g1 * g1
-        scaled = r2 * np.abs(g2) / grow**1.5  # Y·|κ|
-        if scaled.max() > t:
-            return False
-        if not math.isfinite(sigma):
-            return True
-        kappa = scaled / offset
-        dk = (r**3 / offset**2) * np.abs(g3 * grow - 3.0 * r2 * g1 * g2 * g2) / grow**3
-        return float((wheelbase * dk / (1.0 + (wheelbase * kappa) ** 2)).max()) <= sigma
+        grow = 1.0 + r2 * g1sq
+        scaled = r2 * g2 / (grow * np.sqrt(grow))  # Y·|κ|
+        fine = scaled.max(axis=1) <= t
+        if math.isfinite(sigma):
+            kappa = scaled / offset
+            dk = (r * r2 / offset**2) * np.abs(g3 * grow - 3.0 * r2 * g1g2sq) / (grow * grow * grow)
+            fine &= (wheelbase * dk / (1.0 + (wheelbase * kappa) ** 2)).max(axis=1) <= sigma
+        return fine
 
-    lo, hi = math.log(1e-6), math.log(50.0)
-    if ok(math.exp(hi)):
-        return math.exp(hi)
-    for _ in range(_STEPS):
-        mid = 0.5 * (lo + hi)
-        if ok(math.exp(mid)):
-            lo = mid
-        else:
-            hi = mid
-    return math.exp(lo)
+    lo, hi = 1e-4, 50.0
+    for _ in range(_PASSES):
+        r = np.geomspace(lo, hi, _CANDIDATES)
+        good = ok(r)
+        if good.all():
+            return float(r[-1])
+        first_bad = int(np.argmin(good))
+        if first_bad == 0:
+            return float(r[0])
+        lo, hi = float(r[first_bad - 1]), float(r[first_bad])
+    return lo
 
 
-def peak_steer_gradient(curve, length: float, offset: float, wheelbase: float, samples: int = 4001) -> tuple[float, float]:
+def peak_steer_gradient(curve, length: float, offset: float, wheelbase: float, samples: int = 801) -> tuple[float, float]:
     """max |dφ/ds| (rad/m) along a transfer and where (u = x/X): a grid, then golden sections (exact derivatives)."""
     from ffplan.minimise import golden_minimise
 
@@ -114,7 +121,7 @@ def peak_steer_gradient(curve, length: float, offset: float, wheelbase: float, s
     values = rate(u)
     i = int(np.argmax(values))
     lo, hi = np.array([u[max(i - 1, 0)]]), np.array([u[min(i + 1, samples - 1)]])
-    at, best = golden_minimise(lambda x: -rate(x), lo, hi, 50)
+    at, best = golden_minimise(lambda x: -rate(x), lo, hi, 40)
     return max(float(-best[0]), float(values[i])), float(at[0])
 
 
@@ -122,19 +129,22 @@ def steer_bounds_length(curve, offset: float, wheelbase: float, max_steer: float
     """The shortest X meeting |φ| ≤ φmax (numeric X_min, eq. 19) and |dφ/ds| ≤ σ (bisection on the exact peak)."""
     from ffplan.steering import x_min_array
 
+    from scipy.optimize import brentq
+
     x_steer = float(x_min_array(curve, wheelbase, offset, max_steer)[0])
-    if not math.isfinite(sigma) or peak_steer_gradient(curve, x_steer, offset, wheelbase)[0] <= sigma:
+
+    def excess(length: float) -> float:
+        return peak_steer_gradient(curve, length, offset, wheelbase)[0] - sigma
+
+    if not math.isfinite(sigma) or excess(x_steer) <= 0.0:
         return x_steer
-    lo, hi = x_steer, 2.0 * x_steer
-    while peak_steer_gradient(curve, hi, offset, wheelbase)[0] > sigma:
-        lo, hi = hi, 2.0 * hi
-    for _ in range(48):
-        mid = 0.5 * (lo + hi)
-        if peak_steer_gradient(curve, mid, offset, wheelbase)[0] > sigma:
-            lo = mid
-        else:
-            hi = mid
-    return hi
+    hi = 2.0 * x_steer
+    while excess(hi) > 0.0:
+        hi *= 2.0
+    root = brentq(excess, x_steer, hi, xtol=1e-12 * hi, rtol=1e-14, maxiter=200)
+    while excess(root) > 0.0:  # on the feasible side of the root
+        root *= 1.0 + 1e-13
+    return root
 
 
 def fit_park(*, wheelbase: float, front_overhang: float, rear_overhang: float, width: float, max_steer: float,
@@ -168,6 +178,7 @@ def _fit(key: tuple[float, ...]) -> FitResult:
 
     L, TF, TB, W, phi, Wp, Y, c, kerb, sigma = key
     kerb_line = Y + 0.5 * W + kerb
+    clearance = np.array([c])
     evaluations = 0
 
     def gap_of(coefficients: np.ndarray) -> tuple[float, float, Fitted]:
@@ -178,10 +189,11 @@ def _fit(key: tuple[float, ...]) -> FitResult:
         if np.any(g1 < 0.0):  # not monotone: the transfer would wander back
             return math.inf, math.nan, curve
         X = Y / _bounded_ratio(g1, g2, g3, Y, L, phi, sigma)
-        lim = TransferGeometry(curve, X, Y, L, TF, TB, W, Wp).limits(c, samples=_SAMPLES, iterations=_ITERATIONS)
-        gap = float(lim.gap_min[0])
+        # the contacts of every pose of a dense grid, in closed form (the search's gap; exact at the end)
+        car1, car2, y_top, _ = TransferGeometry(curve, X, Y, L, TF, TB, W, Wp)._profiles(_POSES[None, :], clearance)
+        gap = float(car2.max() - car1.min())
         if math.isfinite(kerb):
-            short = c - (kerb_line - float(lim.body_y_max[0]))
+            short = c - (kerb_line - float(y_top.max()))
             if short > 0.0:
                 gap += _KERB_PENALTY * short
         return gap, X, curve
@@ -201,3 +213,42 @@ def _simplex() -> np.ndarray:
     """The starting simplex: the quintic and a step of each coefficient (sized for the terms' scale)."""
     steps = np.array([0.6, 0.3, 0.15, 0.08][:TERMS])
     return np.vstack([np.zeros(TERMS), np.diag(steps)])
+
+
+#: The default bound on |dφ/ds|, °/m: the trajectory's default steering-rate limit (30 °/s) over its
+#: default speed limit (1 m/s), so that the vehicle never has to slow down for the steering rate.
+DEFAULT_MAX_STEER_GRADIENT_DEG_M = 30.0
+
+
+def default_sigma(value: float | None = None) -> float:
+    """σ in rad/m: ``value`` (rad/m; inf: no bound), or the default when None or NaN."""
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return math.radians(DEFAULT_MAX_STEER_GRADIENT_DEG_M)
+    return float(value)
+
+
+def fit_rows(pair_code: np.ndarray, length: np.ndarray, v: dict[str, np.ndarray],
+             pair_row: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Replace the registered ``fitted`` curve in (row, curve) pairs by the member fitted to each row's case.
+
+    ``v``: the planner's row arrays (L, TF, TB, W, phi, Wp, Y, c, kerb and, optionally, sigma in rad/m).
+    Returns the pair codes (fitted members get codes of their own) and lengths (the fitted X where
+    none was given).
+    """
+    from ffplan.curves import CURVE_CODES, CURVES
+
+    code = CURVE_CODES.index(CURVES["fitted"])
+    pairs = np.nonzero(pair_code == code)[0]
+    if pairs.size == 0:
+        return pair_code, length
+    pair_code, length = pair_code.copy(), np.array(length, dtype=float)
+    sigma = v.get("sigma")
+    for p in pairs:
+        i = int(pair_row[p])
+        result = fit_park(wheelbase=v["L"][i], front_overhang=v["TF"][i], rear_overhang=v["TB"][i], width=v["W"][i],
+                          max_steer=v["phi"][i], parked_width=v["Wp"][i], offset=v["Y"][i], clearance=v["c"][i],
+                          kerb=v["kerb"][i], sigma=default_sigma(None if sigma is None else float(sigma[i])))
+        pair_code[p] = CURVE_CODES.index(result.curve)
+        if math.isnan(length[p]):
+            length[p] = result.length
+    return pair_code, length

@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from ffplan.curves import Curve, ParallelTransfer, get_curve
+from ffplan.curves import CURVES, Curve, ParallelTransfer, get_curve
 from ffplan.errors import FieldError
 from ffplan.footprint import Rect, body_corners, rect_box_signed_distance
 from ffplan.manoeuvres.geometry import CURVE_CODES, TransferGeometry, curve_codes, distinct, run_starts
@@ -526,10 +526,15 @@ def _pair_limits(v: dict[str, FloatArray]):
     With many rows, the limit without clearance is left for the chosen pairs (:func:`_choose_pairs`).
     """
     pair_row, pair_code = _pairs(v["curve"].astype(np.int_))
+    length = v["length"][pair_row]
+    if "fitted" in CURVES:  # rows of the fitted curve: fit it to each case first (manoeuvres/fitting.py)
+        from ffplan.manoeuvres.fitting import fit_rows
+
+        pair_code, length = fit_rows(pair_code, length, v, pair_row)
     lim = limits_arrays(pair_code, wheelbase=v["L"][pair_row], front_overhang=v["TF"][pair_row],
                         rear_overhang=v["TB"][pair_row], width=v["W"][pair_row], max_steer=v["phi"][pair_row],
                         parked_width=v["Wp"][pair_row], offset=v["Y"][pair_row], clearance=v["c"][pair_row],
-                        kerb=v["kerb"][pair_row], length=v["length"][pair_row],
+                        kerb=v["kerb"][pair_row], length=length,
                         contact=v["L"].size <= _GROUP_ROWS)
     return pair_row, pair_code, lim
 
@@ -611,6 +616,7 @@ def park_rows(
     start: ArrayLike = np.nan,
     length: ArrayLike = np.nan,
     curve: ArrayLike = AUTO,
+    max_steer_gradient: ArrayLike = np.nan,
 ) -> Rows:
     """Reverse parking for R cases at once (arrays of shape (R,), broadcast); the core of ``park``.
 
@@ -620,7 +626,7 @@ def park_rows(
     """
     v = _as_rows(L=wheelbase, TF=front_overhang, TB=rear_overhang, W=width, phi=max_steer, Wp=parked_width,
                  TLp=parked_length, Y=offset, gap=gap, c=clearance, kerb=kerb, start=start, length=length,
-                 curve=curve)
+                 curve=curve, sigma=max_steer_gradient)
     R = v["L"].size
     pair_row, pair_code, lim = _pair_limits(v)
     fits = lim["steer_ok"] & lim["kerb_ok"] & (v["gap"][pair_row] >= lim["gap_min"] - 1e-9)
@@ -720,6 +726,7 @@ def moveoff_rows(
     kerb: ArrayLike = np.nan,
     length: ArrayLike = np.nan,
     curve: ArrayLike = 0,
+    max_steer_gradient: ArrayLike = np.nan,
 ) -> Rows:
     """Moving off for R cases at once; the core of ``moveoff`` (quintic, code 0, by default).
 
@@ -729,7 +736,7 @@ def moveoff_rows(
     """
     v = _as_rows(L=wheelbase, TF=front_overhang, TB=rear_overhang, W=width, phi=max_steer, Wp=parked_width,
                  TLp=parked_length, Y=offset, c=clearance, D=space_ahead, B=space_behind, kerb=kerb,
-                 length=length, curve=curve)
+                 length=length, curve=curve, sigma=max_steer_gradient)
     R = v["L"].size
     pair_row, pair_code, lim = _pair_limits(v)
     D, B = v["D"][pair_row], v["B"][pair_row]
@@ -858,7 +865,9 @@ class _Plan:
 
     @property
     def curve(self) -> Curve:
-        return get_curve(str(self.values["curve"]))
+        """The curve driven (for ``fitted``, the member fitted to this case)."""
+        shape = self.route.legs[0].shape
+        return shape.curve if isinstance(shape, ParallelTransfer) else get_curve(str(self.values["curve"]))
 
     @property
     def chosen(self) -> CurveLimits:
@@ -964,6 +973,7 @@ def plan_park(
     clearance: float = 0.05,
     kerb: float | None = None,
     parked: Vehicle | None = None,
+    max_steer_gradient: float | None = None,
 ) -> ParkPlan:
     """Plan a reverse park into ``gap`` (Fig. 8): curve, length, start, clearances, or why not.
 
@@ -992,10 +1002,11 @@ def plan_park(
     offset = vehicle.offset if offset is None else offset
     _check_inputs(gap=gap, offset=offset, start=start, length=length, clearance=clearance, kerb=kerb)
     rows = park_rows(**_vehicle_rows(vehicle, parked), offset=offset, gap=gap, clearance=clearance, kerb=_nan(kerb),
-                     start=_nan(start), length=_nan(length), curve=_curve_code(curve))
+                     start=_nan(start), length=_nan(length), curve=_curve_code(curve),
+                     max_steer_gradient=_nan(max_steer_gradient))
     values = _row(rows)
     limits = tuple(rows.limits_of(0))
-    chosen = get_curve(str(values["curve"]))
+    chosen = CURVE_CODES[int(rows.pair_code[rows.chosen[0]])]  # the fitted member itself, for ``fitted``
     X, at = float(values["length"]), float(values["start_offset"])
     route = Route([Leg(ParallelTransfer(chosen, X, offset), reverse=True, label="reverse transfer")])
     extent = (at - parked.length - vehicle.length, at + gap + parked.length + vehicle.length)
@@ -1042,6 +1053,7 @@ def plan_moveoff(
     clearance: float = 0.05,
     kerb: float | None = None,
     parked: Vehicle | None = None,
+    max_steer_gradient: float | None = None,
 ) -> MoveOffPlan:
     """Plan moving off from behind a parked car (Fig. 12); quintic by default, as the paper advises.
 
@@ -1054,10 +1066,11 @@ def plan_moveoff(
                   clearance=clearance, kerb=kerb)
     rows = moveoff_rows(**_vehicle_rows(vehicle, parked), offset=offset, clearance=clearance,
                         space_ahead=_nan(space_ahead), space_behind=_nan(space_behind), kerb=_nan(kerb),
-                        length=_nan(length), curve=_curve_code(curve))
+                        length=_nan(length), curve=_curve_code(curve),
+                        max_steer_gradient=_nan(max_steer_gradient))
     values = _row(rows)
     limits = tuple(rows.limits_of(0))
-    chosen = get_curve(str(values["curve"]))
+    chosen = CURVE_CODES[int(rows.pair_code[rows.chosen[0]])]  # the fitted member itself, for ``fitted``
     X = float(values["length"])
     route = Route([Leg(ParallelTransfer(chosen, X, offset), label="forward transfer")])
     ahead = float(values["exit_gap_min"]) if space_ahead is None else space_ahead

@@ -48,7 +48,7 @@ def xmin(
     from ffplan.steering import x_min_for
 
     car = load_vehicle(vehicle, vehicles_dir, offset=offset, max_steer_deg=max_steer)
-    results = [x_min_for(car, name) for name in curve_names(curve)]
+    results = [x_min_for(car, _case_curve(car, name)) for name in curve_names(curve)]
     if json:
         typer.echo(dumps_json([r.as_dict() for r in results]))
         return
@@ -114,7 +114,7 @@ def path(
     from ffplan.steering import peak_steer, sample_path, x_min_for
 
     car = load_vehicle(vehicle, vehicles_dir, offset=offset, max_steer_deg=max_steer)
-    fit = get_curve(curve.value)
+    fit = _case_curve(car, curve.value)
     limit = x_min_for(car, fit)
     transfer = ParallelTransfer(fit, limit.x_min if length is None else length, car.offset)
     if transfer.length / step > 1e6:
@@ -143,6 +143,18 @@ def path(
             f"{car.name} allows {car.max_steer_deg:g}° (X_min = {limit.x_min:.3f} m)\n"
         )
         raise typer.Exit(EXIT_INFEASIBLE)
+
+
+def _case_curve(car, name: str):
+    """The curve called ``name``; for ``fitted``, the member fitted to the vehicle's park (c = 0.05, default σ)."""
+    from ffplan.curves import get_curve
+
+    fit = get_curve(name)
+    if fit.name == "fitted":
+        from ffplan.manoeuvres.fitting import fitted_for
+
+        return fitted_for(car).curve
+    return fit
 
 
 class PlotKind(str, Enum):

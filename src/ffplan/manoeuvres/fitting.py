@@ -252,3 +252,16 @@ def fit_rows(pair_code: np.ndarray, length: np.ndarray, v: dict[str, np.ndarray]
         if math.isnan(length[p]):
             length[p] = result.length
     return pair_code, length
+
+
+def fitted_for(vehicle, *, offset: float | None = None, clearance: float = 0.05, kerb: float | None = None,
+               parked=None, sigma: float | None = None) -> FitResult:
+    """The ``fitted`` member for a vehicle's park (default: its offset, parked cars like it, c = 0.05, no kerb).
+
+    What ``path``, ``xmin`` and ``curves`` use for ``fitted`` (park and moveoff fit to their own case).
+    """
+    parked = vehicle if parked is None else parked
+    return fit_park(wheelbase=vehicle.wheelbase, front_overhang=vehicle.front_overhang,
+                    rear_overhang=vehicle.rear_overhang, width=vehicle.width, max_steer=vehicle.max_steer,
+                    parked_width=parked.width, offset=vehicle.offset if offset is None else offset,
+                    clearance=clearance, kerb=math.nan if kerb is None else kerb, sigma=default_sigma(sigma))

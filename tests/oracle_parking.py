@@ -17,6 +17,9 @@ transfer from (0, 0) to (X, Y), u = x/X:
 * arcs: two circles of radius R = (X² + Y²)/(4Y), centred at (0, R) and
   (X, Y − R), meeting at (X/2, Y/2): f = R − √(R² − x²) for x ≤ X/2,
   f = Y − R + √(R² − (X − x)²) beyond
+* fitted: a curve object with ``coefficients`` c_k; with s = 1 − 2u,
+  f = Y(½ − ½p(s)), p(s) = (15s − 10s³ + 3s⁵)/8 + s(1 − s²)³ Σ c_k T_2k(s)
+  (Chebyshev T), built here with numpy.polynomial
 
 The vehicle reverses along it: it travels towards +x with its front towards
 −x, front heading ψ = atan f'(x) + π.  A body point (a forward, l to the
@@ -94,7 +97,8 @@ SEMI_INFINITE = 1.0e4
 #: Bisection stops when the bracket on Δx1 (or p) is shorter than this, m.
 BISECT_TOL = 1.0e-10
 
-_CURVE_NAMES = {"quintic": "quintic", "cubic": "cubic", "cosine": "cosine", "triangular": "cosine", "arcs": "arcs"}
+_CURVE_NAMES = {"quintic": "quintic", "cubic": "cubic", "cosine": "cosine", "triangular": "cosine", "arcs": "arcs",
+               "fitted": "fitted"}
 
 
 # --------------------------------------------------------------------------
@@ -166,6 +170,17 @@ def path(curve: object, X: float, Y: float, x: np.ndarray | float) -> tuple[np.n
     elif name == "cubic":
         f = Y * u**2 * (3.0 - 2.0 * u)
         df = (Y / X) * 6.0 * u * (1.0 - u)
+    elif name == "fitted":
+        from numpy.polynomial import Chebyshev, Polynomial
+
+        coefficients = list(getattr(curve, "coefficients", ())) or [0.0]
+        even = np.zeros(2 * len(coefficients) - 1)
+        even[0::2] = coefficients  # c_k multiplies T_2k
+        series = Chebyshev(even).convert(kind=Polynomial)
+        p = Polynomial([0.0, 15.0 / 8.0, 0.0, -10.0 / 8.0, 0.0, 3.0 / 8.0]) + Polynomial([0.0, 1.0]) * Polynomial([1.0, 0.0, -1.0]) ** 3 * series
+        s = 1.0 - 2.0 * u
+        f = Y * (0.5 - 0.5 * p(s))
+        df = (Y / X) * p.deriv()(s)  # d/dx = (ds/dx)·(−½Y)·p' = (Y/X)·p'
     elif name == "arcs":
         R = (X * X + Y * Y) / (4.0 * Y)
         near = np.where(x <= 0.5 * X, x, X - x)  # distance along x from the nearer end

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 import textwrap
@@ -44,7 +45,8 @@ register(Septic())
 
 def _run_with_dummy(body: str) -> str:
     script = DUMMY + textwrap.dedent(body)
-    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    env = {**os.environ, "COLUMNS": "400"}  # the help's list of choices on one line
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120, env=env)
     assert done.returncode == 0, done.stderr
     return done.stdout
 
@@ -59,7 +61,10 @@ def test_a_registered_curve_appears_in_every_listing():
         from ffplan.curves import curve_colour
         runner = CliRunner()
         report = {}
-        report["help"] = runner.invoke(app, ["park", "--help"]).output
+        report["help"] = runner.invoke(app, ["park", "--help"], terminal_width=400).output
+        from ffplan.cli.parking import ParkCurve
+        from ffplan.cli.options import CurveName
+        report["choices"] = [m.value for m in ParkCurve] + [m.value for m in CurveName]
         every = runner.invoke(app, ["xmin", "--curve", "all", "--json"])
         report["all"] = [r["curve"] for r in json.loads(every.output)]
         park = runner.invoke(app, ["park", "--gap", "9", "--curve", "smooth7", "--json"])
@@ -74,6 +79,7 @@ def test_a_registered_curve_appears_in_every_listing():
     ''')
     report = json.loads(out)
     assert "septic" in report["help"] and "smooth7" in report["help"]
+    assert {"septic", "smooth7", "auto"} <= set(report["choices"])
     assert report["all"] == ["quintic", "cubic", "cosine", *[n for n in curve_names(in_all=True)
                                                             if n not in ("quintic", "cubic", "cosine")], "septic"]
     assert report["park_code"] == 0 and report["park_curve"] == "septic"

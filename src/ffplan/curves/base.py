@@ -136,8 +136,8 @@ class Curve(ABC):
         Returns
         -------
         k2 : ndarray
-            X_min / Y (NaN where no member of the family is steep enough to need
-            the limit... or can meet it: see :attr:`max_ratio`).
+            X_min / Y (NaN where even the steepest member of the family, r →
+            :attr:`max_ratio`, stays within the limit: no X_min in the family).
         k1 : ndarray
             x/X at which the peak steering sits, in [0, ½].
         """

@@ -16,7 +16,14 @@ Derivatives (d/du): g' = p'(s), g'' = −2p''(s), g''' = 4p'''(s).
 length X for one park (vehicle, parked cars, clearance, kerb) that minimise
 the gap, subject to |φ| ≤ φmax and |dφ/ds| ≤ σ along the whole path. The
 registered ``fitted`` curve (all c = 0, the quintic) stands for "fit it to
-the case": the planners replace it with the fitted member.
+the case": ``park``, ``moveoff`` and batch rows of them replace it with the
+member fitted to each case; ``path``, ``xmin`` and ``curves`` fit it to the
+vehicle's park (clearance 0.05 m unless given, default σ).
+
+In motion (``lanechange``, ``shift``) the fit is not done yet: ``fitted``
+there is the registered member with no terms, i.e. exactly the quintic, so
+it is never worse than the quintic but no better either. ``overtake`` (the
+quintic only) and ``connect`` (its own quintic/cubic meaning) do not take it.
 """
 
 from __future__ import annotations

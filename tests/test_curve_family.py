@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import oracle_parking as oracle
-from ffplan.curves import ARCS, CURVES, ParallelTransfer
+from ffplan.curves import CURVES, ParallelTransfer
 from ffplan.curves.arcs import arcs_length, arcs_turn
 from ffplan.manoeuvres.parking import curve_limits, limits_arrays, plan_park
 from ffplan.profiles import resolve_vehicle

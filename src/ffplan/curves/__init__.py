@@ -29,7 +29,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ffplan.curves.base import Curve, FloatArray, ParallelTransfer
+from ffplan.curves.base import Curve, ParallelTransfer
 from ffplan.curves.arcs import ARCS, Arcs
 from ffplan.curves.fitted import FITTED, Fitted
 from ffplan.curves.paper import COSINE, CUBIC, QUINTIC, Cosine, Cubic, Quintic, quintic_k2_of_k1

@@ -171,3 +171,17 @@ def test_arcs_trajectory_has_three_standstill_phases_and_reverses_the_steering_i
     assert not traj.steer_jumps  # nothing changes while moving
     moving = traj.gear != 0
     assert np.abs(np.degrees(traj.steer[moving])).max() == pytest.approx(40.0, abs=1e-6)
+
+
+@pytest.mark.parametrize("argv,word", [
+    (["path", "--curve", "arcs", "--length", "2"], "2.400 m"),
+    (["park", "--gap", "6", "--curve", "arcs", "--length", "2"], "2.400 m"),
+    (["park", "--gap", "6", "--curve", "arcs", "--offset", "6"], "5.720 m"),
+    (["moveoff", "--curve", "arcs", "--offset", "6"], "5.720 m"),
+    (["path", "--curve", "arcs", "--offset", "6"], "5.720 m"),
+])
+def test_arcs_outside_their_family_is_bad_input_in_one_line(ffplan, argv, word):
+    """Two arcs exist only for X > Y (each turning less than 90°) and Y < 2 R_min."""
+    run = ffplan(*argv)
+    assert run.code == 2
+    assert len(run.err.strip().splitlines()) == 1 and word in run.err and "arcs" in run.err

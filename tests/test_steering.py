@@ -10,7 +10,9 @@ from hypothesis import assume, given
 from hypothesis import strategies as st
 from scipy.optimize import brentq, minimize_scalar
 
-from ffplan.curves import CURVES, QUINTIC, ParallelTransfer, quintic_k2_of_k1
+from ffplan.curves import QUINTIC, ParallelTransfer, paper_curves, quintic_k2_of_k1
+
+CURVES = {c.name: c for c in paper_curves()}  # every registered curve: tests/test_curve_family.py
 from ffplan.profiles import resolve_vehicle
 from ffplan.steering import curvature, heading, peak_steer, sample_path, steer_angle, x_min, x_min_array
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from enum import Enum
 from pathlib import Path
 from typing import Annotated, Optional
@@ -116,6 +118,9 @@ def path(
     car = load_vehicle(vehicle, vehicles_dir, offset=offset, max_steer_deg=max_steer)
     fit = _case_curve(car, curve.value)
     limit = x_min_for(car, fit)
+    if length is None and not math.isfinite(limit.x_min):
+        raise fail(f"option --offset: the {fit.name} curve has no member at the offset {car.offset:g} m for "
+                   f"{car.name} (two arcs need an offset below 2·R_min = {2 * car.r_min:.3f} m)")
     transfer = ParallelTransfer(fit, limit.x_min if length is None else length, car.offset)
     if transfer.length / step > 1e6:
         raise fail(f"option --step: {step:g} m gives more than a million samples over {transfer.length:g} m; use a larger step")

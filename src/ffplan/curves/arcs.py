@@ -81,7 +81,8 @@ class Arcs(Curve):
         first = u <= 0.5
         w = np.where(first, u, 1.0 - u)  # distance along x from the arc's own straight end
         rho = (1.0 + r * r) / (4.0 * r)
-        s = np.sqrt(np.maximum(rho * rho - w * w, 0.0))
+        # outside the family (r ≥ 1: an arc would turn 90° or more, not a function y = f(x)): NaN, quietly
+        s = np.where(r < 1.0, np.sqrt(np.maximum(rho * rho - w * w, 0.0)), np.nan)
         return first, w, r, rho, s
 
     def g(self, u: ArrayLike, ratio: ArrayLike | None = None) -> FloatArray:

@@ -250,6 +250,14 @@ class ParallelTransfer:
     length: float
     offset: float
 
+    def __post_init__(self) -> None:
+        if math.isfinite(self.curve.max_ratio) and not abs(self.offset) / self.length < self.curve.max_ratio:
+            from ffplan.errors import FieldError
+
+            raise FieldError("length", f"the {self.curve.name} curve needs X > {abs(self.offset) / self.curve.max_ratio:.3f} m "
+                                       f"(|Y|/X < {self.curve.max_ratio:g}) at the offset {abs(self.offset):g} m, "
+                                       f"got X = {self.length:g} m")
+
     @property
     def ratio(self) -> float:
         """Slope ratio r = Y/X = 1/k2."""

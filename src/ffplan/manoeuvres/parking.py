@@ -957,6 +957,20 @@ def _check_inputs(**values: float | None) -> None:
             raise FieldError(name, f"must be a number of metres >= 0, got {value!r}")
 
 
+def _check_family(curve: str | Curve, vehicle: Vehicle, offset: float, length: float | None) -> None:
+    """A curve that exists only for some X/Y (two arcs: X > Y, Y < 2 R_min): bad input outside it."""
+    if not isinstance(curve, Curve) and str(curve).lower() == "auto":
+        return
+    fit = get_curve(curve)
+    if not math.isfinite(fit.max_ratio):
+        return
+    if length is not None:
+        ParallelTransfer(fit, length, offset)  # raises FieldError outside the family
+    elif not math.isfinite(float(x_min_array(fit, vehicle.wheelbase, offset, vehicle.max_steer)[0])):
+        raise FieldError("offset", f"the {fit.name} curve needs an offset below 2·R_min = {2 * vehicle.r_min:.3f} m "
+                                   f"for {vehicle.name}, got {offset:g} m")
+
+
 def _worst(rows: Rows, names: list[str]) -> tuple[str | None, float | None]:
     k = int(rows.worst_obstacle[0])
     return (names[k], float(rows.worst_u[0])) if k < len(names) else (None, None)
@@ -1001,6 +1015,7 @@ def plan_park(
     parked = vehicle if parked is None else parked
     offset = vehicle.offset if offset is None else offset
     _check_inputs(gap=gap, offset=offset, start=start, length=length, clearance=clearance, kerb=kerb)
+    _check_family(curve, vehicle, offset, length)
     rows = park_rows(**_vehicle_rows(vehicle, parked), offset=offset, gap=gap, clearance=clearance, kerb=_nan(kerb),
                      start=_nan(start), length=_nan(length), curve=_curve_code(curve),
                      max_steer_gradient=_nan(max_steer_gradient))
@@ -1064,6 +1079,7 @@ def plan_moveoff(
     offset = vehicle.offset if offset is None else offset
     _check_inputs(space_ahead=space_ahead, space_behind=space_behind, offset=offset, length=length,
                   clearance=clearance, kerb=kerb)
+    _check_family(curve, vehicle, offset, length)
     rows = moveoff_rows(**_vehicle_rows(vehicle, parked), offset=offset, clearance=clearance,
                         space_ahead=_nan(space_ahead), space_behind=_nan(space_behind), kerb=_nan(kerb),
                         length=_nan(length), curve=_curve_code(curve),

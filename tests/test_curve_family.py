@@ -185,3 +185,12 @@ def test_arcs_outside_their_family_is_bad_input_in_one_line(ffplan, argv, word):
     run = ffplan(*argv)
     assert run.code == 2
     assert len(run.err.strip().splitlines()) == 1 and word in run.err and "arcs" in run.err
+
+
+def test_batch_rows_of_arcs_outside_their_family_are_infeasible_quietly(ffplan, tmp_path):
+    (tmp_path / "jobs.csv").write_text("command,vehicle,curve,gap,offset\npark,car,arcs,6,6\nmoveoff,car,arcs,,6\n"
+                                       "park,car,arcs,6,2.4\n")
+    run = ffplan("batch", "jobs.csv", "--jobs", "1")
+    assert "Warning" not in run.err and len(run.err.strip().splitlines()) == 1
+    status = [line.split(",")[run.out.splitlines()[0].split(",").index("status")] for line in run.out.splitlines()[1:]]
+    assert status == ["infeasible", "infeasible", "ok"]

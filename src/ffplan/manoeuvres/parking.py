@@ -576,6 +576,8 @@ def _beside_words(v: dict[str, FloatArray], i: int, which: str) -> str:
 
 
 def _steer_reason(name: str, length: float, peak: float, limit: float, x_min: float) -> str:
+    if not math.isfinite(x_min):
+        return f"the {name} curve has no transfer at this offset (two arcs need an offset below 2·R_min)"
     return (f"the {name} transfer of length {length:.2f} m needs {math.degrees(peak):.1f}° of steering; "
             f"the limit is {math.degrees(limit):g}° (X_min = {x_min:.2f} m)")
 
@@ -600,6 +602,19 @@ def _arcs_short_of_limit(v: dict[str, FloatArray], pick: dict[str, FloatArray], 
             f"{where}")
 
 
+def _nan_rows_quietly(planner):
+    """Rows outside a curve's family (two arcs at Y ≥ 2 R_min) are NaN throughout: no numpy warnings for them."""
+    import functools
+
+    @functools.wraps(planner)
+    def quiet(*args, **kwargs):
+        with np.errstate(invalid="ignore"):
+            return planner(*args, **kwargs)
+
+    return quiet
+
+
+@_nan_rows_quietly
 def park_rows(
     *,
     wheelbase: ArrayLike,
@@ -710,6 +725,7 @@ def park_rows(
     return Rows(columns, pair_row, pair_code, lim, chosen, worst, worst_u)
 
 
+@_nan_rows_quietly
 def moveoff_rows(
     *,
     wheelbase: ArrayLike,

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from enum import Enum
 from pathlib import Path
 from typing import Annotated, Optional
@@ -31,7 +33,7 @@ from ffplan.errors import EXIT_INFEASIBLE
 def xmin(
     vehicle: VehicleOpt = defaults.VEHICLE,
     curve: Annotated[
-        CurveOrAll, typer.Option("--curve", "-c", case_sensitive=False, help="Fitting curve, or all three.")
+        CurveOrAll, typer.Option("--curve", "-c", case_sensitive=False, help="Fitting curve, or all (every curve listed by --curve all).")
     ] = CurveOrAll.all,
     offset: OffsetOpt = None,
     max_steer: MaxSteerOpt = None,
@@ -49,7 +51,7 @@ def xmin(
     from ffplan.steering import x_min_for
 
     car = load_vehicle(vehicle, vehicles_dir, offset=offset, max_steer_deg=max_steer)
-    results = [x_min_for(car, name) for name in curve_names(curve)]
+    results = [x_min_for(car, _case_curve(car, name)) for name in curve_names(curve)]
     if json:
         typer.echo(dumps_json([r.as_dict() for r in results]))
         return
@@ -115,8 +117,11 @@ def path(
     from ffplan.steering import peak_steer, sample_path, x_min_for
 
     car = load_vehicle(vehicle, vehicles_dir, offset=offset, max_steer_deg=max_steer)
-    fit = get_curve(curve.value)
+    fit = _case_curve(car, curve.value)
     limit = x_min_for(car, fit)
+    if length is None and not math.isfinite(limit.x_min):
+        raise fail(f"option --offset: the {fit.name} curve has no member at the offset {car.offset:g} m for "
+                   f"{car.name} (two arcs need an offset below 2·R_min = {2 * car.r_min:.3f} m)")
     transfer = ParallelTransfer(fit, limit.x_min if length is None else length, car.offset)
     if transfer.length / step > 1e6:
         raise fail(f"option --step: {step:g} m gives more than a million samples over {transfer.length:g} m; use a larger step")
@@ -144,6 +149,18 @@ def path(
             f"{car.name} allows {car.max_steer_deg:g}° (X_min = {limit.x_min:.3f} m)\n"
         )
         raise typer.Exit(EXIT_INFEASIBLE)
+
+
+def _case_curve(car, name: str):
+    """The curve called ``name``; for ``fitted``, the member fitted to the vehicle's park (c = 0.05, default σ)."""
+    from ffplan.curves import get_curve
+
+    fit = get_curve(name)
+    if fit.name == "fitted":
+        from ffplan.manoeuvres.fitting import fitted_for
+
+        return fitted_for(car).curve
+    return fit
 
 
 class PlotKind(str, Enum):

@@ -32,6 +32,10 @@ __all__ = [
     "steer_limit",
     "load_vehicle",
     "curve_names",
+    "curve_enum",
+    "MaxSteerGradientOpt",
+    "steer_gradient",
+    "sigma_of",
     "output_file",
     "picture_file",
     "vehicles_dir_option",
@@ -42,28 +46,56 @@ __all__ = [
 PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
 
 
-class CurveName(str, Enum):
-    """A fitting curve (``triangular`` is the paper's name for ``cosine``)."""
+def curve_enum(name: str, *, first: tuple[str, ...] = (), last: tuple[str, ...] = ()) -> type[Enum]:
+    """A ``str`` Enum of every curve name the registry accepts (canonical names, then aliases), for ``--curve``.
 
-    quintic = "quintic"
-    cubic = "cubic"
-    cosine = "cosine"
-    triangular = "triangular"
+    ``first`` and ``last``: extra choices (``auto``, ``all``) before and after them.
+    """
+    from ffplan.curves import accepted_names
 
-
-class CurveOrAll(str, Enum):
-    quintic = "quintic"
-    cubic = "cubic"
-    cosine = "cosine"
-    triangular = "triangular"
-    all = "all"
+    members = [*first, *accepted_names(), *last]
+    return Enum(name, {m: m for m in members}, type=str)  # type: ignore[return-value]
 
 
-def curve_names(choice: "CurveOrAll | CurveName") -> list[str]:
-    """Canonical curve names selected by a ``--curve`` value."""
-    if choice.value == "all":
-        return ["quintic", "cubic", "cosine"]
-    return ["cosine" if choice.value == "triangular" else choice.value]
+#: A fitting curve (``triangular`` is the paper's name for ``cosine``); generated from the curve registry.
+CurveName = curve_enum("CurveName")
+#: A fitting curve, or ``all`` (every curve registered with ``in_all``).
+CurveOrAll = curve_enum("CurveOrAll", last=("all",))
+
+
+def sigma_of(deg_per_m: Optional[float]) -> Optional[float]:
+    """``--max-steer-gradient`` in rad/m (None: the default)."""
+    import math
+
+    return None if deg_per_m is None else math.radians(deg_per_m)
+
+
+def curve_names(choice: "Enum | str") -> list[str]:
+    """Canonical curve names selected by a ``--curve`` value (``all``: the registry's ``in_all`` curves)."""
+    from ffplan.curves import curve_names as registered, get_curve
+
+    value = getattr(choice, "value", choice)
+    if value == "all":
+        return registered(in_all=True)
+    return [get_curve(value).name]
+
+
+def steer_gradient(value: Optional[float]) -> Optional[float]:
+    """Callback: a bound on |dφ/ds| in °/m, positive, or inf for none (None when not given)."""
+    if value is None:
+        return None
+    if not value > 0.0:  # NaN fails too
+        raise typer.BadParameter(f"must be a positive number of degrees per metre, or inf for no bound; got {value!r}")
+    return value
+
+
+#: ``--max-steer-gradient``: the bound σ on |dφ/ds| of the ``fitted`` curve.
+MaxSteerGradientOpt = Annotated[
+    Optional[float],
+    typer.Option("--max-steer-gradient", metavar="DEG_PER_M", callback=steer_gradient,
+                 help="Bound on the steering gradient |dφ/ds| the fitted curve may use, °/m; inf: none "
+                      "(default 30 = the steering-rate limit 30 °/s over the speed limit 1 m/s)."),
+]
 
 
 def _callback(range_):

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 import sys
-from enum import Enum
 from pathlib import Path
 from typing import Annotated, Any, Optional
 
@@ -34,18 +33,17 @@ from ffplan.cli.options import (
     load_vehicle,
     non_negative_length,
     output_file,
+    MaxSteerGradientOpt,
+    curve_enum,
     picture_file,
+    sigma_of,
     positive_length,
 )
 from ffplan.errors import EXIT_INFEASIBLE
 
 
-class ParkCurve(str, Enum):
-    auto = "auto"
-    quintic = "quintic"
-    cubic = "cubic"
-    cosine = "cosine"
-    triangular = "triangular"
+#: ``--curve`` of park: auto (the paper's curves, best gap) or any registered curve.
+ParkCurve = curve_enum("ParkCurve", first=("auto",))
 
 
 ClearanceOpt = Annotated[
@@ -171,6 +169,7 @@ def park(
     kerb: KerbOpt = None,
     parked_vehicle: ParkedOpt = None,
     max_steer: MaxSteerOpt = None,
+    max_steer_gradient: MaxSteerGradientOpt = None,
     csv: CsvOpt = None,
     png: PngOpt = None,
     gif: GifOpt = None,
@@ -194,7 +193,8 @@ def park(
 
     car, parked, offset = _vehicles(vehicle, parked_vehicle, vehicles_dir, offset, max_steer)
     plan = plan_park(car, gap, curve=curve.value, offset=offset, start=start, length=length,
-                     clearance=clearance, kerb=kerb, parked=parked).with_motion(speed, accel, steer_rate)
+                     clearance=clearance, kerb=kerb, parked=parked,
+                     max_steer_gradient=sigma_of(max_steer_gradient)).with_motion(speed, accel, steer_rate)
     motion = plan.motion
     write_trajectory(plan.trajectory, trajectory)
     _write_outputs(plan, csv, png, step, _park_title(plan))
@@ -227,12 +227,8 @@ def park(
     _exit_if_infeasible(plan)
 
 
-class MoveOffCurve(str, Enum):
-    quintic = "quintic"
-    cubic = "cubic"
-    cosine = "cosine"
-    triangular = "triangular"
-    auto = "auto"
+#: ``--curve`` of moveoff: any registered curve, or auto.
+MoveOffCurve = curve_enum("MoveOffCurve", last=("auto",))
 
 
 @app.command(epilog="Example: ffplan moveoff --vehicle car --space-ahead 1.8 --png moveoff.png")
@@ -250,6 +246,7 @@ def moveoff(
     kerb: KerbOpt = None,
     parked_vehicle: ParkedOpt = None,
     max_steer: MaxSteerOpt = None,
+    max_steer_gradient: MaxSteerGradientOpt = None,
     csv: CsvOpt = None,
     png: PngOpt = None,
     gif: GifOpt = None,
@@ -272,8 +269,8 @@ def moveoff(
 
     car, parked, offset = _vehicles(vehicle, parked_vehicle, vehicles_dir, offset, max_steer)
     plan = plan_moveoff(car, space_ahead=space_ahead, space_behind=space_behind, curve=curve.value, offset=offset,
-                        length=length, clearance=clearance, kerb=kerb,
-                        parked=parked).with_motion(speed, accel, steer_rate)
+                        length=length, clearance=clearance, kerb=kerb, parked=parked,
+                        max_steer_gradient=sigma_of(max_steer_gradient)).with_motion(speed, accel, steer_rate)
     motion = plan.motion
     write_trajectory(plan.trajectory, trajectory)
     verdict = "feasible" if plan.feasible else "INFEASIBLE"

@@ -19,6 +19,7 @@ from ffplan.manoeuvres.parking.limits import CurveLimits
 from ffplan.manoeuvres.parking.rows import AUTO, Rows, moveoff_rows, park_rows
 from ffplan.results import PlotMixin, verdict
 from ffplan.route import Leg, Route
+from ffplan.steering import x_min_array
 from ffplan.vehicle import Vehicle
 
 if TYPE_CHECKING:
@@ -113,11 +114,12 @@ class _Plan(PlotMixin):
         }
 
     @classmethod
-    def _from_row(cls, values: dict[str, object], **common: object) -> "_Plan":
+    def _from_row(cls, values: dict[str, object], *, curve: Curve, **common: object) -> "_Plan":
+        """The plan of one row's columns; ``curve`` is the curve driven (for ``fitted``, the member fitted to the case)."""
         names = [f.name for f in fields(cls) if f.metadata.get("column")]
         if list(values) != names:
             raise AssertionError(f"{cls.__name__}: the rows' columns {list(values)} are not its fields {names}")
-        return cls(**common, **{**values, "curve": get_curve(str(values["curve"]))})
+        return cls(**common, **{**values, "curve": curve})
 
 
 @dataclass(frozen=True, kw_only=True, repr=False)
@@ -232,6 +234,20 @@ def _check_inputs(**values: float | None) -> None:
             raise FieldError(name, f"must be a number of metres >= 0, got {value!r}")
 
 
+def _check_family(curve: str | Curve, vehicle: Vehicle, offset: float, length: float | None) -> None:
+    """A curve that exists only for some X/Y (two arcs: X > Y, Y < 2 R_min): bad input outside it."""
+    if not isinstance(curve, Curve) and str(curve).lower() == "auto":
+        return
+    fit = get_curve(curve)
+    if not math.isfinite(fit.max_ratio):
+        return
+    if length is not None:
+        ParallelTransfer(fit, length, offset)  # raises FieldError outside the family
+    elif not math.isfinite(float(x_min_array(fit, vehicle.wheelbase, offset, vehicle.max_steer)[0])):
+        raise FieldError("offset", f"the {fit.name} curve needs an offset below 2·R_min = {2 * vehicle.r_min:.3f} m "
+                                   f"for {vehicle.name}, got {offset:g} m")
+
+
 def _worst(rows: Rows, names: list[str]) -> tuple[str | None, float | None]:
     k = int(rows.worst_obstacle[0])
     return (names[k], float(rows.worst_u[0])) if k < len(names) else (None, None)
@@ -248,6 +264,7 @@ def plan_park(
     clearance: float = defaults.CLEARANCE,
     kerb: float | None = None,
     parked: Vehicle | None = None,
+    max_steer_gradient: float | None = None,
 ) -> ParkPlan:
     """Plan a reverse park into ``gap`` (Fig. 8): curve, length, start, clearances, or why not.
 
@@ -271,15 +288,20 @@ def plan_park(
         Distance of the kerb beyond the parked cars' kerb-side edge, m.
     parked : Vehicle, optional
         The parked cars (default: the same as ``vehicle``).
+    max_steer_gradient : float, optional
+        σ, the bound on |dφ/ds| the ``fitted`` curve is fitted to, rad/m (default: the trajectory's
+        steering-rate limit over its speed limit; inf: none).
     """
     parked = vehicle if parked is None else parked
     offset = vehicle.offset if offset is None else offset
     _check_inputs(gap=gap, offset=offset, start=start, length=length, clearance=clearance, kerb=kerb)
+    _check_family(curve, vehicle, offset, length)
     rows = park_rows(**_vehicle_rows(vehicle, parked), offset=offset, gap=gap, clearance=clearance, kerb=_nan(kerb),
-                     start=_nan(start), length=_nan(length), curve=_curve_code(curve))
+                     start=_nan(start), length=_nan(length), curve=_curve_code(curve),
+                     max_steer_gradient=_nan(max_steer_gradient))
     values = _row(rows)
     limits = tuple(rows.limits_of(0))
-    chosen = get_curve(str(values["curve"]))
+    chosen = CURVE_CODES[int(rows.pair_code[rows.chosen[0]])]  # the fitted member itself, for ``fitted``
     X, at = float(values["length"]), float(values["start_offset"])
     route = Route([Leg(ParallelTransfer(chosen, X, offset), reverse=True, label="reverse transfer")])
     extent = (at - parked.length - vehicle.length, at + gap + parked.length + vehicle.length)
@@ -291,7 +313,7 @@ def plan_park(
     worst_name, worst_u = _worst(rows, names)
     if worst_name == "kerb":
         worst_u = _highest_point_u(route.legs[0], vehicle)
-    return ParkPlan._from_row(values, vehicle=vehicle, parked=parked, limits=limits, route=route,
+    return ParkPlan._from_row(values, curve=chosen, vehicle=vehicle, parked=parked, limits=limits, route=route,
                               obstacles=tuple(obstacles), clearances=Clearances(by_name, worst_name, worst_u))
 
 
@@ -327,6 +349,7 @@ def plan_moveoff(
     clearance: float = defaults.CLEARANCE,
     kerb: float | None = None,
     parked: Vehicle | None = None,
+    max_steer_gradient: float | None = None,
 ) -> MoveOffPlan:
     """Plan moving off from behind a parked car (Fig. 12); quintic by default, as the paper advises.
 
@@ -337,12 +360,14 @@ def plan_moveoff(
     offset = vehicle.offset if offset is None else offset
     _check_inputs(space_ahead=space_ahead, space_behind=space_behind, offset=offset, length=length,
                   clearance=clearance, kerb=kerb)
+    _check_family(curve, vehicle, offset, length)
     rows = moveoff_rows(**_vehicle_rows(vehicle, parked), offset=offset, clearance=clearance,
                         space_ahead=_nan(space_ahead), space_behind=_nan(space_behind), kerb=_nan(kerb),
-                        length=_nan(length), curve=_curve_code(curve))
+                        length=_nan(length), curve=_curve_code(curve),
+                        max_steer_gradient=_nan(max_steer_gradient))
     values = _row(rows)
     limits = tuple(rows.limits_of(0))
-    chosen = get_curve(str(values["curve"]))
+    chosen = CURVE_CODES[int(rows.pair_code[rows.chosen[0]])]  # the fitted member itself, for ``fitted``
     X = float(values["length"])
     route = Route([Leg(ParallelTransfer(chosen, X, offset), label="forward transfer")])
     ahead = float(values["exit_gap_min"]) if space_ahead is None else space_ahead
@@ -362,5 +387,5 @@ def plan_moveoff(
     worst_name, worst_u = _worst(rows, names)
     if worst_name == "kerb":
         worst_u = 1.0 - _highest_point_u(Leg(ParallelTransfer(chosen, X, offset), reverse=True), vehicle)
-    return MoveOffPlan._from_row(values, vehicle=vehicle, parked=parked, limits=limits, route=route,
+    return MoveOffPlan._from_row(values, curve=chosen, vehicle=vehicle, parked=parked, limits=limits, route=route,
                                  obstacles=tuple(obstacles), clearances=Clearances(by_name, worst_name, worst_u))

@@ -32,6 +32,8 @@ def _beside_words(v: dict[str, FloatArray], i: int, which: str) -> str:
 
 
 def _steer_reason(name: str, length: float, peak: float, limit: float, x_min: float) -> str:
+    if not math.isfinite(x_min):
+        return f"the {name} curve has no transfer at this offset (two arcs need an offset below 2·R_min)"
     return (f"the {name} transfer of length {length:.2f} m needs {math.degrees(peak):.1f}° of steering; "
             f"the limit is {math.degrees(limit):g}° (X_min = {x_min:.2f} m)")
 

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from ffplan.curves import CURVES
 from ffplan.footprint import rect_box_signed_distance
 from ffplan.manoeuvres.geometry import CURVE_CODES, TransferGeometry, distinct, run_starts
 from ffplan.manoeuvres.parking.limits import (
@@ -28,12 +29,13 @@ AUTO = -1
 
 
 def _pairs(codes: NDArray[np.int_]) -> tuple[NDArray[np.int_], NDArray[np.int_]]:
-    """(row, curve) pairs to evaluate: all three curves for AUTO rows, the given one otherwise."""
-    counts = np.where(codes == AUTO, len(CURVE_CODES), 1)
+    """(row, curve) pairs to evaluate: the ``in_auto`` curves (the paper's three) for AUTO rows, the given one otherwise."""
+    candidates = np.array([k for k, c in enumerate(CURVE_CODES) if c.in_auto], dtype=np.int_)
+    counts = np.where(codes == AUTO, candidates.size, 1)
     pair_row = np.repeat(np.arange(codes.size), counts)
     first = np.cumsum(counts) - counts
     within = np.arange(pair_row.size) - first[pair_row]
-    pair_code = np.where(codes[pair_row] == AUTO, within, codes[pair_row])
+    pair_code = np.where(codes[pair_row] == AUTO, candidates[np.minimum(within, candidates.size - 1)], codes[pair_row])
     return pair_row, pair_code
 
 
@@ -152,10 +154,15 @@ def _pair_limits(v: dict[str, FloatArray]):
     With many rows, the limit without clearance is left for the chosen pairs (:func:`_choose_pairs`).
     """
     pair_row, pair_code = _pairs(v["curve"].astype(np.int_))
+    length = v["length"][pair_row]
+    if "fitted" in CURVES:  # rows of the fitted curve: fit it to each case first (manoeuvres/fitting.py)
+        from ffplan.manoeuvres.fitting import fit_rows
+
+        pair_code, length = fit_rows(pair_code, length, v, pair_row)
     lim = limits_arrays(pair_code, wheelbase=v["L"][pair_row], front_overhang=v["TF"][pair_row],
                         rear_overhang=v["TB"][pair_row], width=v["W"][pair_row], max_steer=v["phi"][pair_row],
                         parked_width=v["Wp"][pair_row], offset=v["Y"][pair_row], clearance=v["c"][pair_row],
-                        kerb=v["kerb"][pair_row], length=v["length"][pair_row],
+                        kerb=v["kerb"][pair_row], length=length,
                         contact=v["L"].size <= _GROUP_ROWS)
     return pair_row, pair_code, lim
 
@@ -229,6 +236,34 @@ def _worst_obstacle(dist: FloatArray, where: FloatArray, kerb_clear: FloatArray,
     return worst, worst_u
 
 
+def _arcs_short_of_limit(v: dict[str, FloatArray], pick: dict[str, FloatArray], i: int) -> str:
+    """For the two arcs above the one-move limit: the first arc is too short to clear car 1; the offset that is not."""
+    from ffplan.manoeuvres.arcs_limit import LIMIT_TOLERANCE, arcs_limit_offset
+
+    excess = pick["gap_min"][i] - pick["one_move_limit"][i]
+    if not excess > LIMIT_TOLERANCE:
+        return ""
+    needed = arcs_limit_offset(wheelbase=v["L"][i], front_overhang=v["TF"][i], rear_overhang=v["TB"][i],
+                               width=v["W"][i], max_steer=v["phi"][i], parked_width=v["Wp"][i], clearance=v["c"][i])
+    where = "no offset below 2·R_min does" if np.isnan(needed) else f"an offset of {needed:.3f} m reaches it"
+    return (f"; the offset {v['Y'][i]:.3f} m is too small for the first arc to clear car 1: the arcs need "
+            f"{pick['gap_min'][i]:.3f} m, {excess:.3f} m above the one-move limit {pick['one_move_limit'][i]:.3f} m; "
+            f"{where}")
+
+
+def _nan_rows_quietly(planner):
+    """Rows outside a curve's family (two arcs at Y ≥ 2 R_min) are NaN throughout: no numpy warnings for them."""
+    import functools
+
+    @functools.wraps(planner)
+    def quiet(*args, **kwargs):
+        with np.errstate(invalid="ignore"):
+            return planner(*args, **kwargs)
+
+    return quiet
+
+
+@_nan_rows_quietly
 def park_rows(
     *,
     wheelbase: ArrayLike,
@@ -245,6 +280,7 @@ def park_rows(
     start: ArrayLike = np.nan,
     length: ArrayLike = np.nan,
     curve: ArrayLike = AUTO,
+    max_steer_gradient: ArrayLike = np.nan,
 ) -> Rows:
     """Reverse parking for R cases at once (arrays of shape (R,), broadcast); the core of ``park``.
 
@@ -254,7 +290,7 @@ def park_rows(
     """
     v = _as_rows(L=wheelbase, TF=front_overhang, TB=rear_overhang, W=width, phi=max_steer, Wp=parked_width,
                  TLp=parked_length, Y=offset, gap=gap, c=clearance, kerb=kerb, start=start, length=length,
-                 curve=curve)
+                 curve=curve, sigma=max_steer_gradient)
     R = v["L"].size
     pair_row, pair_code, lim = _pair_limits(v)
     fits = lim["steer_ok"] & lim["kerb_ok"] & (v["gap"][pair_row] >= lim["gap_min"] - 1e-9)
@@ -290,6 +326,8 @@ def park_rows(
         else:
             reasons.append(f"{name} transfer of {pick['length'][i]:.2f} m from a start offset of {start_at[i]:.2f} m "
                            f"(feasible {low[i]:.2f} to {high[i]:.2f} m)")
+        if beside[i] and name == "arcs":
+            reasons[-1] += _arcs_short_of_limit(v, pick, i)
     corner = pick["start_offset_max_corner"]
     binding = np.where(np.isnan(corner), None, np.abs(corner - pick["start_offset_max_contact"]) <= CORNER_TOLERANCE)
     columns = {
@@ -322,6 +360,7 @@ def park_rows(
     return Rows(columns, pair_row, pair_code, lim, chosen, worst, worst_u)
 
 
+@_nan_rows_quietly
 def moveoff_rows(
     *,
     wheelbase: ArrayLike,
@@ -338,6 +377,7 @@ def moveoff_rows(
     kerb: ArrayLike = np.nan,
     length: ArrayLike = np.nan,
     curve: ArrayLike = 0,
+    max_steer_gradient: ArrayLike = np.nan,
 ) -> Rows:
     """Moving off for R cases at once; the core of ``moveoff`` (quintic, code 0, by default).
 
@@ -347,7 +387,7 @@ def moveoff_rows(
     """
     v = _as_rows(L=wheelbase, TF=front_overhang, TB=rear_overhang, W=width, phi=max_steer, Wp=parked_width,
                  TLp=parked_length, Y=offset, c=clearance, D=space_ahead, B=space_behind, kerb=kerb,
-                 length=length, curve=curve)
+                 length=length, curve=curve, sigma=max_steer_gradient)
     R = v["L"].size
     pair_row, pair_code, lim = _pair_limits(v)
     D, B = v["D"][pair_row], v["B"][pair_row]

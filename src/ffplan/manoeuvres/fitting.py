@@ -1,0 +1,269 @@
+"""Fit the ``fitted`` curve to one park: the shape and length with the shortest gap under the steering bounds.
+
+The family is :class:`ffplan.curves.fitted.Fitted` (the quintic plus K odd
+terms that keep y, y', y'' at both ends). For coefficients c:
+
+1. the length is the shortest X at which both bounds hold along the whole
+   path: |φ| ≤ φmax (eq. 3-5) and |dφ/ds| ≤ σ, where, with r = Y/X,
+
+       κ = (r²/Y)·g''/(1 + r²g'²)^{3/2},
+       dκ/ds = (r³/Y²)·[g'''(1 + r²g'²) − 3r²g'g''²]/(1 + r²g'²)³,
+       dφ/ds = L·(dκ/ds)/(1 + L²κ²);
+
+   both peaks grow with r, so the largest r meeting both is found by
+   bisection (on a grid of u during the search, exactly at the end);
+2. the gap is the exact park gap at that X (:class:`TransferGeometry`, the
+   whole footprint against both parked cars with the clearance; a kerb that
+   the body would come within c of is a penalty).
+
+The coefficients minimise that gap (scipy.optimize, Nelder-Mead from the
+quintic, c = 0, a fixed number of evaluations: deterministic). The answer is
+never worse than the quintic under the same bounds: the quintic is the
+starting point and is kept if nothing beats it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from ffplan import defaults
+
+from ffplan.curves.fitted import TERMS, Fitted
+
+__all__ = ["FitResult", "fit_park", "steer_bounds_length", "peak_steer_gradient"]
+
+#: u grid on which the bounds are checked during the search (the final length is exact).
+_GRID = np.linspace(0.0, 1.0, 401)
+#: Geometric grids of candidate slope ratios, refined this many times.
+_CANDIDATES, _PASSES = 24, 7
+#: Nelder-Mead evaluations of the gap.
+_EVALUATIONS = 180
+#: Poses (u = x/X) at which the contacts are evaluated during the search (the answer is computed exactly).
+_POSES = np.linspace(0.0, 1.0, 601)
+#: A body that comes within the clearance of the kerb: this much gap per metre short.
+_KERB_PENALTY = 100.0
+
+
+@dataclass(frozen=True)
+class FitResult:
+    """The fitted member and its length for one park.
+
+    Attributes
+    ----------
+    curve : Fitted
+    length : float
+        X, m: the shortest length meeting both bounds.
+    gap_min : float
+        The gap at that length during the search, m (the planner recomputes it exactly).
+    quintic_gap : float
+        The quintic's gap under the same bounds (the starting point), m.
+    evaluations : int
+    """
+
+    curve: Fitted
+    length: float
+    gap_min: float
+    quintic_gap: float
+    evaluations: int
+
+
+def _bounded_ratio(g1, g2, g3, offset, wheelbase, max_steer, sigma):
+    """The largest r = Y/X with max |φ| ≤ φmax and max |dφ/ds| ≤ σ over the samples (arrays of u).
+
+    Both peaks grow with r: candidates on a geometric grid bracket the largest
+    feasible r, and the bracket is gridded again (5 passes: ~1e-9 relative).
+    """
+    t = offset * math.tan(max_steer) / wheelbase
+    g1, g2, g3 = g1[None, :], np.abs(g2)[None, :], g3[None, :]
+    g1sq, g1g2sq = g1 * g1, g1 * g2 * g2
+
+    def ok(r: np.ndarray) -> np.ndarray:
+        r = r[:, None]
+        r2 = r * r
+        grow = 1.0 + r2 * g1sq
+        scaled = r2 * g2 / (grow * np.sqrt(grow))  # Y·|κ|
+        fine = scaled.max(axis=1) <= t
+        if math.isfinite(sigma):
+            kappa = scaled / offset
+            dk = (r * r2 / offset**2) * np.abs(g3 * grow - 3.0 * r2 * g1g2sq) / (grow * grow * grow)
+            fine &= (wheelbase * dk / (1.0 + (wheelbase * kappa) ** 2)).max(axis=1) <= sigma
+        return fine
+
+    lo, hi = 1e-4, 50.0
+    for _ in range(_PASSES):
+        r = np.geomspace(lo, hi, _CANDIDATES)
+        good = ok(r)
+        if good.all():
+            return float(r[-1])
+        first_bad = int(np.argmin(good))
+        if first_bad == 0:
+            return float(r[0])
+        lo, hi = float(r[first_bad - 1]), float(r[first_bad])
+    return lo
+
+
+def peak_steer_gradient(curve, length: float, offset: float, wheelbase: float, samples: int = 801) -> tuple[float, float]:
+    """max |dφ/ds| (rad/m) along a transfer and where (u = x/X): a grid, then golden sections (exact derivatives)."""
+    from ffplan.minimise import golden_minimise
+
+    r = abs(offset) / length
+
+    def rate(u):
+        g1, g2, g3 = curve.g1(u, r), curve.g2(u, r), curve.g3(u, r)
+        grow = 1.0 + r * r * g1 * g1
+        kappa = (r * r / abs(offset)) * g2 / grow**1.5
+        dk = (r**3 / offset**2) * (g3 * grow - 3.0 * r * r * g1 * g2 * g2) / grow**3
+        return np.abs(wheelbase * dk / (1.0 + (wheelbase * kappa) ** 2))
+
+    u = np.linspace(0.0, 1.0, samples)
+    values = rate(u)
+    i = int(np.argmax(values))
+    lo, hi = np.array([u[max(i - 1, 0)]]), np.array([u[min(i + 1, samples - 1)]])
+    at, best = golden_minimise(lambda x: -rate(x), lo, hi, 40)
+    return max(float(-best[0]), float(values[i])), float(at[0])
+
+
+def steer_bounds_length(curve, offset: float, wheelbase: float, max_steer: float, sigma: float) -> float:
+    """The shortest X meeting |φ| ≤ φmax (numeric X_min, eq. 19) and |dφ/ds| ≤ σ (bisection on the exact peak)."""
+    from ffplan.steering import x_min_array
+
+    from scipy.optimize import brentq
+
+    x_steer = float(x_min_array(curve, wheelbase, offset, max_steer)[0])
+
+    def excess(length: float) -> float:
+        return peak_steer_gradient(curve, length, offset, wheelbase)[0] - sigma
+
+    if not math.isfinite(sigma) or excess(x_steer) <= 0.0:
+        return x_steer
+    hi = 2.0 * x_steer
+    while excess(hi) > 0.0:
+        hi *= 2.0
+    root = brentq(excess, x_steer, hi, xtol=1e-12 * hi, rtol=1e-14, maxiter=200)
+    while excess(root) > 0.0:  # on the feasible side of the root
+        root *= 1.0 + 1e-13
+    return root
+
+
+def fit_park(*, wheelbase: float, front_overhang: float, rear_overhang: float, width: float, max_steer: float,
+             parked_width: float, offset: float, clearance: float, kerb: float = math.nan,
+             sigma: float = math.inf) -> FitResult:
+    """The fitted member with the shortest park gap for one case (see the module docstring).
+
+    Parameters
+    ----------
+    wheelbase, front_overhang, rear_overhang, width : float
+        L, TF, TB, W of the vehicle, m.
+    max_steer : float
+        φmax, radians.
+    parked_width, offset, clearance : float
+        Wp, Y and c, m.
+    kerb : float
+        Distance of the kerb beyond the parked line, m (NaN: none).
+    sigma : float
+        Bound on |dφ/ds|, rad/m (inf: none).
+    """
+    key = tuple(float(v) for v in (wheelbase, front_overhang, rear_overhang, width, max_steer, parked_width, offset,
+                                   clearance, kerb, sigma))
+    return _fit(key)
+
+
+@lru_cache(maxsize=256)
+def _fit(key: tuple[float, ...]) -> FitResult:
+    from scipy.optimize import minimize
+
+    from ffplan.manoeuvres.geometry import TransferGeometry
+
+    L, TF, TB, W, phi, Wp, Y, c, kerb, sigma = key
+    kerb_line = Y + 0.5 * W + kerb
+    clearance = np.array([c])
+    evaluations = 0
+
+    def gap_of(coefficients: np.ndarray) -> tuple[float, float, Fitted]:
+        nonlocal evaluations
+        evaluations += 1
+        curve = Fitted(tuple(float(v) for v in coefficients))
+        g1, g2, g3 = curve.g1(_GRID), curve.g2(_GRID), curve.g3(_GRID)
+        if np.any(g1 < 0.0):  # not monotone: the transfer would wander back
+            return math.inf, math.nan, curve
+        X = Y / _bounded_ratio(g1, g2, g3, Y, L, phi, sigma)
+        # the contacts of every pose of a dense grid, in closed form (the search's gap; exact at the end)
+        car1, car2, y_top, _ = TransferGeometry(curve, X, Y, L, TF, TB, W, Wp)._profiles(_POSES[None, :], clearance)
+        gap = float(car2.max() - car1.min())
+        if math.isfinite(kerb):
+            short = c - (kerb_line - float(y_top.max()))
+            if short > 0.0:
+                gap += _KERB_PENALTY * short
+        return gap, X, curve
+
+    start = np.zeros(TERMS)
+    quintic_gap, _, _ = gap_of(start)
+    result = minimize(lambda v: gap_of(v)[0], start, method="Nelder-Mead",
+                      options={"maxfev": _EVALUATIONS, "initial_simplex": _simplex(), "xatol": 1e-6, "fatol": 1e-7})
+    best = result.x if result.fun < quintic_gap else start
+    gap, _, curve = gap_of(best)
+    fitted = Fitted(curve.coefficients, sigma)
+    X = steer_bounds_length(fitted, Y, L, phi, sigma) * (1.0 + 1e-12)
+    return FitResult(fitted, X, gap, quintic_gap, evaluations)
+
+
+def _simplex() -> np.ndarray:
+    """The starting simplex: the quintic and a step of each coefficient (sized for the terms' scale)."""
+    steps = np.array([0.6, 0.3, 0.15, 0.08][:TERMS])
+    return np.vstack([np.zeros(TERMS), np.diag(steps)])
+
+
+#: The default bound on |dφ/ds|, °/m: the trajectory's default steering-rate limit (30 °/s) over its
+#: default speed limit (1 m/s), so that the vehicle never has to slow down for the steering rate.
+DEFAULT_MAX_STEER_GRADIENT_DEG_M = defaults.STEER_RATE_DEG_S / defaults.SPEED
+
+
+def default_sigma(value: float | None = None) -> float:
+    """σ in rad/m: ``value`` (rad/m; inf: no bound), or the default when None or NaN."""
+    if value is None or (isinstance(value, float) and math.isnan(value)):
+        return math.radians(DEFAULT_MAX_STEER_GRADIENT_DEG_M)
+    return float(value)
+
+
+def fit_rows(pair_code: np.ndarray, length: np.ndarray, v: dict[str, np.ndarray],
+             pair_row: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Replace the registered ``fitted`` curve in (row, curve) pairs by the member fitted to each row's case.
+
+    ``v``: the planner's row arrays (L, TF, TB, W, phi, Wp, Y, c, kerb and, optionally, sigma in rad/m).
+    Returns the pair codes (fitted members get codes of their own) and lengths (the fitted X where
+    none was given).
+    """
+    from ffplan.curves import CURVE_CODES, CURVES
+
+    code = CURVE_CODES.index(CURVES["fitted"])
+    pairs = np.nonzero(pair_code == code)[0]
+    if pairs.size == 0:
+        return pair_code, length
+    pair_code, length = pair_code.copy(), np.array(length, dtype=float)
+    sigma = v.get("sigma")
+    for p in pairs:
+        i = int(pair_row[p])
+        result = fit_park(wheelbase=v["L"][i], front_overhang=v["TF"][i], rear_overhang=v["TB"][i], width=v["W"][i],
+                          max_steer=v["phi"][i], parked_width=v["Wp"][i], offset=v["Y"][i], clearance=v["c"][i],
+                          kerb=v["kerb"][i], sigma=default_sigma(None if sigma is None else float(sigma[i])))
+        pair_code[p] = CURVE_CODES.index(result.curve)
+        if math.isnan(length[p]):
+            length[p] = result.length
+    return pair_code, length
+
+
+def fitted_for(vehicle, *, offset: float | None = None, clearance: float = 0.05, kerb: float | None = None,
+               parked=None, sigma: float | None = None) -> FitResult:
+    """The ``fitted`` member for a vehicle's park (default: its offset, parked cars like it, c = 0.05, no kerb).
+
+    What ``path``, ``xmin`` and ``curves`` use for ``fitted`` (park and moveoff fit to their own case).
+    """
+    parked = vehicle if parked is None else parked
+    return fit_park(wheelbase=vehicle.wheelbase, front_overhang=vehicle.front_overhang,
+                    rear_overhang=vehicle.rear_overhang, width=vehicle.width, max_steer=vehicle.max_steer,
+                    parked_width=parked.width, offset=vehicle.offset if offset is None else offset,
+                    clearance=clearance, kerb=math.nan if kerb is None else kerb, sigma=default_sigma(sigma))

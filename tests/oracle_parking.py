@@ -81,6 +81,8 @@ __all__ = [
     "corner_test",
     "clearances",
     "collides",
+    "two_arc_poses",
+    "two_arc_gap",
 ]
 
 #: Poses sampled along the path before local refinement.
@@ -535,6 +537,125 @@ def collides(
     c = clearances(dims, curve, X, Y, start_offset, gap, kerb, parked, n)
     values = [c["car1"], c["car2"]] + ([] if c["kerb"] is None else [c["kerb"]])
     return any(v < clearance for v in values)
+
+
+# --------------------------------------------------------------------------
+# the one-move limit by brute force: two arcs of the minimum radius
+# --------------------------------------------------------------------------
+def two_arc_poses(R: float, turn: float, n: int = 4001) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Poses (x, y, heading) of the two-arc S-curve park, in the parked frame, from the lane to the parked pose.
+
+    Parked frame: the rear-axle midpoint parked at the origin, the front towards
+    +x (car 1), the road towards +y.  The final arc turns about (0, R) by
+    ``turn`` radians, the first (steering reversed at the inflection) about the
+    mirror centre by the same angle; the lane pose is at (2R sin turn, 2R(1 − cos turn)),
+    heading 0.  Written out here independently of ffplan.
+    """
+    t = np.linspace(0.0, turn, n)
+    # final arc, going back in time from the parked pose: rotation t about (0, R)
+    x2, y2, h2 = R * np.sin(t), R - R * np.cos(t), t
+    xm, ym = R * np.sin(turn), R * (1.0 - np.cos(turn))
+    cx, cy = xm + R * np.sin(turn), ym - R * np.cos(turn)
+    x1, y1, h1 = cx - R * np.sin(turn - t), cy + R * np.cos(turn - t), turn - t
+    x = np.concatenate([x1[::-1], x2[::-1]])
+    y = np.concatenate([y1[::-1], y2[::-1]])
+    h = np.concatenate([h1[::-1], h2[::-1]])
+    return x, y, h
+
+
+def _reach_in_band(P: np.ndarray, y0: float, y1: float) -> np.ndarray:
+    """Largest x of convex polygons P (N, k, 2) within the band y0 ≤ y ≤ y1 (−inf where they miss it): (N,)."""
+    x, y = P[..., 0], P[..., 1]
+    inside = (y >= y0) & (y <= y1)
+    best = np.where(inside, x, -np.inf).max(-1)
+    xn, yn = np.roll(x, -1, axis=-1), np.roll(y, -1, axis=-1)
+    for line in (y0, y1):
+        dy = yn - y
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = (line - y) / dy
+        ok = (dy != 0) & (t >= 0) & (t <= 1)
+        best = np.maximum(best, np.where(ok, x + np.where(ok, t, 0.0) * (xn - x), -np.inf).max(-1))
+    return best
+
+
+def _reach(C: np.ndarray, c: float, y0: float, y1: float) -> np.ndarray:
+    """Largest x of the body C (N, 4, 2) grown by the distance c (a rounded rectangle) within the band: (N,).
+
+    A parked car occupying x ≥ d in the band keeps the clearance c exactly when d ≥ this.
+    """
+    best = _reach_in_band(C, y0, y1)
+    if c > 0:
+        nxt = np.roll(C, -1, axis=-2)
+        edge = nxt - C
+        normal = np.stack([edge[..., 1], -edge[..., 0]], axis=-1)  # outward for counter-clockwise corners
+        normal = normal / np.linalg.norm(normal, axis=-1, keepdims=True) * c
+        for k in range(4):
+            quad = np.stack([C[:, k], nxt[:, k], nxt[:, k] + normal[:, k], C[:, k] + normal[:, k]], axis=1)
+            best = np.maximum(best, _reach_in_band(quad, y0, y1))
+        # discs of radius c about the corners
+        dy = np.maximum(np.maximum(y0 - C[..., 1], C[..., 1] - y1), 0.0)
+        disc = np.where(dy <= c, C[..., 0] + np.sqrt(np.maximum(c * c - dy * dy, 0.0)), -np.inf)
+        best = np.maximum(best, disc.max(-1))
+    return best
+
+
+def two_arc_gap(dims: object, R: float, turn: float, clearance: float = 0.0, parked_width: float | None = None,
+                n: int = 2001) -> tuple[float, float]:
+    """(d, e) of the two-arc park: the nearest car 1's rear edge (x = d) and car 2's front edge (x = −e) may be.
+
+    For each pose the body rectangle grown by the clearance (corners rounded) is
+    cut by the parked cars' band −W/2 ≤ y ≤ Wp − W/2 of the parked frame
+    (:func:`two_arc_poses`); d is its largest x over the poses, e its largest −x.
+    The maximum over the sampled poses is refined by zooming into the
+    neighbouring intervals of the best samples (to 1e-12 rad).
+    """
+    W, TF, L, TB = vehicle_dims(dims)
+    Wp = W if parked_width is None else float(parked_width)
+    ab = np.array([[L + TF, -0.5 * W], [L + TF, 0.5 * W], [-TB, 0.5 * W], [-TB, -0.5 * W]])
+    y0, y1 = -0.5 * W, Wp - 0.5 * W
+
+    def corners(x: np.ndarray, y: np.ndarray, h: np.ndarray, sign: float) -> np.ndarray:
+        c, s = np.cos(h)[:, None], np.sin(h)[:, None]
+        px = x[:, None] + ab[:, 0] * c - ab[:, 1] * s
+        py = y[:, None] + ab[:, 0] * s + ab[:, 1] * c
+        if sign < 0:  # mirror x: keep the corners counter-clockwise
+            return np.stack([-px, py], axis=-1)[:, ::-1]
+        return np.stack([px, py], axis=-1)
+
+    def pose(u: np.ndarray):
+        # u in [0, 2]: 0..1 along the first arc (from the lane), 1..2 along the final arc
+        u = np.asarray(u, dtype=float)
+        xm, ym = R * np.sin(turn), R * (1.0 - np.cos(turn))
+        cx, cy = xm + R * np.sin(turn), ym - R * np.cos(turn)
+        t1 = turn * np.clip(u, 0.0, 1.0)
+        t2 = turn * (1.0 - np.clip(u - 1.0, 0.0, 1.0))
+        first = u <= 1.0
+        x = np.where(first, cx - R * np.sin(t1), R * np.sin(t2))
+        y = np.where(first, cy + R * np.cos(t1), R - R * np.cos(t2))
+        h = np.where(first, t1, t2)
+        return x, y, h
+
+    out = []
+    for sign in (1.0, -1.0):
+        def g(u: np.ndarray) -> np.ndarray:
+            return _reach(corners(*pose(u), sign), clearance, y0, y1)
+
+        grid = np.linspace(0.0, 2.0, n)
+        v = g(grid)
+        best = float(v.max())
+        order = np.argsort(-v)[:6]
+        for i in order:
+            a, b = grid[max(i - 1, 0)], grid[min(i + 1, n - 1)]
+            for _ in range(12):
+                t = np.linspace(a, b, 33)
+                f = g(t)
+                j = int(np.argmax(f))
+                best = max(best, float(f[j]))
+                a, b = t[max(j - 1, 0)], t[min(j + 1, 32)]
+                if b - a < 1e-12:
+                    break
+        out.append(best)
+    return out[0], out[1]
 
 
 # --------------------------------------------------------------------------

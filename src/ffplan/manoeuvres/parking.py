@@ -21,8 +21,9 @@ Terms (the paper's symbols in brackets; metres):
 * ``one_move_limit``: the shortest gap any single reverse manoeuvre with the
   same steering limit can use (arcs of radius R_min; Choi, Boussard and
   d'Andréa-Novel 2011; NOTES.md), with the same clearance:
-  TB + c + √((r_P + c)² − (R_min + W/2 − Wp)²), r_P = √((R_min + W/2)² + (L + TF)²),
-  which is TB + √((L + TF)² + 2·R_min·W) for c = 0 and parked cars as wide as the vehicle.
+  TB + c + √((r_P + c)² − h²), r_P = √((R_min + W/2)² + (L + TF)²), h = max(R_min + W/2 − Wp, 0),
+  which is TB + √((L + TF)² + 2·R_min·W) for c = 0 and parked cars as wide as the vehicle; when
+  R_min < W/2 the car-2 side includes the rear corner's swing (:mod:`ffplan.manoeuvres.one_move`).
 """
 
 from __future__ import annotations
@@ -76,9 +77,9 @@ def one_move_limit(vehicle: Vehicle, parked_width: ArrayLike | None = None, clea
 
 
 def _one_move(L, TF, TB, W, max_steer, Wp, c):
-    R = np.asarray(L) / np.tan(max_steer)
-    r_p = np.hypot(R + 0.5 * np.asarray(W), np.asarray(L) + TF)
-    return np.asarray(TB) + c + np.sqrt(np.maximum((r_p + c) ** 2 - (R + 0.5 * np.asarray(W) - Wp) ** 2, 0.0))
+    from ffplan.manoeuvres.one_move import one_move_gap
+
+    return one_move_gap(L, TF, TB, W, max_steer, Wp, c)
 
 
 def _digits(difference: float) -> int:

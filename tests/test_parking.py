@@ -172,8 +172,21 @@ def test_ties_prefer_continuous_steering():
     assert list(_select(rows, 2, usable, key, continuous)) == [0, 5]  # a tie goes to the quintic
     usable[[0, 2]] = False  # row 0: only the cubic fits
     assert list(_select(rows, 2, usable, key, continuous)) == [1, 5]
-    usable[:3] = False  # row 0: nothing fits: the best of all, for the reason
-    assert _select(rows, 2, usable, key, continuous)[0] == 0
+    usable[:3] = False  # row 0: nothing fits: the smallest of all (no preference), for the reason and shortfall
+    assert _select(rows, 2, usable, key, continuous)[0] == 2
+
+
+@pytest.mark.parametrize("profile", ["car", "truck", "robot"])
+def test_gap_min_is_the_smallest_any_allowed_curve_needs_whatever_the_gap(profile):
+    v = resolve_vehicle(profile)
+    plan = plan_park(v, 30.0)
+    best = min(lim.gap_min for lim in plan.limits if lim.steer_ok and lim.kerb_ok)
+    for gap in (best - 0.2, best - 0.0005, best + 0.0005, best + 1.0, 30.0):
+        answer = plan_park(v, gap)
+        assert answer.values["gap_min"] == pytest.approx(best, abs=1e-12)
+        assert answer.feasible == (gap >= best)
+        if not answer.feasible and gap > best - 0.1:  # the shortfall is against that smallest gap
+            assert answer.chosen.gap_min == pytest.approx(best, abs=1e-12)
 
 
 def test_start_outside_the_window_is_infeasible_with_the_numbers():

@@ -420,9 +420,23 @@ def _select(pair_row: NDArray[np.int_], rows: int, usable: NDArray[np.bool_], ke
     pool = usable | ~any_usable[pair_row]
     best = np.full(rows, np.inf)
     np.minimum.at(best, pair_row[pool], key[pool])
-    tied = pool & (key <= best[pair_row] + TIE_TOLERANCE)
-    order = np.lexsort((key, ~continuous, ~tied, pair_row))
+    # the preference for continuous steering chooses only among pairs that fit: with none usable, the smallest key
+    tied = usable & (key <= best[pair_row] + TIE_TOLERANCE)
+    group = np.where(tied, np.where(continuous, 0, 1), 2)
+    order = np.lexsort((key, group, pair_row))
     return order[run_starts(pair_row[order])]
+
+
+def _smallest_allowed(pair_row: NDArray[np.int_], rows: int, lim: dict[str, FloatArray], key: str,
+                      fallback: FloatArray) -> FloatArray:
+    """Per row, the smallest ``key`` over the allowed curves (steering and kerb permitting; ``fallback`` if none).
+
+    ``gap_min`` is the smallest gap any allowed curve needs, whichever curve the tie rule then prefers.
+    """
+    allowed = lim["steer_ok"] & lim["kerb_ok"]
+    best = np.full(rows, np.inf)
+    np.minimum.at(best, pair_row[allowed], lim[key][allowed])
+    return np.where(np.isfinite(best), best, fallback)
 
 
 def _clearance_rows(geometry: TransferGeometry, boxes: FloatArray, samples: int = 25,
@@ -670,7 +684,7 @@ def park_rows(
         "start_offset_max_contact": pick["start_offset_max_contact"],
         "start_offset_max_corner": corner,
         "corner_test_binding": binding,
-        "gap_min": pick["gap_min"],
+        "gap_min": _smallest_allowed(pair_row, R, lim, "gap_min", pick["gap_min"]),
         "one_move_limit": pick["one_move_limit"],
         "clearance_car1": dist[:, 0],
         "clearance_car2": dist[:, 1],

@@ -1,0 +1,587 @@
+"""Tight spaces: parallel parking and moving off in several moves (forward and reverse inside the gap).
+
+Scheme
+------
+Below the one-move limit (:mod:`ffplan.manoeuvres.one_move`) a park takes
+several moves. ffplan plans the *escape* — leaving the parked pose forwards
+into the lane — and the park is that escape reversed in time (every leg driven
+backwards in the opposite gear with the same steering), so that ``moveoff`` and
+``park`` agree by construction.
+
+The escape, in the parked frame (the rear-axle midpoint parked at the origin, the
+front towards car 1 at +x, the road towards +y; the parked cars occupy the band
+−W/2 ≤ y ≤ Wp − W/2, car 1 from x = d1 on, car 2 up to x = −e2):
+
+1. From the parked pose, either reverse at full lock to the right (the heading
+   grows, the rear swings towards the kerb) until the body comes within the
+   clearance c of car 2 or the kerb — the parked pose then has its front c from
+   car 1 —, or start forwards with the rear c from car 2.
+2. Forward at full left lock until the body comes within c of car 1, reverse at
+   full right lock until within c of car 2 or the kerb, and so on;
+3. until a forward move clears car 1: left lock up to a heading θa, a straight,
+   and right lock back to heading 0, arriving on the lane line at the offset Y
+   exactly (the smallest θa whose whole move keeps c).
+
+Every leg is an arc of the minimum radius R = L / tan φmax (eq. 3-5 with
+|φ| = φmax) or a straight. Each leg ends at the exact first contact: the signed
+distance from the whole body rectangle to car 1, car 2 and the kerb
+(:func:`ffplan.footprint.rect_box_signed_distance`, exact for the rectangle)
+is evaluated on a grid of the distance travelled fine enough that no body point
+moves more than 1 cm between samples, local minima near c are refined, and the
+contact is located by Brent's method to 1e-10 m. The steering is changed at
+standstill between legs (eq. 8).
+
+Arcs are placed as :class:`~ffplan.route.Leg` shapes y = f(x) (:class:`Arc`),
+at most 60° each, so clearance, CSV, trajectory and pictures work on them as on
+any leg.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from ffplan.footprint import Rect, rect_box_signed_distance
+from ffplan.route import Leg, Route, Straight
+from ffplan.vehicle import Vehicle
+
+__all__ = ["Arc", "Motion", "MultiMovePlan", "plan_escape", "escape_legs", "smallest_gap", "DEFAULT_MAX_MOVES"]
+
+FloatArray = NDArray[np.float64]
+
+#: Default largest number of moves for a park or a move-off.
+DEFAULT_MAX_MOVES = 15
+#: Largest heading (from the parked line) a move may reach, radians.
+_MAX_HEADING = math.radians(85.0)
+#: Largest arc in one leg (y = f(x) needs less than 90°), radians.
+_MAX_ARC = math.radians(60.0)
+#: Largest movement of any body point between two samples of a contact search, m.
+_SAMPLE_MOVE = 0.01
+#: Far away, for semi-infinite obstacles, m.
+_FAR = 1.0e4
+#: Step of the heading θa searched for the final move, radians.
+_FINISH_STEP = math.radians(2.0)
+
+
+@dataclass(frozen=True, slots=True)
+class Arc:
+    """A circular arc of radius ``radius`` from the origin along +x, turning left (``sign`` +1) or right (−1).
+
+    y = sign·(R − √(R² − x²)) for 0 ≤ x ≤ R sin(sweep); sweep < 90°. Exact derivatives.
+    """
+
+    radius: float
+    sweep: float
+    sign: int = 1
+
+    @property
+    def x_start(self) -> float:
+        return 0.0
+
+    @property
+    def x_end(self) -> float:
+        return self.radius * math.sin(self.sweep)
+
+    def _root(self, x: ArrayLike) -> FloatArray:
+        x = np.asarray(x, dtype=float)
+        return np.sqrt(np.maximum(self.radius**2 - x * x, 1e-300))
+
+    def y(self, x: ArrayLike) -> FloatArray:
+        return self.sign * (self.radius - self._root(x))
+
+    def dy(self, x: ArrayLike) -> FloatArray:
+        return self.sign * np.asarray(x, dtype=float) / self._root(x)
+
+    def d2y(self, x: ArrayLike) -> FloatArray:
+        return self.sign * self.radius**2 / self._root(x) ** 3
+
+    def d3y(self, x: ArrayLike) -> FloatArray:
+        return self.sign * 3.0 * self.radius**2 * np.asarray(x, dtype=float) / self._root(x) ** 5
+
+
+@dataclass(frozen=True, slots=True)
+class Motion:
+    """One leg of constant steering: ``gear`` +1 forwards / −1 reverse, ``steer`` −1, 0, +1 (of full lock), m."""
+
+    gear: int
+    steer: int
+    length: float
+    move: int
+
+
+def _advance(pose: tuple[float, float, float], gear: int, k: float, t: ArrayLike):
+    """Poses after driving a distance t ≥ 0 in ``gear`` with curvature k = tan φ / L (1/m, + left)."""
+    x0, y0, h0 = pose
+    t = np.asarray(t, dtype=float)
+    u = gear * t
+    if k == 0.0:
+        return x0 + u * math.cos(h0), y0 + u * math.sin(h0), np.full_like(u, h0)
+    h = h0 + k * u
+    return x0 + (np.sin(h) - math.sin(h0)) / k, y0 - (np.cos(h) - math.cos(h0)) / k, h
+
+
+@dataclass
+class _Scene:
+    """The obstacles of the parked frame and the body, for distances."""
+
+    vehicle: Vehicle
+    boxes: dict[str, tuple[float, float, float, float]]
+    clearance: float
+
+    @property
+    def R(self) -> float:
+        return self.vehicle.r_min
+
+    def distances(self, x, y, h) -> dict[str, FloatArray]:
+        v = self.vehicle
+        c, s = np.cos(h), np.sin(h)
+        return {name: rect_box_signed_distance(x, y, c, s, v.wheelbase + v.front_overhang, v.rear_overhang,
+                                               0.5 * v.width, *box) for name, box in self.boxes.items()}
+
+    def distance_to(self, name: str, x, y, h) -> FloatArray:
+        v = self.vehicle
+        return rect_box_signed_distance(x, y, np.cos(h), np.sin(h), v.wheelbase + v.front_overhang, v.rear_overhang,
+                                        0.5 * v.width, *self.boxes[name])
+
+    def refined_minimum(self, name: str, pose, gear: int, k: float, t: FloatArray, values: FloatArray,
+                        near: float) -> tuple[float, float]:
+        """The true minimum over the samples' local minima below ``near`` (vectorised zoom), (value, at)."""
+        n = t.size
+        left = np.r_[True, values[1:] <= values[:-1]]
+        right = np.r_[values[:-1] <= values[1:], True]
+        cand = np.flatnonzero(left & right & (values < near))
+        i = int(np.argmin(values))
+        if cand.size == 0:
+            return float(values[i]), float(t[i])
+        a = t[np.maximum(cand - 1, 0)]
+        b = t[np.minimum(cand + 1, n - 1)]
+        best, at = float(values[i]), float(t[i])
+        rows = np.arange(cand.size)
+        for _ in range(10):
+            grid = a[:, None] + (b - a)[:, None] * np.linspace(0.0, 1.0, 17)
+            f = self.distance_to(name, *_advance(pose, gear, k, grid))
+            j = np.argmin(f, axis=1)
+            m = int(np.argmin(f[rows, j]))
+            if f[m, j[m]] < best:
+                best, at = float(f[m, j[m]]), float(grid[m, j[m]])
+            a = grid[rows, np.maximum(j - 1, 0)]
+            b = grid[rows, np.minimum(j + 1, 16)]
+            if float((b - a).max()) < 1e-11:
+                break
+        return best, at
+
+    def step(self) -> float:
+        v = self.vehicle
+        reach = math.hypot(v.wheelbase + v.front_overhang, 0.5 * v.width) + v.rear_overhang
+        return _SAMPLE_MOVE / (1.0 + reach / self.R)
+
+    def contact(self, pose, gear: int, steer: int, limit: float) -> tuple[float, str | None]:
+        """The distance driven to the first contact (clearance c) within ``limit``, and the obstacle; (limit, None)."""
+        from scipy.optimize import brentq
+
+        k = steer / self.R
+        n = max(2, int(math.ceil(limit / self.step())) + 1)
+        t = np.linspace(0.0, limit, n)
+        d = self.distances(*_advance(pose, gear, k, t))
+        c = self.clearance
+        best_t, best_name = limit, None
+        dt = t[1] - t[0]
+        for name, values in d.items():
+            f = values - c
+            below = np.flatnonzero(f[1:] < 0.0) + 1
+            end = int(below[0]) if below.size else n - 1
+            # a dip below c between samples: the refined local minima close to c before the first sample below
+            lo_i = None
+            if end > 1:
+                value, at = self.refined_minimum(name, pose, gear, k, t[:end], values[:end], c + _SAMPLE_MOVE)
+                if value < c and at > 0.0:
+                    lo_i = (float(t[max(int(np.searchsorted(t, at)) - 1, 0)]), at)
+            if lo_i is None and not below.size:
+                continue
+            g = lambda s, name=name: float(self.distance_to(name, *_advance(pose, gear, k, s))) - c  # noqa: E731
+            a, b = lo_i if lo_i is not None else (t[end - 1], t[end])
+            if g(a) < 0.0:  # already in contact, moving in
+                hit = a
+            else:
+                hit = brentq(g, a, b, xtol=1e-12)
+            # stay on the safe side of the root
+            while g(hit) < -1e-10 and hit > 0:
+                hit = max(0.0, hit - 1e-11)
+            if hit < best_t:
+                best_t, best_name = hit, name
+        del dt
+        return best_t, best_name
+
+    def keeps_clearance(self, pose, motions: list[tuple[int, int, float]]) -> bool:
+        """Whether legs (gear, steer, length) from ``pose`` keep the clearance c throughout (exact near c)."""
+        from scipy.optimize import minimize_scalar
+
+        c = self.clearance
+        for gear, steer, length in motions:
+            k = steer / self.R
+            if length > 0:
+                n = max(2, int(math.ceil(length / self.step())) + 1)
+                t = np.linspace(0.0, length, n)
+                d = self.distances(*_advance(pose, gear, k, t))
+                for name, values in d.items():
+                    if float(values.min()) < c - 1e-10:
+                        return False
+                    value, _ = self.refined_minimum(name, pose, gear, k, t, values, c + _SAMPLE_MOVE)
+                    if value < c - 1e-10:
+                        return False
+            x, y, h = _advance(pose, gear, k, length)
+            pose = (float(x), float(y), float(h))
+        return True
+
+    def min_clearance(self, pose, motions: list[tuple[int, int, float]]) -> tuple[float, str]:
+        """The smallest clearance along legs (gear, steer, length) from ``pose``, refined near its minimum."""
+        from scipy.optimize import minimize_scalar
+
+        best, where = math.inf, ""
+        for gear, steer, length in motions:
+            k = steer / self.R
+            if length > 0:
+                n = max(2, int(math.ceil(length / self.step())) + 1)
+                t = np.linspace(0.0, length, n)
+                d = self.distances(*_advance(pose, gear, k, t))
+                for name, values in d.items():
+                    value, _ = self.refined_minimum(name, pose, gear, k, t, values, float(values.min()) + _SAMPLE_MOVE)
+                    if value < best:
+                        best, where = value, name
+            x, y, h = _advance(pose, gear, k, length)
+            pose = (float(x), float(y), float(h))
+        return best, where
+
+
+def _boxes(vehicle: Vehicle, parked: Vehicle, gap: float, car1_at: float, kerb: float | None,
+           far: float = _FAR) -> dict[str, tuple[float, float, float, float]]:
+    """Car 1 from x = car1_at, car 2 up to car1_at − gap, the kerb beyond −W/2 − kerb (parked frame)."""
+    low, high = -0.5 * vehicle.width, parked.width - 0.5 * vehicle.width
+    boxes = {
+        "car1": (car1_at, car1_at + parked.length, low, high),
+        "car2": (car1_at - gap - parked.length, car1_at - gap, low, high),
+    }
+    if kerb is not None:
+        boxes["kerb"] = (-far, far, low - kerb - far, low - kerb)
+    return boxes
+
+
+@dataclass
+class Escape:
+    """An escape found: the parked pose's car 1 distance, the legs in order, the lane pose reached."""
+
+    feasible: bool
+    moves: int
+    car1_at: float
+    motions: list[Motion] = field(default_factory=list)
+    contacts: list[str | None] = field(default_factory=list)
+    reason: str = ""
+
+    @property
+    def driven(self) -> float:
+        return sum(m.length for m in self.motions)
+
+
+def _finish(scene: _Scene, pose, offset: float, move: int) -> list[Motion] | None:
+    """The final forward move: left lock to θa, straight, right lock to heading 0 on y = offset; None if none fits."""
+    R = scene.R
+    x, y, h = pose
+    # the left arc may not go past its first contact
+    reach, _ = scene.contact(pose, 1, 1, max(R * (_MAX_HEADING - h), 0.0))
+    top = h + reach / R
+    def attempt(theta: float) -> list[tuple[int, int, float]] | None | bool:
+        rise = R * (math.cos(h) - math.cos(theta)) + R * (1.0 - math.cos(theta))
+        straight = (offset - y - rise) / math.sin(theta)
+        if straight < 0.0:
+            return False  # too steep: the lane line is overshot
+        if straight > 4.0 * scene.vehicle.length:  # so shallow it runs along car 1: steeper first
+            return None
+        legs = [(1, 1, R * (theta - h)), (1, 0, straight), (1, -1, R * theta)]
+        return legs if scene.keeps_clearance(pose, legs) else None
+
+    # a coarse scan of θa from the current heading up to the contact, then bisection back to the smallest that fits
+    grid = np.arange(max(h, 1e-6), top + 1e-12, _FINISH_STEP)
+    if grid.size == 0 or grid[-1] < top - 1e-9:
+        grid = np.append(grid, top)
+    previous = None
+    for theta in grid:
+        legs = attempt(float(theta))
+        if legs is False:
+            return None
+        if legs is not None:
+            if previous is not None:
+                lo, hi = previous, float(theta)
+                for _ in range(12):
+                    mid = 0.5 * (lo + hi)
+                    trial = attempt(mid)
+                    if trial:
+                        hi, legs = mid, trial
+                    else:
+                        lo = mid
+            return [Motion(g, s, length, move) for g, s, length in legs if length > 1e-12]
+        previous = float(theta)
+    return None
+
+
+def plan_escape(vehicle: Vehicle, gap: float, *, offset: float, clearance: float = 0.05, kerb: float | None = None,
+                parked: Vehicle | None = None, max_moves: int = DEFAULT_MAX_MOVES) -> Escape:
+    """Leave the parked pose forwards into the lane at ``offset`` in the fewest moves (see the module docstring).
+
+    Both openings are tried (reverse first from the front c from car 1; forward first from the rear c from
+    car 2); the fewest moves win, then the shortest distance driven.
+    """
+    parked = vehicle if parked is None else parked
+    front = vehicle.wheelbase + vehicle.front_overhang
+    best: Escape | None = None
+    tried = []
+    for first in (1, -1):
+        car1_at = (gap - vehicle.rear_overhang - clearance) if first > 0 else front + clearance
+        if car1_at < front + clearance - 1e-12 or gap - car1_at < vehicle.rear_overhang + clearance - 1e-12:
+            tried.append(Escape(False, 0, car1_at, reason="the vehicle does not fit in the gap"))
+            continue
+        escape = _escape_from(vehicle, parked, gap, car1_at, offset, clearance, kerb, max_moves, first)
+        tried.append(escape)
+        if escape.feasible and (best is None or (escape.moves, escape.driven) < (best.moves, best.driven)):
+            best = escape
+    if best is not None:
+        return best
+    return max(tried, key=lambda e: e.moves)
+
+
+def _escape_from(vehicle, parked, gap, car1_at, offset, clearance, kerb, max_moves, first) -> Escape:
+    scene = _Scene(vehicle, _boxes(vehicle, parked, gap, car1_at, kerb), clearance)
+    pose = (0.0, 0.0, 0.0)
+    motions: list[Motion] = []
+    contacts: list[str | None] = []
+    gear = first
+    limit = 2.0 * math.pi * scene.R
+    for move in range(1, max_moves + 1):
+        if gear > 0:
+            done = _finish(scene, pose, offset, move)
+            if done is not None:
+                motions += done
+                contacts += [None] * len(done)
+                return Escape(True, move, car1_at, motions, contacts)
+            if move == max_moves:
+                break
+            room = scene.R * (_MAX_HEADING - pose[2])
+            t, name = scene.contact(pose, 1, 1, max(room, 0.0))
+        else:
+            room = scene.R * (_MAX_HEADING - pose[2])
+            t, name = scene.contact(pose, -1, -1, max(room, 0.0))
+        if t < 1e-4 or name is None:
+            return Escape(False, move, car1_at, motions, contacts,
+                          reason=f"stuck after {move - 1} moves" if t < 1e-4 else "heading limit reached")
+        motions.append(Motion(gear, 1 if gear > 0 else -1, t, move))
+        contacts.append(name)
+        x, y, h = _advance(pose, gear, (1 if gear > 0 else -1) / scene.R, t)
+        pose = (float(x), float(y), float(h))
+        gear = -gear
+    return Escape(False, max_moves, car1_at, motions, contacts, reason=f"no exit within {max_moves} moves")
+
+
+def escape_poses(vehicle: Vehicle, motions: list[Motion]) -> list[tuple[float, float, float]]:
+    """The pose at the start of each motion and at the end, parked frame."""
+    pose = (0.0, 0.0, 0.0)
+    out = [pose]
+    for m in motions:
+        x, y, h = _advance(pose, m.gear, m.steer / vehicle.r_min, m.length)
+        pose = (float(x), float(y), float(h))
+        out.append(pose)
+    return out
+
+
+def _leg_pieces(vehicle: Vehicle, start, gear: int, steer: int, length: float, label: str,
+                transform) -> list[Leg]:
+    """Legs (≤ 60° arcs, or a straight) for driving ``length`` from ``start`` (scene frame after ``transform``)."""
+    R = vehicle.r_min
+    legs = []
+    if steer == 0:
+        x, y, h = transform(start)
+        travel = h if gear > 0 else h + math.pi
+        return [Leg(Straight(length), origin=(x, y), angle=travel, reverse=gear < 0, label=label)]
+    total = length / R
+    pieces = max(1, int(math.ceil(total / _MAX_ARC - 1e-12)))
+    pose = start
+    for i in range(pieces):
+        sweep = total / pieces
+        x, y, h = transform(pose)
+        travel = h if gear > 0 else h + math.pi
+        # the curvature relative to the travel: steer·gear (see route's conventions), in the scene's handedness
+        sign = steer * gear * transform.handedness
+        legs.append(Leg(Arc(R, sweep, int(sign)), origin=(x, y), angle=travel, reverse=gear < 0, label=label))
+        nx, ny, nh = _advance(pose, gear, steer / R, sweep * R)
+        pose = (float(nx), float(ny), float(nh))
+    return legs
+
+
+class _Frame:
+    """Parked frame → scene frame: (x, y, θ) ↦ (x0 + s·x, y0 + s·y, θ + a) for a half-turn (s = −1) or identity."""
+
+    def __init__(self, x0: float, y0: float, half_turn: bool) -> None:
+        self.x0, self.y0, self.half_turn = x0, y0, half_turn
+        self.handedness = 1
+
+    def __call__(self, pose):
+        x, y, h = pose
+        if self.half_turn:
+            return self.x0 - x, self.y0 - y, h + math.pi
+        return self.x0 + x, self.y0 + y, h
+
+
+def escape_legs(vehicle: Vehicle, escape: Escape, frame: _Frame, *, reverse_in_time: bool) -> list[tuple[int, Leg]]:
+    """(move number, leg) in driving order: the escape itself, or (a park) reversed in time."""
+    poses = escape_poses(vehicle, escape.motions)
+    out: list[tuple[int, Leg]] = []
+    total = escape.moves
+    items = list(enumerate(escape.motions))
+    if reverse_in_time:
+        items = items[::-1]
+    for i, m in items:
+        if reverse_in_time:
+            start, gear, move = poses[i + 1], -m.gear, total + 1 - m.move
+        else:
+            start, gear, move = poses[i], m.gear, m.move
+        kind = "arc" if m.steer else "straight"
+        label = f"move {move} {'forward' if gear > 0 else 'reverse'} {kind}"
+        for leg in _leg_pieces(vehicle, start, gear, m.steer, m.length, label, frame):
+            out.append((move, leg))
+    return out
+
+
+@dataclass(frozen=True)
+class MultiMovePlan:
+    """A park (or move-off) in several moves: the legs in the scene frame, obstacles, and the numbers."""
+
+    vehicle: Vehicle
+    parked: Vehicle
+    feasible: bool
+    reason: str
+    moves: int
+    route: Route | None
+    leg_moves: tuple[int, ...]
+    obstacles: tuple[Rect, ...]
+    clearance: float
+    legs_info: tuple[dict[str, object], ...]
+    final_lateral_error: float
+    final_heading_error_deg: float
+    start_offset: float
+    driven_distance: float
+
+    def as_dict(self) -> dict[str, object]:
+        return {
+            "moves": self.moves,
+            "legs": list(self.legs_info),
+            "final_lateral_error": self.final_lateral_error,
+            "final_heading_error_deg": self.final_heading_error_deg,
+            "multi_move_start_offset": self.start_offset,
+            "multi_move_driven_distance": self.driven_distance,
+        }
+
+
+def _pose_dict(pose, steer: float) -> dict[str, float]:
+    x, y, h = pose
+    heading = (math.degrees(h) + 180.0) % 360.0 - 180.0
+    return {"x": x, "y": y, "heading_deg": 180.0 if heading == -180.0 else heading, "steer_deg": math.degrees(steer)}
+
+
+def _leg_clearance(vehicle: Vehicle, leg: Leg, obstacles: tuple[Rect, ...], clearance: float) -> tuple[float, str]:
+    """Smallest signed distance from the body to each obstacle along a leg (dense, refined), and which."""
+    from scipy.optimize import minimize_scalar
+
+    xs = np.linspace(leg.shape.x_start, leg.shape.x_end, 801)
+    x, y, h = leg.poses(xs)
+    best, name = math.inf, ""
+    for rect in obstacles:
+        def dist(x, y, h, rect=rect):
+            return rect_box_signed_distance(x, y, np.cos(h), np.sin(h), vehicle.wheelbase + vehicle.front_overhang,
+                                            vehicle.rear_overhang, 0.5 * vehicle.width, rect.x_min, rect.x_max,
+                                            rect.y_min, rect.y_max)
+        d = dist(x, y, h)
+        i = int(np.argmin(d))
+        value = float(d[i])
+        lo, hi = xs[max(i - 1, 0)], xs[min(i + 1, xs.size - 1)]
+        r = minimize_scalar(lambda s: float(dist(*leg.poses(s))), bounds=(lo, hi), method="bounded",
+                            options={"xatol": 1e-12})
+        value = min(value, float(r.fun))
+        if value < best:
+            best, name = value, rect.name
+    return best, name
+
+
+def build_plan(vehicle: Vehicle, parked: Vehicle, escape: Escape, *, gap: float, offset: float, clearance: float,
+               kerb: float | None, reverse_in_time: bool, scene: str) -> MultiMovePlan:
+    """Place an escape in the park scene (the one-move park's frame) or the move-off scene, as legs."""
+    poses = escape_poses(vehicle, escape.motions)
+    lane = poses[-1]
+    if scene == "park":
+        # the one-move park's frame: the lane pose at the origin, the front towards −x, the road towards −y
+        frame = _Frame(lane[0], offset, half_turn=True)
+    else:
+        # the move-off frame: the parked rear-axle midpoint at the origin, the front towards +x, the road +y
+        frame = _Frame(0.0, 0.0, half_turn=False)
+    items = escape_legs(vehicle, escape, frame, reverse_in_time=reverse_in_time)
+    obstacles = []
+    for name, box in _boxes(vehicle, parked, gap, escape.car1_at, kerb, far=20.0).items():
+        corners = [frame((box[0], box[2], 0.0)), frame((box[1], box[3], 0.0))]
+        xs, ys = sorted([corners[0][0], corners[1][0]]), sorted([corners[0][1], corners[1][1]])
+        if name == "kerb":
+            top = ys[0] if scene == "park" else ys[1]
+            ys = [top, top + 0.3] if scene == "park" else [top - 0.3, top]
+        obstacles.append(Rect(name, xs[0], xs[1], ys[0], ys[1]))
+    obstacles = tuple(obstacles)
+    info = []
+    for move, leg in items:
+        s = leg.sample(vehicle.wheelbase, count=2)
+        value, name = _leg_clearance(vehicle, leg, obstacles, clearance)
+        start, end = leg.start_pose, leg.end_pose
+        info.append({
+            "move": move,
+            "gear": "forward" if leg.direction > 0 else "reverse",
+            "shape": "arc" if isinstance(leg.shape, Arc) else "straight",
+            "length": leg.arc_length(),
+            "start": _pose_dict((start.x, start.y, start.heading), float(s.steer[0])),
+            "end": _pose_dict((end.x, end.y, end.heading), float(s.steer[-1])),
+            "clearance": value,
+            "closest": name,
+        })
+    route = Route([leg for _, leg in items])
+    end = route.end_pose
+    if scene == "park":
+        target = frame((0.0, 0.0, 0.0))
+    else:
+        target = (lane[0], offset, 0.0)
+    lateral = abs(end.y - target[1])
+    heading = abs((math.degrees(end.heading - target[2]) + 180.0) % 360.0 - 180.0)
+    start_offset = frame((escape.car1_at, 0.0, 0.0))[0]
+    return MultiMovePlan(vehicle, parked, True, "", escape.moves, route, tuple(m for m, _ in items), obstacles,
+                         clearance, tuple(info), lateral, heading, start_offset, route.length)
+
+
+def smallest_gap(vehicle: Vehicle, moves: int, *, offset: float, clearance: float = 0.05, kerb: float | None = None,
+                 parked: Vehicle | None = None, low: float | None = None, high: float | None = None,
+                 tol: float = 1e-3) -> float:
+    """The smallest gap the scheme parks in with at most ``moves`` moves, by bisection to ``tol``, m (inf: none)."""
+    parked = vehicle if parked is None else parked
+    lo = vehicle.length + 2 * clearance if low is None else low
+    if high is None:
+        from ffplan.manoeuvres.one_move import one_move_gap
+
+        high = float(one_move_gap(vehicle.wheelbase, vehicle.front_overhang, vehicle.rear_overhang, vehicle.width,
+                                  vehicle.max_steer, parked.width, clearance)) + 1.0
+    ok = lambda g: plan_escape(vehicle, g, offset=offset, clearance=clearance, kerb=kerb, parked=parked,  # noqa: E731
+                               max_moves=moves).feasible
+    if not ok(high):
+        return math.inf
+    if ok(lo):
+        return lo
+    while high - lo > tol:
+        mid = 0.5 * (lo + high)
+        if ok(mid):
+            high = mid
+        else:
+            lo = mid
+    return high

@@ -11,6 +11,6 @@ one Typer ``app``; none of them plans anything itself. Exit codes:
 """
 
 from ffplan.cli.app import app, main
-from ffplan.cli import batch, core, manoeuvres, parking  # noqa: F401  (registers the commands)
+from ffplan.cli import batch, core, manoeuvres, parking, tight  # noqa: F401  (registers the commands)
 
 __all__ = ["app", "main"]

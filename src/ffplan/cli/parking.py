@@ -89,7 +89,12 @@ def _write_outputs(plan: Any, csv: Optional[Path], png: Optional[Path], step: fl
         from ffplan.plotting.parking import plot_scene
 
         figure = plotting.new_figure(9.0, 5.5)
-        plot_scene(plan, title=title, ax=figure.gca())
+        if getattr(plan, "multi", None) is not None:
+            from ffplan.plotting.tight import plot_moves
+
+            plot_moves(plan.multi, title=title, ax=figure.gca())
+        else:
+            plot_scene(plan, title=title, ax=figure.gca())
         plotting.save_figure(figure, png)
 
 
@@ -178,19 +183,28 @@ def park(
     trajectory: TrajectoryOpt = None,
     vehicles_dir: VehiclesDirOpt = None,
     json: JsonOpt = False,
+    max_moves: Annotated[int, typer.Option("--max-moves", min=1, max=99, metavar="N",
+                                           help="Most moves (changes of gear + 1) allowed; 1: the one-move park only.")] = 15,
+    tolerance: Annotated[Optional[str], typer.Option("--tolerance", metavar="LAT,DEG",
+                                                     help="Largest final lateral error (m) and heading error (°) of a multi-move park (default 0.01,0.5).")] = None,
 ) -> None:
     """Reverse parking between two parked cars (paper §4.3, Fig. 8): can it park, from where, with which curve.
+
+    Where one move does not fit, the fewest moves (forward and reverse inside the gap, up to --max-moves)
+    are planned; one row per move is added to the table.
 
     The whole footprint is checked against both parked cars (and the kerb)
     with one clearance kept throughout; the paper's corner test (eq. 27-28)
     is reported beside the exact limit. Exit 0 feasible, 1 infeasible (the
     reason in numbers), 2 bad input.
     """
-    from ffplan.manoeuvres.parking import plan_park
+    from ffplan.cli.tight import parse_tolerance
+    from ffplan.manoeuvres.tight import plan_park_moves
 
     car, parked, offset = _vehicles(vehicle, parked_vehicle, vehicles_dir, offset, max_steer)
-    plan = plan_park(car, gap, curve=curve.value, offset=offset, start=start, length=length,
-                     clearance=clearance, kerb=kerb, parked=parked)
+    plan = plan_park_moves(car, gap, curve=curve.value, offset=offset, start=start, length=length,
+                           clearance=clearance, kerb=kerb, parked=parked, max_moves=max_moves,
+                           tolerance=parse_tolerance(tolerance))
     motion = motion_report(plan.route, car, speed, accel, steer_rate, trajectory)
     _write_outputs(plan, csv, png, step, _park_title(plan))
     if json:
@@ -215,6 +229,10 @@ def park(
             ["road sweep / kerb swing", f"{plan.chosen.road_sweep:.3f} / {plan.chosen.kerb_swing:.3f} m"],
         ]
         out.print(table("Plan", [("", "left"), ("", "left")], rows, show_header=False))
+        if getattr(plan, "multi", None) is not None:
+            from ffplan.cli.tight import moves_table
+
+            out.print(moves_table(plan.multi))
         out.print(_limits_table(plan, f"a {gap:g} m gap"))
         out.print(motion_table(motion, "Trajectory (eq. 7)"))
     _exit_if_infeasible(plan)

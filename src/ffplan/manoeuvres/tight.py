@@ -585,3 +585,140 @@ def smallest_gap(vehicle: Vehicle, moves: int, *, offset: float, clearance: floa
         else:
             lo = mid
     return high
+
+
+# --------------------------------------------------------------------------- the park command's answer
+
+
+def plan_park_moves(vehicle: Vehicle, gap: float, *, max_moves: int = DEFAULT_MAX_MOVES,
+                    tolerance: tuple[float, float] = (0.01, 0.5), **options):
+    """``park``: today's one-move answer when it fits (or ``max_moves`` is 1), else the fewest moves that do.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    gap : float
+        Δx2, m.
+    max_moves : int
+        The most moves allowed (1: the one-move park only).
+    tolerance : (float, float)
+        Largest final lateral error (m) and heading error (degrees) accepted.
+    **options
+        Those of :func:`ffplan.manoeuvres.parking.plan_park` (``offset``, ``clearance``, ``kerb``, ``parked``,
+        ``curve``, ``start``, ``length``).
+
+    Returns
+    -------
+    ParkPlan or MultiMoveParkPlan
+    """
+    from ffplan.errors import FieldError
+    from ffplan.manoeuvres.parking import plan_park
+
+    if int(max_moves) != max_moves or max_moves < 1:
+        raise FieldError("max_moves", f"must be a whole number of moves >= 1, got {max_moves!r}")
+    one = plan_park(vehicle, gap, **options)
+    short = (not one.feasible) and float(one.values["gap"]) < float(one.values["gap_min"]) - 1e-9
+    parked_width = (options.get("parked") or vehicle).width
+    beside = one.offset - parked_width >= one.clearance - 1e-9
+    if one.feasible or max_moves == 1 or not short or not beside or options.get("start") is not None \
+            or options.get("length") is not None or options.get("curve", "auto") != "auto":
+        return one
+    parked = options.get("parked") or vehicle
+    offset = one.offset
+    clearance = one.clearance
+    kerb = options.get("kerb")
+    escape = plan_escape(vehicle, gap, offset=offset, clearance=clearance, kerb=kerb, parked=parked,
+                         max_moves=max_moves)
+    values = dict(one.values)
+    if not escape.feasible:
+        need = smallest_gap(vehicle, max_moves, offset=offset, clearance=clearance, kerb=kerb, parked=parked,
+                            low=gap, high=float(one.values["gap_min"]) + 1e-6, tol=1e-3)
+        values["reason"] = (f"gap {gap:.3f} m is too short for 1 to {max_moves} moves "
+                            f"(tried {max_moves} moves; the smallest gap with {max_moves} moves is {need:.3f} m)")
+        values["multi_move_gap_min"] = None if math.isinf(need) else need
+        return MultiMoveParkPlan(one.vehicle, one.parked, values, one.limits, one.route, one.obstacles,
+                                 one.clearances, multi=None, max_moves=max_moves)
+    multi = build_plan(vehicle, parked, escape, gap=gap, offset=offset, clearance=clearance, kerb=kerb,
+                       reverse_in_time=True, scene="park")
+    ok = multi.final_lateral_error <= tolerance[0] and multi.final_heading_error_deg <= tolerance[1]
+    from ffplan.manoeuvres.parking import Clearances
+
+    by_name = {r.name: _leg_min(vehicle, multi, r) for r in multi.obstacles}
+    worst_name = min(by_name, key=by_name.get)
+    values.update(
+        feasible=ok,
+        reason=(f"{multi.moves} moves at full lock ({len(multi.legs_info)} legs, {multi.driven_distance:.2f} m driven)"
+                if ok else f"the final pose misses the parked line by {multi.final_lateral_error:.3f} m / "
+                           f"{multi.final_heading_error_deg:.2f}°, more than the tolerance"),
+        start_offset=multi.start_offset,
+        clearance_car1=by_name.get("car1"),
+        clearance_car2=by_name.get("car2"),
+        clearance_kerb=by_name.get("kerb", values.get("clearance_kerb")),
+    )
+    return MultiMoveParkPlan(one.vehicle, one.parked, values, one.limits, multi.route, multi.obstacles,
+                             Clearances(by_name, worst_name, None), multi=multi, max_moves=max_moves)
+
+
+def _leg_min(vehicle: Vehicle, multi: MultiMovePlan, rect: Rect) -> float:
+    """Smallest clearance to one obstacle over every leg, m."""
+    return min(_leg_clearance(vehicle, leg, (rect,), multi.clearance)[0] for leg in multi.route.legs)
+
+
+def _multi_park_class():
+    from ffplan.manoeuvres.parking import ParkPlan
+
+    @dataclass(frozen=True)
+    class MultiMoveParkPlan(ParkPlan):
+        """A park answer in several moves: every key of the one-move answer, and the moves and legs."""
+
+        multi: MultiMovePlan | None = None
+        max_moves: int = DEFAULT_MAX_MOVES
+
+        @property
+        def moves(self) -> int:
+            return self.multi.moves if self.multi is not None else 0
+
+        def as_dict(self) -> dict[str, object]:
+            out = super().as_dict()
+            if self.multi is not None:
+                out.update(self.multi.as_dict())
+            else:
+                out.update(moves=None, legs=[], final_lateral_error=None, final_heading_error_deg=None,
+                           multi_move_gap_min=self.values.get("multi_move_gap_min"))
+            out["max_moves"] = self.max_moves
+            return out
+
+    return MultiMoveParkPlan
+
+
+MultiMoveParkPlan = _multi_park_class()
+
+
+def gap_table(vehicle: Vehicle, max_moves: int, *, clearance: float = 0.05, kerb: float | None = None,
+              parked: Vehicle | None = None, offset: float | None = None) -> tuple[list[dict[str, object]], float]:
+    """Rows (``moves``, ``gap_min``, ``ratio_to_length``, ``driven_distance``) for 1..max_moves, and the one-move limit.
+
+    One move: the smallest gap_min of the fitted curves (the ``park`` answer); n moves: the smallest gap the
+    multi-move planner parks in with at most n moves (bisection to 1 mm), never above the row before.
+    """
+    from ffplan.manoeuvres.one_move import one_move_gap
+    from ffplan.manoeuvres.parking import plan_park
+
+    parked = vehicle if parked is None else parked
+    offset = vehicle.offset if offset is None else offset
+    one = plan_park(vehicle, 100.0, offset=offset, clearance=clearance, kerb=kerb, parked=parked)
+    limit = float(one_move_gap(vehicle.wheelbase, vehicle.front_overhang, vehicle.rear_overhang, vehicle.width,
+                               vehicle.max_steer, parked.width, clearance))
+    first = float(one.values["gap_min"])
+    rows = [{"moves": 1, "gap_min": first, "ratio_to_length": first / vehicle.length,
+             "driven_distance": float(one.route.length)}]
+    high = first
+    for n in range(2, max_moves + 1):
+        g = smallest_gap(vehicle, n, offset=offset, clearance=clearance, kerb=kerb, parked=parked,
+                         high=high + 1e-3, tol=1e-3)
+        g = min(g, high)
+        escape = plan_escape(vehicle, g, offset=offset, clearance=clearance, kerb=kerb, parked=parked, max_moves=n)
+        rows.append({"moves": n, "gap_min": g, "ratio_to_length": g / vehicle.length,
+                     "driven_distance": escape.driven if escape.feasible else float(one.route.length)})
+        high = g
+    return rows, limit

@@ -1,0 +1,82 @@
+"""Commands and renderers of tight spaces: the rows of a multi-move park, ``ffplan gaps``."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Annotated, Any, Optional
+
+import typer
+
+from ffplan.cli.app import app
+from ffplan.cli.options import JsonOpt, VehicleOpt, VehiclesDirOpt, load_vehicle, non_negative_length
+
+
+def parse_tolerance(text: Optional[str]) -> tuple[float, float]:
+    """``--tolerance LAT,DEG`` → (m, degrees); the default 0.01 m, 0.5°."""
+    if text is None:
+        return 0.01, 0.5
+    try:
+        lateral, heading = (float(part) for part in text.split(","))
+    except ValueError:
+        raise typer.BadParameter(f"expected two numbers LAT,DEG (metres, degrees), got {text!r}",
+                                 param_hint="'--tolerance'") from None
+    if not (math.isfinite(lateral) and math.isfinite(heading)) or lateral <= 0 or heading <= 0:
+        raise typer.BadParameter(f"both tolerances must be positive finite numbers, got {text!r}",
+                                 param_hint="'--tolerance'")
+    return lateral, heading
+
+
+def moves_table(multi: Any):
+    """One row per leg of a multi-move plan: move, gear, shape, length, steering, closest obstacle, clearance."""
+    from ffplan.output import fmt, table
+
+    rows = []
+    for leg in multi.legs_info:
+        rows.append([str(leg["move"]), leg["gear"], leg["shape"], fmt(leg["length"]),
+                     f"{leg['start']['steer_deg']:+.1f}", str(leg["closest"]).replace("car", "car "),
+                     fmt(leg["clearance"])])
+    return table(
+        f"Moves ({multi.moves}; final pose off by {multi.final_lateral_error:.4f} m, "
+        f"{multi.final_heading_error_deg:.3f}°)",
+        ["move", ("gear", "left"), ("shape", "left"), "length [m]", "steer [°]", ("closest", "left"),
+         "clearance [m]"],
+        rows,
+        caption="Arcs at full lock (R = L / tan φmax) and straights; steering changes at standstill between legs.",
+    )
+
+
+@app.command(epilog="Example: ffplan gaps --vehicle car --max-moves 5 --clearance 0")
+def gaps(
+    vehicle: VehicleOpt = "car",
+    max_moves: Annotated[int, typer.Option("--max-moves", min=1, max=30, metavar="N",
+                                           help="Largest number of moves tabulated.")] = 11,
+    clearance: Annotated[float, typer.Option("--clearance", metavar="C", callback=non_negative_length,
+                                             help="Clearance kept to car 1, car 2 and the kerb, m.")] = 0.05,
+    kerb: Annotated[Optional[float], typer.Option("--kerb", metavar="D", callback=non_negative_length,
+                                                  help="A kerb D m beyond the parked line, m.")] = None,
+    vehicles_dir: VehiclesDirOpt = None,
+    json: JsonOpt = False,
+) -> None:
+    """The smallest parallel-parking gap for 1, 2, ..., N moves, beside the one-move limit and the length.
+
+    One move: the fitted curves' gap_min (``park``); more: the multi-move planner, bisected to 1 mm.
+    """
+    from ffplan.manoeuvres.tight import gap_table
+
+    car = load_vehicle(vehicle, vehicles_dir)
+    rows, limit = gap_table(car, max_moves, clearance=clearance, kerb=kerb)
+    if json:
+        from ffplan.output import dumps_json
+
+        typer.echo(dumps_json({"vehicle": car.name, "clearance": clearance, "kerb": kerb, "one_move_limit": limit,
+                               "vehicle_length": car.length, "rows": rows}))
+        return
+    from ffplan.output import console, fmt, table
+
+    body = [[str(r["moves"]), fmt(r["gap_min"]), fmt(r["ratio_to_length"]), fmt(r["driven_distance"])] for r in rows]
+    console().print(table(
+        f"Smallest gaps for {car.name} (clearance {clearance:g} m)", ["moves", "gap_min [m]", "gap / length",
+                                                                      "driven [m]"], body,
+        caption=f"One-move limit (arcs of R_min) {limit:.3f} m; vehicle length {car.length:.3f} m (the limit as "
+                f"the moves grow, not attained)."))

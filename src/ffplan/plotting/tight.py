@@ -1,0 +1,76 @@
+"""Multi-move manoeuvres: every move in its own colour, numbered, with the direction of travel."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ffplan.footprint import body_points, place
+from ffplan.plotting import axes_or_new
+
+__all__ = ["plot_moves"]
+
+
+def plot_moves(plan: Any, *, title: str, ax: Any = None) -> dict[str, Any]:
+    """Draw a multi-move plan: parked cars and kerb, each move's rear-axle path and end outline, arrows.
+
+    Parameters
+    ----------
+    plan : MultiMovePlan
+    title : str
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    dict
+        The artists drawn, by role.
+    """
+    from matplotlib.patches import Rectangle
+
+    ax = axes_or_new(ax)
+    vehicle = plan.vehicle
+    drawn: dict[str, Any] = {"obstacles": [], "moves": [], "outlines": []}
+    for rect in plan.obstacles:
+        patch = Rectangle((rect.x_min, rect.y_min), rect.x_max - rect.x_min, rect.y_max - rect.y_min,
+                          facecolor="#e8e2d0" if rect.name == "kerb" else "#d9d9d9", edgecolor="dimgray",
+                          hatch="//" if rect.name == "kerb" else None, zorder=1)
+        ax.add_patch(patch)
+        if rect.name != "kerb":
+            ax.annotate(rect.name.replace("car", "car "), ((rect.x_min + rect.x_max) / 2, (rect.y_min + rect.y_max) / 2),
+                        ha="center", va="center", fontsize="small", color="dimgray", zorder=2)
+        drawn["obstacles"].append(patch)
+    colours = [f"C{i % 10}" for i in range(plan.moves)]
+    start = plan.route.legs[0]
+    sx, sy, sh = start.poses(np.array([start.shape.x_start]))
+    ax.plot(*np.vstack([place(body_points(vehicle), sx, sy, sh)[0]] * 1 + [place(body_points(vehicle), sx, sy, sh)[0][:1]]).T,
+            color="black", linewidth=1.2, zorder=3)
+    for move in range(1, plan.moves + 1):
+        legs = [leg for m, leg in zip(plan.leg_moves, plan.route.legs) if m == move]
+        colour = colours[move - 1]
+        xs, ys = [], []
+        for leg in legs:
+            x, y, _ = leg.poses(np.linspace(leg.shape.x_start, leg.shape.x_end, 60))
+            xs.append(x)
+            ys.append(y)
+        x, y = np.concatenate(xs), np.concatenate(ys)
+        gear = "forward" if legs[0].direction > 0 else "reverse"
+        drawn["moves"].append(ax.plot(x, y, color=colour, linewidth=1.8, zorder=4, label=f"move {move} ({gear})")[0])
+        mid = x.size // 2
+        j = min(mid + 1, x.size - 1)
+        ax.annotate("", (x[j], y[j]), xytext=(x[mid - 1], y[mid - 1]),
+                    arrowprops=dict(arrowstyle="-|>", color=colour, lw=1.5), zorder=5)
+        ax.annotate(str(move), (x[mid], y[mid]), textcoords="offset points", xytext=(6, 6), color=colour,
+                    fontsize="small", fontweight="bold")
+        end = legs[-1]
+        ex, ey, eh = end.poses(np.array([end.shape.x_end]))
+        corners = place(body_points(vehicle), ex, ey, eh)[0]
+        closed = np.vstack([corners, corners[:1]])
+        drawn["outlines"].append(ax.plot(closed[:, 0], closed[:, 1], color=colour, linewidth=1.0, zorder=3)[0])
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.grid(True, alpha=0.25)
+    ax.set_title(title, fontsize="medium")
+    ax.legend(fontsize="x-small", loc="best", ncol=2)
+    return drawn

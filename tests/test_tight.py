@@ -1,0 +1,166 @@
+"""Multi-move parking, checked by an independent integration of the kinematics and the tests' polygon oracle."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from ffplan.cli import app
+from ffplan.manoeuvres.one_move import one_move_gap
+from ffplan.manoeuvres.tight import plan_park_moves
+from ffplan.profiles import resolve_vehicle
+from ffplan.vehicle import Vehicle
+from oracle_parking import box_corners, convex_signed_distance
+
+runner = CliRunner()
+
+
+def _integrate(start: dict, gear: str, steer_deg: float, length: float, wheelbase: float, n: int):
+    """RK4 of ẋ = u cos θ, ẏ = u sin θ, θ̇ = u tan φ / L over the distance ``length`` (u = ±1): poses (n+1, 3)."""
+    u = 1.0 if gear == "forward" else -1.0
+    k = math.tan(math.radians(steer_deg)) / wheelbase
+    state = np.array([start["x"], start["y"], math.radians(start["heading_deg"])])
+
+    def f(s):
+        return np.array([u * math.cos(s[2]), u * math.sin(s[2]), u * k])
+
+    h = length / n
+    out = [state.copy()]
+    for _ in range(n):
+        k1 = f(state)
+        k2 = f(state + 0.5 * h * k1)
+        k3 = f(state + 0.5 * h * k2)
+        k4 = f(state + h * k3)
+        state = state + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+        out.append(state.copy())
+    return np.array(out)
+
+
+def _body(v: dict, poses: np.ndarray) -> np.ndarray:
+    ab = np.array([[v["L"] + v["TF"], -v["W"] / 2], [v["L"] + v["TF"], v["W"] / 2], [-v["TB"], v["W"] / 2],
+                   [-v["TB"], -v["W"] / 2]])
+    c, s = np.cos(poses[:, 2])[:, None], np.sin(poses[:, 2])[:, None]
+    x = poses[:, 0:1] + ab[:, 0] * c - ab[:, 1] * s
+    y = poses[:, 1:2] + ab[:, 0] * s + ab[:, 1] * c
+    return np.stack([x, y], axis=-1)
+
+
+def check_plan(answer: dict, vehicle: Vehicle, clearance: float) -> None:
+    """Every leg integrated from its start; legs join; clearance ≥ c − 1e-6 on dense poses; final pose parked."""
+    dims = {"L": vehicle.wheelbase, "TF": vehicle.front_overhang, "TB": vehicle.rear_overhang, "W": vehicle.width}
+    boxes = [box_corners(o["x_min"], o["x_max"], o["y_min"], o["y_max"]) for o in answer["obstacles"]]
+    legs = answer["legs"]
+    assert legs and answer["moves"] == legs[-1]["move"]
+    start = legs[0]["start"]
+    assert start["heading_deg"] == pytest.approx(180.0) and abs(start["y"]) < 1e-9  # from the lane pose
+    pose = None
+    gears = []
+    for leg in legs:
+        if pose is not None:  # legs join: each starts where the integration of the previous ended
+            assert leg["start"]["x"] == pytest.approx(pose[0], abs=1e-6)
+            assert leg["start"]["y"] == pytest.approx(pose[1], abs=1e-6)
+        assert abs(abs(leg["start"]["steer_deg"]) - vehicle.max_steer_deg) < 1e-9 or abs(leg["start"]["steer_deg"]) < 1e-9
+        n = max(20, int(leg["length"] / 0.002))
+        poses = _integrate(leg["start"] if pose is None else {"x": pose[0], "y": pose[1],
+                                                              "heading_deg": math.degrees(pose[2])},
+                           leg["gear"], leg["start"]["steer_deg"], leg["length"], vehicle.wheelbase, n)
+        body = _body(dims, poses)
+        for box in boxes:
+            assert float(convex_signed_distance(body, box).min()) >= clearance - 1e-6
+        pose = poses[-1]
+        gears.append((leg["move"], leg["gear"]))
+    # moves alternate gear; a move is the driving between two gear changes
+    per_move = {}
+    for move, gear in gears:
+        per_move.setdefault(move, set()).add(gear)
+    assert all(len(g) == 1 for g in per_move.values())
+    order = [per_move[m].pop() for m in sorted(per_move)]
+    assert all(a != b for a, b in zip(order, order[1:]))
+    # the integrated final pose is parallel on the parked line, within 1 cm and 0.5°
+    assert abs(pose[1] - answer["offset"]) < 0.01
+    assert abs((math.degrees(pose[2]) - 180.0 + 180.0) % 360.0 - 180.0) < 0.5
+    assert answer["final_lateral_error"] <= 0.01 and answer["final_heading_error_deg"] <= 0.5
+
+
+@pytest.mark.parametrize(("gap", "clearance", "kerb"), [(4.75, 0.05, None), (4.5, 0.05, None), (4.5, 0.0, None),
+                                                         (4.4, 0.05, 0.3)])
+def test_multi_move_park_is_sound(gap, clearance, kerb):
+    car = resolve_vehicle("car")
+    plan = plan_park_moves(car, gap, clearance=clearance, kerb=kerb)
+    assert plan.feasible, plan.reason
+    answer = plan.as_dict()
+    assert answer["moves"] >= 2
+    check_plan(answer, car, clearance)
+    # each contact is exact: some leg touches the clearance to within 1e-6 m
+    assert min(leg["clearance"] for leg in answer["legs"]) == pytest.approx(clearance, abs=1e-6)
+
+
+def test_move_count_is_monotone_in_the_gap():
+    car = resolve_vehicle("car")
+    counts = [plan_park_moves(car, g).as_dict().get("moves") or 1 for g in (5.4, 5.0, 4.7, 4.5, 4.35)]
+    assert counts == sorted(counts) and counts[0] == 1 and counts[-1] > 2
+
+
+def test_one_move_when_it_fits_and_max_moves_one_is_todays_answer():
+    car = resolve_vehicle("car")
+    assert "moves" not in plan_park_moves(car, 6.2).as_dict()
+    one = plan_park_moves(car, 4.5, max_moves=1)
+    assert not one.feasible and "moves" not in one.as_dict()
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_random_vehicles_give_sound_plans_or_reasons(seed):
+    rng = np.random.default_rng(seed)
+    v = Vehicle(name="random", wheelbase=float(rng.uniform(1.0, 3.5)), front_overhang=float(rng.uniform(0.1, 1.2)),
+                rear_overhang=float(rng.uniform(0.1, 1.4)), width=float(rng.uniform(1.0, 2.2)),
+                max_steer_deg=float(rng.uniform(25, 45)), offset=2.0)
+    parked_width = float(rng.uniform(0.8, 1.2) * v.width)
+    parked = Vehicle(name="parked", wheelbase=v.wheelbase, front_overhang=v.front_overhang,
+                     rear_overhang=v.rear_overhang, width=parked_width, max_steer_deg=40.0, offset=2.0)
+    offset = parked_width + 0.8
+    limit = float(one_move_gap(v.wheelbase, v.front_overhang, v.rear_overhang, v.width, v.max_steer, parked_width,
+                               0.05))
+    gap = 0.5 * (limit + v.length)
+    plan = plan_park_moves(v, gap, offset=offset, parked=parked, max_moves=15)
+    answer = plan.as_dict()
+    if plan.feasible and answer.get("moves"):
+        check_plan(answer, v, 0.05)
+    else:
+        assert plan.reason
+
+
+def test_cli_multi_move_json_keeps_every_key_and_adds_the_moves():
+    result = runner.invoke(app, ["park", "--gap", "4.5", "--json"])
+    assert result.exit_code == 0, result.output
+    answer = json.loads(result.stdout)
+    one = json.loads(runner.invoke(app, ["park", "--gap", "6.2", "--json"]).stdout)
+    assert set(one) <= set(answer)
+    for key in ("moves", "legs", "final_lateral_error", "final_heading_error_deg"):
+        assert key in answer
+    assert set(answer["legs"][0]) >= {"move", "gear", "shape", "length", "start", "end", "clearance", "closest"}
+
+
+def test_cli_infeasible_says_moves_tried_and_smallest_gap(tmp_path):
+    result = runner.invoke(app, ["park", "--gap", "4.4", "--max-moves", "3"])
+    assert result.exit_code == 1
+    assert "tried 3 moves" in result.stderr and "smallest gap with 3 moves" in result.stderr
+
+
+def test_cli_bad_tolerance_is_exit_2():
+    result = runner.invoke(app, ["park", "--gap", "4.5", "--tolerance", "abc"])
+    assert result.exit_code == 2 and "--tolerance" in result.stderr
+
+
+def test_cli_writes_every_move_to_csv_and_png(tmp_path):
+    csv, png = tmp_path / "p.csv", tmp_path / "p.png"
+    result = runner.invoke(app, ["park", "--gap", "4.5", "--csv", str(csv), "--png", str(png)])
+    assert result.exit_code == 0, result.output
+    text = csv.read_text().splitlines()
+    assert text[0].startswith("leg,gear,")
+    labels = {line.split(",")[0] for line in text[1:]}
+    assert {"move 1 reverse arc", "move 2 forward arc"} <= labels
+    assert png.stat().st_size > 10_000

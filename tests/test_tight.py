@@ -127,10 +127,9 @@ def test_random_vehicles_give_sound_plans_or_reasons(seed):
     gap = 0.5 * (limit + v.length)
     plan = plan_park_moves(v, gap, offset=offset, parked=parked, max_moves=15)
     answer = plan.as_dict()
-    if plan.feasible and answer.get("moves"):
-        check_plan(answer, v, 0.05)
-    else:
-        assert plan.reason
+    assert plan.feasible, plan.reason  # halfway between the one-move limit and the length: a few moves do
+    assert answer["moves"] >= 2
+    check_plan(answer, v, 0.05)
 
 
 def test_cli_multi_move_json_keeps_every_key_and_adds_the_moves():

@@ -293,6 +293,8 @@ def _finish(scene: _Scene, pose, offset: float, move: int) -> list[Motion] | Non
     reach, _ = scene.contact(pose, 1, 1, max(R * (_MAX_HEADING - h), 0.0))
     top = h + reach / R
     def attempt(theta: float) -> list[tuple[int, int, float]] | None | bool:
+        if theta < 1e-9:
+            return None
         rise = R * (math.cos(h) - math.cos(theta)) + R * (1.0 - math.cos(theta))
         straight = (offset - y - rise) / math.sin(theta)
         if straight < 0.0:

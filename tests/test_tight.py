@@ -163,3 +163,33 @@ def test_cli_writes_every_move_to_csv_and_png(tmp_path):
     labels = {line.split(",")[0] for line in text[1:]}
     assert {"move 1 reverse arc", "move 2 forward arc"} <= labels
     assert png.stat().st_size > 10_000
+
+
+@pytest.mark.parametrize("gap", [4.7, 4.45])
+def test_moveoff_is_the_park_reversed_in_time(gap):
+    from ffplan.manoeuvres.tight import plan_escape, plan_moveoff_moves
+
+    car = resolve_vehicle("car")
+    park = plan_park_moves(car, gap).as_dict()
+    at = plan_escape(car, gap, offset=car.offset, clearance=0.05).car1_at
+    ahead = at - car.wheelbase - car.front_overhang
+    behind = gap - at - car.rear_overhang
+    off = plan_moveoff_moves(car, space_ahead=ahead, space_behind=behind)
+    assert off.feasible, off.reason
+    out = off.as_dict()
+    assert out["moves"] == park["moves"]
+    for a, b in zip(park["legs"], reversed(out["legs"])):
+        assert a["length"] == pytest.approx(b["length"], abs=1e-9)
+        assert a["gear"] != b["gear"]  # driven backwards in the other gear ...
+        assert a["start"]["steer_deg"] == pytest.approx(b["start"]["steer_deg"], abs=1e-9)  # ... at the same steering
+        assert a["move"] == park["moves"] + 1 - b["move"]
+    # one move less space is not enough for one move: the one-move answer reports why
+    assert not plan_moveoff_moves(car, space_ahead=ahead, space_behind=behind, max_moves=1).feasible
+
+
+def test_cli_moveoff_multi_move_exit_codes():
+    ok = runner.invoke(app, ["moveoff", "--space-ahead", "0.4", "--space-behind", "0.4", "--json"])
+    assert ok.exit_code == 0, ok.output
+    assert json.loads(ok.stdout)["moves"] >= 2
+    stuck = runner.invoke(app, ["moveoff", "--space-ahead", "0.1", "--space-behind", "0.1", "--max-moves", "2"])
+    assert stuck.exit_code == 1 and "within 2 moves" in stuck.stderr

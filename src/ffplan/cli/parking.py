@@ -270,18 +270,26 @@ def moveoff(
     trajectory: TrajectoryOpt = None,
     vehicles_dir: VehiclesDirOpt = None,
     json: JsonOpt = False,
+    max_moves: Annotated[int, typer.Option("--max-moves", min=1, max=99, metavar="N",
+                                           help="Most moves allowed with a car behind (--space-behind); 1: one move only.")] = 15,
+    tolerance: Annotated[Optional[str], typer.Option("--tolerance", metavar="LAT,DEG",
+                                                     help="Largest final lateral error (m) and heading error (°) of a multi-move exit (default 0.01,0.5).")] = None,
 ) -> None:
     """Moving off forwards from behind a parked car (paper Fig. 12): the space ahead it needs (Δx3_min, eq. 32).
+
+    With a car behind and too little space for one move, the fewest moves (the park reversed in time).
 
     The same exact footprint analysis as ``park``, run forwards out of the
     space. Frame: origin at the rear axle at the start, x forwards, y towards
     the road. Exit 0 feasible, 1 infeasible, 2 bad input.
     """
-    from ffplan.manoeuvres.parking import plan_moveoff
+    from ffplan.cli.tight import parse_tolerance
+    from ffplan.manoeuvres.tight import plan_moveoff_moves
 
     car, parked, offset = _vehicles(vehicle, parked_vehicle, vehicles_dir, offset, max_steer)
-    plan = plan_moveoff(car, space_ahead=space_ahead, space_behind=space_behind, curve=curve.value, offset=offset,
-                        length=length, clearance=clearance, kerb=kerb, parked=parked)
+    plan = plan_moveoff_moves(car, space_ahead=space_ahead, space_behind=space_behind, curve=curve.value,
+                              offset=offset, length=length, clearance=clearance, kerb=kerb, parked=parked,
+                              max_moves=max_moves, tolerance=parse_tolerance(tolerance))
     motion = motion_report(plan.route, car, speed, accel, steer_rate, trajectory)
     verdict = "feasible" if plan.feasible else "INFEASIBLE"
     ahead = f"{space_ahead:.2f} m ahead" if space_ahead is not None else f"needs {plan.chosen.exit_gap_min:.2f} m ahead"
@@ -309,6 +317,10 @@ def moveoff(
             ["road sweep / kerb swing", f"{plan.chosen.road_sweep:.3f} / {plan.chosen.kerb_swing:.3f} m"],
         ]
         out.print(table("Plan", [("", "left"), ("", "left")], rows, show_header=False))
+        if getattr(plan, "multi", None) is not None:
+            from ffplan.cli.tight import moves_table
+
+            out.print(moves_table(plan.multi))
         out.print(_limits_table(plan, "moving off"))
         out.print(motion_table(motion, "Trajectory (eq. 7)"))
     _exit_if_infeasible(plan)

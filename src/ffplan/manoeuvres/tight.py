@@ -329,7 +329,8 @@ def _finish(scene: _Scene, pose, offset: float, move: int) -> list[Motion] | Non
 
 
 def plan_escape(vehicle: Vehicle, gap: float, *, offset: float, clearance: float = 0.05, kerb: float | None = None,
-                parked: Vehicle | None = None, max_moves: int = DEFAULT_MAX_MOVES) -> Escape:
+                parked: Vehicle | None = None, max_moves: int = DEFAULT_MAX_MOVES,
+                car1_at: float | None = None) -> Escape:
     """Leave the parked pose forwards into the lane at ``offset`` in the fewest moves (see the module docstring).
 
     Both openings are tried (reverse first from the front c from car 1; forward first from the rear c from
@@ -339,8 +340,12 @@ def plan_escape(vehicle: Vehicle, gap: float, *, offset: float, clearance: float
     front = vehicle.wheelbase + vehicle.front_overhang
     best: Escape | None = None
     tried = []
+    given = car1_at
     for first in (1, -1):
-        car1_at = (gap - vehicle.rear_overhang - clearance) if first > 0 else front + clearance
+        if given is not None:
+            car1_at = given
+        else:
+            car1_at = (gap - vehicle.rear_overhang - clearance) if first > 0 else front + clearance
         if car1_at < front + clearance - 1e-12 or gap - car1_at < vehicle.rear_overhang + clearance - 1e-12:
             tried.append(Escape(False, 0, car1_at, reason="the vehicle does not fit in the gap"))
             continue
@@ -527,13 +532,14 @@ def build_plan(vehicle: Vehicle, parked: Vehicle, escape: Escape, *, gap: float,
         frame = _Frame(0.0, 0.0, half_turn=False)
     items = escape_legs(vehicle, escape, frame, reverse_in_time=reverse_in_time)
     obstacles = []
+    names = {"car1": "car_ahead", "car2": "car_behind"} if scene == "moveoff" else {}
     for name, box in _boxes(vehicle, parked, gap, escape.car1_at, kerb, far=20.0).items():
         corners = [frame((box[0], box[2], 0.0)), frame((box[1], box[3], 0.0))]
         xs, ys = sorted([corners[0][0], corners[1][0]]), sorted([corners[0][1], corners[1][1]])
         if name == "kerb":
             top = ys[0] if scene == "park" else ys[1]
             ys = [top, top + 0.3] if scene == "park" else [top - 0.3, top]
-        obstacles.append(Rect(name, xs[0], xs[1], ys[0], ys[1]))
+        obstacles.append(Rect(names.get(name, name), xs[0], xs[1], ys[0], ys[1]))
     obstacles = tuple(obstacles)
     info = []
     for move, leg in items:
@@ -724,3 +730,76 @@ def gap_table(vehicle: Vehicle, max_moves: int, *, clearance: float = 0.05, kerb
                      "driven_distance": escape.driven if escape.feasible else float(one.route.length)})
         high = g
     return rows, limit
+
+
+def plan_moveoff_moves(vehicle: Vehicle, *, space_ahead: float | None = None, space_behind: float | None = None,
+                       max_moves: int = DEFAULT_MAX_MOVES, tolerance: tuple[float, float] = (0.01, 0.5), **options):
+    """``moveoff``: today's one-move answer when it fits (or ``max_moves`` is 1, or no car behind), else
+    the fewest moves leaving forwards between the car ahead and the car behind — the park reversed in time.
+
+    The parked pose is fixed by the spaces: the car ahead (car 1) starts ``space_ahead`` beyond the front,
+    the car behind (car 2) ends ``space_behind`` behind the rear bumper.
+    """
+    from ffplan.errors import FieldError
+    from ffplan.manoeuvres.parking import Clearances, plan_moveoff
+
+    if int(max_moves) != max_moves or max_moves < 1:
+        raise FieldError("max_moves", f"must be a whole number of moves >= 1, got {max_moves!r}")
+    one = plan_moveoff(vehicle, space_ahead=space_ahead, space_behind=space_behind, **options)
+    if one.feasible or max_moves == 1 or space_ahead is None or space_behind is None \
+            or options.get("length") is not None or "space" not in one.reason:
+        return one
+    parked = options.get("parked") or vehicle
+    offset, clearance, kerb = one.offset, one.clearance, options.get("kerb")
+    if offset - parked.width < clearance - 1e-9:
+        return one
+    car1_at = vehicle.wheelbase + vehicle.front_overhang + space_ahead
+    gap = car1_at + vehicle.rear_overhang + space_behind
+    escape = plan_escape(vehicle, gap, offset=offset, clearance=clearance, kerb=kerb, parked=parked,
+                         max_moves=max_moves, car1_at=car1_at)
+    values = dict(one.values)
+    if not escape.feasible:
+        values["reason"] = (f"no way out within {max_moves} moves (tried 1 to {max_moves} moves; "
+                            f"{space_ahead:.3f} m ahead and {space_behind:.3f} m behind)")
+        return MultiMoveOffPlan(one.vehicle, one.parked, values, one.limits, one.route, one.obstacles,
+                                one.clearances, multi=None, max_moves=max_moves)
+    multi = build_plan(vehicle, parked, escape, gap=gap, offset=offset, clearance=clearance, kerb=kerb,
+                       reverse_in_time=False, scene="moveoff")
+    ok = multi.final_lateral_error <= tolerance[0] and multi.final_heading_error_deg <= tolerance[1]
+    by_name = {r.name: _leg_min(vehicle, multi, r) for r in multi.obstacles}
+    values.update(
+        feasible=ok,
+        reason=(f"{multi.moves} moves at full lock ({len(multi.legs_info)} legs, {multi.driven_distance:.2f} m driven)"
+                if ok else "the final pose misses the lane line by more than the tolerance"),
+        clearance_ahead=by_name.get("car_ahead"),
+        clearance_behind=by_name.get("car_behind"),
+        clearance_kerb=by_name.get("kerb", values.get("clearance_kerb")),
+    )
+    return MultiMoveOffPlan(one.vehicle, one.parked, values, one.limits, multi.route, multi.obstacles,
+                            Clearances(by_name, min(by_name, key=by_name.get), None), multi=multi,
+                            max_moves=max_moves)
+
+
+def _multi_moveoff_class():
+    from ffplan.manoeuvres.parking import MoveOffPlan
+
+    @dataclass(frozen=True)
+    class MultiMoveOffPlan(MoveOffPlan):
+        """A move-off in several moves: every key of the one-move answer, and the moves and legs."""
+
+        multi: MultiMovePlan | None = None
+        max_moves: int = DEFAULT_MAX_MOVES
+
+        def as_dict(self) -> dict[str, object]:
+            out = super().as_dict()
+            if self.multi is not None:
+                out.update(self.multi.as_dict())
+            else:
+                out.update(moves=None, legs=[], final_lateral_error=None, final_heading_error_deg=None)
+            out["max_moves"] = self.max_moves
+            return out
+
+    return MultiMoveOffPlan
+
+
+MultiMoveOffPlan = _multi_moveoff_class()

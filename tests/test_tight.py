@@ -193,3 +193,28 @@ def test_cli_moveoff_multi_move_exit_codes():
     assert json.loads(ok.stdout)["moves"] >= 2
     stuck = runner.invoke(app, ["moveoff", "--space-ahead", "0.1", "--space-behind", "0.1", "--max-moves", "2"])
     assert stuck.exit_code == 1 and "within 2 moves" in stuck.stderr
+
+
+def test_gaps_agree_with_park():
+    from ffplan.manoeuvres.tight import gap_table
+
+    car = resolve_vehicle("car")
+    rows, limit = gap_table(car, 3)
+    gaps = [r["gap_min"] for r in rows]
+    assert gaps == sorted(gaps, reverse=True)  # monotone: more moves never need a longer gap
+    assert rows[0]["gap_min"] == pytest.approx(plan_park_moves(car, 10.0).values["gap_min"])
+    assert car.length < rows[-1]["gap_min"] < limit < rows[0]["gap_min"]
+    for row in rows[1:]:
+        n, g = row["moves"], row["gap_min"]
+        above = plan_park_moves(car, g + 0.01, max_moves=n)
+        assert above.feasible and above.as_dict()["moves"] <= n
+        assert not plan_park_moves(car, g - 0.01, max_moves=n - 1).feasible
+
+
+def test_cli_gaps_json_keys():
+    result = runner.invoke(app, ["gaps", "--max-moves", "2", "--json"])
+    assert result.exit_code == 0, result.output
+    answer = json.loads(result.stdout)
+    assert [r["moves"] for r in answer["rows"]] == [1, 2]
+    assert set(answer["rows"][0]) == {"moves", "gap_min", "ratio_to_length", "driven_distance"}
+    assert answer["one_move_limit"] == pytest.approx(5.166065757477247)

@@ -155,6 +155,8 @@ def _window(plan: Any) -> str:
 
 def _park_title(plan: Any) -> str:
     verdict = "feasible" if plan.feasible else "INFEASIBLE"
+    if getattr(plan, "multi", None) is not None:
+        return f"{plan.vehicle.name} parks into a {plan.gap:.2f} m gap in {plan.multi.moves} moves — {verdict}"
     return (f"{plan.vehicle.name} parks into a {plan.gap:.2f} m gap: {plan.curve.name}, X = {plan.length:.2f} m, "
             f"start Δx1 = {plan.start_offset:.2f} m — {verdict}")
 

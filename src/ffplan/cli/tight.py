@@ -80,3 +80,67 @@ def gaps(
                                                                       "driven [m]"], body,
         caption=f"One-move limit (arcs of R_min) {limit:.3f} m; vehicle length {car.length:.3f} m (the limit as "
                 f"the moves grow, not attained)."))
+
+
+@app.command(epilog="Example: ffplan turn --vehicle car --road-width 6 --png turn.png")
+def turn(
+    road_width: Annotated[float, typer.Option("--road-width", metavar="W", help="Kerb to kerb, m.")],
+    vehicle: VehicleOpt = "car",
+    max_moves: Annotated[int, typer.Option("--max-moves", min=1, max=99, metavar="N",
+                                           help="Most moves allowed.")] = 15,
+    clearance: Annotated[float, typer.Option("--clearance", metavar="C", callback=non_negative_length,
+                                             help="Clearance kept to both kerbs by the whole footprint, m.")] = 0.0,
+    csv: Annotated[Optional[Path], typer.Option("--csv", metavar="FILE", help="Write every move's samples as CSV.")] = None,
+    png: Annotated[Optional[Path], typer.Option("--png", metavar="FILE", help="Draw the moves.")] = None,
+    vehicles_dir: VehiclesDirOpt = None,
+    json: JsonOpt = False,
+) -> None:
+    """Turn round (heading +180°) between two kerbs: a U-turn where it fits, else three or more moves at full lock.
+
+    Exit 0 feasible, 1 infeasible (the reason says how many moves were tried), 2 bad input.
+    """
+    import sys
+
+    from ffplan.errors import EXIT_INFEASIBLE
+    from ffplan.manoeuvres.turn import plan_turn
+
+    if not (math.isfinite(road_width) and road_width > 0):
+        raise typer.BadParameter(f"must be a positive number of metres, got {road_width!r}", param_hint="'--road-width'")
+    car = load_vehicle(vehicle, vehicles_dir)
+    plan = plan_turn(car, road_width, clearance=clearance, max_moves=max_moves)
+    if plan.feasible and csv is not None:
+        from ffplan.output import route_columns, write_csv
+
+        write_csv(route_columns(plan.route, car, 0.05), csv)
+    if plan.feasible and png is not None:
+        from ffplan import plotting
+        from ffplan.plotting.tight import plot_moves
+
+        figure = plotting.new_figure(8.0, 6.0)
+        plot_moves(plan, title=f"{car.name} turns round in a {road_width:.2f} m road: {plan.moves} moves",
+                   ax=figure.gca())
+        plotting.save_figure(figure, png)
+    if json:
+        from ffplan.output import dumps_json
+
+        typer.echo(dumps_json(plan.as_dict()))
+    else:
+        from ffplan.output import console
+
+        out = console()
+        out.print(("[bold green]feasible[/]" if plan.feasible else "[bold red]infeasible[/]") + f": {plan.reason}")
+        if plan.feasible:
+            out.print(moves_table_turn(plan))
+    if not plan.feasible:
+        sys.stderr.write(f"ffplan: infeasible: {plan.reason}\n")
+        raise typer.Exit(EXIT_INFEASIBLE)
+
+
+def moves_table_turn(plan: Any):
+    from ffplan.output import fmt, table
+
+    rows = [[str(leg["move"]), leg["gear"], leg["shape"], fmt(leg["length"]), f"{leg['start']['steer_deg']:+.1f}",
+             str(leg["closest"]).replace("_", " "), fmt(leg["clearance"])] for leg in plan.legs_info]
+    return table(f"Moves ({plan.moves}; final heading off by {plan.final_heading_error_deg:.3f}°)",
+                 ["move", ("gear", "left"), ("shape", "left"), "length [m]", "steer [°]", ("closest", "left"),
+                  "clearance [m]"], rows)

@@ -197,7 +197,7 @@ class _Scene:
             lo_i = None
             if end > 1:
                 value, at = self.refined_minimum(name, pose, gear, k, t[:end], values[:end], c + _SAMPLE_MOVE)
-                if value < c and at > 0.0:
+                if value < c - 1e-10 and at > 1e-9:
                     lo_i = (float(t[max(int(np.searchsorted(t, at)) - 1, 0)]), at)
             if lo_i is None and not below.size:
                 continue

@@ -1,0 +1,156 @@
+"""Turning round between two kerbs: a U-turn in one move where it fits, else three or more moves.
+
+Frame: the near kerb is the line y = 0 (the vehicle's right), the far kerb y = road_width; the
+vehicle starts at x = 0 with heading 0, parallel to the near kerb and as close to it as the first
+arc allows: turning left at full lock the rear kerb-side corner swings out by
+√(TB² + (R + W/2)²) − (R + W/2), so the right side starts that much beyond the clearance c.
+Every move is at full lock (R = L / tan φmax): forwards to the left until the body comes within c
+of the far kerb, in reverse to the right (the heading still grows) until within c of the near kerb,
+and so on until the heading reaches π (the turn is complete: parallel to the kerbs, facing back).
+Contacts are exact first contacts of the whole body rectangle (see :mod:`ffplan.manoeuvres.tight`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ffplan.footprint import Rect
+from ffplan.manoeuvres.tight import (
+    DEFAULT_MAX_MOVES,
+    Escape,
+    Motion,
+    _advance,
+    _Frame,
+    _leg_clearance,
+    _pose_dict,
+    _Scene,
+    escape_legs,
+)
+from ffplan.route import Route
+from ffplan.vehicle import Vehicle
+
+__all__ = ["TurnPlan", "plan_turn", "smallest_road"]
+
+_FAR = 1.0e4
+
+
+@dataclass(frozen=True)
+class TurnPlan:
+    """A turn: feasible or why not, the moves and legs (scene frame above), obstacles (the kerbs)."""
+
+    vehicle: Vehicle
+    feasible: bool
+    reason: str
+    road_width: float
+    clearance: float
+    moves: int
+    route: Route | None
+    leg_moves: tuple[int, ...]
+    obstacles: tuple[Rect, ...]
+    legs_info: tuple[dict[str, object], ...]
+    final_heading_error_deg: float | None
+    driven_distance: float | None
+
+    def as_dict(self) -> dict[str, object]:
+        worst = min((leg["clearance"] for leg in self.legs_info), default=None)
+        return {"feasible": self.feasible, "reason": self.reason, "vehicle": self.vehicle.name,
+                "road_width": self.road_width, "clearance": self.clearance, "moves": self.moves,
+                "legs": list(self.legs_info), "min_clearance": worst,
+                "final_heading_error_deg": self.final_heading_error_deg, "driven_distance": self.driven_distance,
+                "obstacles": [r.as_dict() for r in self.obstacles]}
+
+
+def _turn_escape(vehicle: Vehicle, road_width: float, clearance: float, max_moves: int) -> Escape:
+    half = 0.5 * vehicle.width
+    boxes = {"near_kerb": (-_FAR, _FAR, -_FAR, 0.0), "far_kerb": (-_FAR, _FAR, road_width, road_width + _FAR)}
+    scene = _Scene(vehicle, boxes, clearance)
+    R = vehicle.r_min
+    # the start: parallel to the near kerb, as close as the first arc's rear swing allows (its closest
+    # approach to the near kerb is then exactly c)
+    swing = math.hypot(vehicle.rear_overhang, R + half) - (R + half)
+    pose = (0.0, half + clearance + swing, 0.0)
+    motions: list[Motion] = []
+    contacts: list[str | None] = []
+    gear = 1
+    for move in range(1, max_moves + 1):
+        room = R * (math.pi - pose[2])
+        t, name = scene.contact(pose, gear, gear, room)
+        if t < 1e-4:
+            return Escape(False, move, 0.0, motions, contacts, reason=f"stuck after {move - 1} moves")
+        motions.append(Motion(gear, gear, t, move))
+        contacts.append(name)
+        x, y, h = _advance(pose, gear, gear / R, t)
+        pose = (float(x), float(y), float(h))
+        if name is None:  # reached heading π without contact
+            return Escape(True, move, 0.0, motions, contacts)
+        gear = -gear
+    return Escape(False, max_moves, 0.0, motions, contacts, reason=f"not turned round within {max_moves} moves")
+
+
+def start_side(vehicle: Vehicle, clearance: float) -> float:
+    """y of the rear-axle midpoint at the start (see the module docstring), m."""
+    R, half = vehicle.r_min, 0.5 * vehicle.width
+    return half + clearance + math.hypot(vehicle.rear_overhang, R + half) - (R + half)
+
+
+def plan_turn(vehicle: Vehicle, road_width: float, *, clearance: float = 0.0,
+              max_moves: int = DEFAULT_MAX_MOVES) -> TurnPlan:
+    """Turn round (heading +180°) between two kerbs ``road_width`` apart in the fewest moves (module docstring).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+    road_width : float
+        Kerb to kerb, m.
+    clearance : float
+        Kept to both kerbs by the whole footprint, m.
+    max_moves : int
+    """
+    from ffplan.errors import FieldError
+
+    if not math.isfinite(road_width) or road_width <= 0:
+        raise FieldError("road_width", f"must be a positive number of metres, got {road_width!r}")
+    if int(max_moves) != max_moves or max_moves < 1:
+        raise FieldError("max_moves", f"must be a whole number of moves >= 1, got {max_moves!r}")
+    span = (-vehicle.length - 1.0, 2.0 * vehicle.r_min + vehicle.length + 1.0)  # drawn; the planner's kerbs are endless
+    obstacles = (Rect("near_kerb", *span, -0.3, 0.0), Rect("far_kerb", *span, road_width, road_width + 0.3))
+    if road_width < vehicle.width + 2 * clearance:
+        return TurnPlan(vehicle, False, f"the road ({road_width:.3f} m) is narrower than the vehicle and its "
+                        f"clearances ({vehicle.width + 2 * clearance:.3f} m)", road_width, clearance, 0, None, (),
+                        obstacles, (), None, None)
+    escape = _turn_escape(vehicle, road_width, clearance, max_moves)
+    if not escape.feasible:
+        return TurnPlan(vehicle, False, f"{escape.reason} in a {road_width:.3f} m road (tried {max_moves} moves)",
+                        road_width, clearance, escape.moves, None, (), obstacles, (), None, None)
+    items = escape_legs(vehicle, escape, _Frame(0.0, start_side(vehicle, clearance), half_turn=False),
+                        reverse_in_time=False)
+    info = []
+    for move, leg in items:
+        s = leg.sample(vehicle.wheelbase, count=2)
+        value, name = _leg_clearance(vehicle, leg, obstacles, clearance)
+        start, end = leg.start_pose, leg.end_pose
+        info.append({"move": move, "gear": "forward" if leg.direction > 0 else "reverse", "shape": "arc",
+                     "length": leg.arc_length(), "start": _pose_dict((start.x, start.y, start.heading), float(s.steer[0])),
+                     "end": _pose_dict((end.x, end.y, end.heading), float(s.steer[-1])), "clearance": value,
+                     "closest": name})
+    route = Route([leg for _, leg in items])
+    heading_error = abs((math.degrees(route.end_pose.heading) - 180.0 + 180.0) % 360.0 - 180.0)
+    kind = "U-turn" if escape.moves == 1 else f"{escape.moves}-point turn" if escape.moves == 3 else f"{escape.moves} moves"
+    return TurnPlan(vehicle, True, f"{kind} at full lock in a {road_width:.3f} m road", road_width, clearance,
+                    escape.moves, route, tuple(m for m, _ in items), obstacles, tuple(info), heading_error,
+                    route.length)
+
+
+def smallest_road(vehicle: Vehicle, moves: int, *, clearance: float = 0.0, tol: float = 1e-3) -> float:
+    """The narrowest road the turn fits in with at most ``moves`` moves (bisection to ``tol``), m."""
+    lo, hi = vehicle.width + 2 * clearance, 2.0 * (vehicle.r_min + vehicle.length + clearance) + vehicle.width
+    if not plan_turn(vehicle, hi, clearance=clearance, max_moves=moves).feasible:
+        return math.inf
+    while hi - lo > tol:
+        mid = 0.5 * (lo + hi)
+        if plan_turn(vehicle, mid, clearance=clearance, max_moves=moves).feasible:
+            hi = mid
+        else:
+            lo = mid
+    return hi

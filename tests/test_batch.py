@@ -615,7 +615,7 @@ def test_a_park_row_is_the_park_commands_json(ffplan, tmp_path, options):
     _van(tmp_path / "profiles")
     row = _batch_row(ffplan, tmp_path, {"command": "park", **options})
     args = [f"--{k.replace('_', '-')}={v}" for k, v in options.items()]
-    single = ffplan("park", *args, "--json")
+    single = ffplan("park", *args, "--max-moves=1", "--json")  # batch park rows are the one-move park
     assert single.code in (0, 1)
     expected = json.loads(single.out)
     assert row["status"] == ("ok" if expected["feasible"] else "infeasible")

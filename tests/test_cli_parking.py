@@ -57,21 +57,21 @@ def test_park_trajectory_file_is_driven_in_reverse(ffplan, tmp_path):
 
 def test_park_too_short_is_an_answer_with_exit_1_and_numbers(ffplan):
     need = plan_park(resolve_vehicle("car"), 50.0).chosen.gap_min
-    run = ffplan("park", "--gap", "4.9")
+    run = ffplan("park", "--gap", "4.9", "--max-moves", "1")
     assert run.code == 1
     reason = f"gap 4.90 m is {need - 4.9:.2f} m short of the {need:.2f} m the cosine curve needs"
     assert reason in run.out
     assert run.err_lines == [f"ffplan: infeasible: {reason}"]
     assert "Trajectory (eq. 7)" in run.out
     assert "Traceback" not in run.err
-    data = json.loads(ffplan("park", "--gap", "4.9", "--json").out)
+    data = json.loads(ffplan("park", "--gap", "4.9", "--max-moves", "1", "--json").out)
     assert data["feasible"] is False and "short" in data["reason"]
 
 
 def test_park_threshold_through_the_cli(ffplan):
     need = plan_park(resolve_vehicle("car"), 50.0, clearance=0.1).chosen.gap_min
-    assert ffplan("park", "--gap", f"{need - 0.01:.4f}", "--clearance", "0.1", "--json").code == 1
-    assert ffplan("park", "--gap", f"{need + 0.01:.4f}", "--clearance", "0.1", "--json").code == 0
+    assert ffplan("park", "--gap", f"{need - 0.01:.4f}", "--clearance", "0.1", "--max-moves", "1", "--json").code == 1
+    assert ffplan("park", "--gap", f"{need + 0.01:.4f}", "--clearance", "0.1", "--max-moves", "1", "--json").code == 0
 
 
 def test_park_options_reach_the_plan(ffplan):
@@ -108,7 +108,7 @@ def test_park_csv_has_the_six_traced_points_in_the_scene_frame(ffplan, tmp_path)
 def test_park_png_feasible_and_infeasible(ffplan_sub, tmp_path):
     for gap, code in (("6.2", 0), ("4.5", 1)):
         out = tmp_path / f"park-{gap}.png"
-        run = ffplan_sub("park", "--gap", gap, "--kerb", "0.3", "--png", str(out))
+        run = ffplan_sub("park", "--gap", gap, "--kerb", "0.3", "--max-moves", "1", "--png", str(out))
         assert run.code == code, run.err
         assert out.read_bytes()[:4] == b"\x89PNG" and out.stat().st_size > 20_000
 

@@ -157,7 +157,8 @@ def test_the_steering_at_x_min_is_the_limit():
 
 PLANS = [
     ("park", dict(gap=6.2), "ParkPlan(car, gap 6.20 m: feasible, cosine X 5.82 m, start 0.89 m)"),
-    ("park", dict(gap=5.0), "ParkPlan(car, gap 5.00 m: infeasible: gap 5.00 m is 0.37 m short"),
+    ("park", dict(gap=5.0, max_moves=1), "ParkPlan(car, gap 5.00 m: infeasible: gap 5.00 m is 0.37 m short"),
+    ("park", dict(gap=5.0), "ParkPlan(car, gap 5.00 m: feasible in 2 moves"),
     ("moveoff", dict(), "MoveOffPlan(car: feasible, quintic X 5.94 m, needs 1.68 m ahead)"),
     ("moveoff", dict(space_ahead=0.5), "MoveOffPlan(car, 0.50 m ahead: infeasible: space ahead 0.50 m"),
     ("lanechange", dict(speed=20), "LaneChangePlan(car at 20 m/s, lane 3.50 m: feasible, quintic X 63.47 m"),

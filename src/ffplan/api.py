@@ -131,7 +131,9 @@ def park(vehicle: VehicleLike = defaults.VEHICLE, *, gap: float, curve: str = de
          clearance: float = defaults.CLEARANCE, kerb: float | None = None, start: float | None = None,
          offset: float | None = None, length: float | None = None, parked_vehicle: VehicleLike | None = None,
          max_steer_deg: float | None = None, speed: float = defaults.SPEED, accel: float | None = defaults.ACCEL,
-         steer_rate_deg_s: float | None = defaults.STEER_RATE_DEG_S, vehicles_dir: Path | str | None = None):
+         steer_rate_deg_s: float | None = defaults.STEER_RATE_DEG_S, vehicles_dir: Path | str | None = None,
+         max_moves: int = defaults.MAX_MOVES, tolerance: tuple[float, float] = defaults.TOLERANCE,
+         max_steer_gradient_deg_m: float | None = None):
     """Reverse parking into ``gap`` between two parked cars (paper §4.3, Fig. 8): ``ffplan park``.
 
     Parameters
@@ -155,6 +157,14 @@ def park(vehicle: VehicleLike = defaults.VEHICLE, *, gap: float, curve: str = de
         Replaces the vehicle's steering limit, degrees.
     speed, accel, steer_rate_deg_s : float
         The trajectory's limits, m/s, m/s², deg/s (inf: none).
+    max_moves : int
+        The most moves allowed (1: one reverse move only); with more, a gap too short for one move is
+        parked in the fewest moves that fit (issue 8).
+    tolerance : (float, float)
+        Largest final lateral error (m) and heading error (degrees) of a multi-move park.
+    max_steer_gradient_deg_m : float, optional
+        σ, the bound on |dφ/ds| that the ``fitted`` curve is fitted to, °/m (default: the steering-rate
+        limit over the speed limit; inf: none).
 
     Returns
     -------
@@ -166,15 +176,21 @@ def park(vehicle: VehicleLike = defaults.VEHICLE, *, gap: float, curve: str = de
     >>> plan = park("car", gap=6.2)
     >>> plan
     ParkPlan(car, gap 6.20 m: feasible, cosine X 5.82 m, start 0.89 m)
-    >>> park("car", gap=5.0).reason
+    >>> park("car", gap=5.0, max_moves=1).reason
     'gap 5.00 m is 0.37 m short of the 5.37 m the cosine curve needs'
+    >>> park("car", gap=4.5).moves
+    4
     """
-    from ffplan.manoeuvres.parking import plan_park
+    import math
+
+    from ffplan.manoeuvres.tight import plan_park_moves
 
     car = _vehicle(vehicle, vehicles_dir, max_steer_deg)
     parked = None if parked_vehicle is None else _vehicle(parked_vehicle, vehicles_dir)
-    return plan_park(car, gap, curve=curve, offset=offset, start=start, length=length, clearance=clearance,
-                     kerb=kerb, parked=parked).with_motion(speed, accel, steer_rate_deg_s)
+    sigma = None if max_steer_gradient_deg_m is None else math.radians(max_steer_gradient_deg_m)
+    return plan_park_moves(car, gap, max_moves=max_moves, tolerance=tolerance, curve=curve, offset=offset,
+                           start=start, length=length, clearance=clearance, kerb=kerb, parked=parked,
+                           max_steer_gradient=sigma).with_motion(speed, accel, steer_rate_deg_s)
 
 
 def moveoff(vehicle: VehicleLike = defaults.VEHICLE, *, space_ahead: float | None = None,
@@ -182,11 +198,14 @@ def moveoff(vehicle: VehicleLike = defaults.VEHICLE, *, space_ahead: float | Non
             clearance: float = defaults.CLEARANCE, kerb: float | None = None, offset: float | None = None,
             length: float | None = None, parked_vehicle: VehicleLike | None = None,
             max_steer_deg: float | None = None, speed: float = defaults.SPEED, accel: float | None = defaults.ACCEL,
-            steer_rate_deg_s: float | None = defaults.STEER_RATE_DEG_S, vehicles_dir: Path | str | None = None):
+            steer_rate_deg_s: float | None = defaults.STEER_RATE_DEG_S, vehicles_dir: Path | str | None = None,
+            max_moves: int = defaults.MAX_MOVES, tolerance: tuple[float, float] = defaults.TOLERANCE,
+            max_steer_gradient_deg_m: float | None = None):
     """Moving off forwards from behind a parked car (paper Fig. 12, eq. 32): ``ffplan moveoff``.
 
     Without ``space_ahead`` the answer is the space needed (``exit_gap_min``, m);
-    ``space_behind`` places a car behind. Other parameters as :func:`park`.
+    ``space_behind`` places a car behind; with both and a space too short for one move, the exit takes
+    the fewest moves up to ``max_moves`` (the park reversed in time). Other parameters as :func:`park`.
 
     Examples
     --------
@@ -194,13 +213,17 @@ def moveoff(vehicle: VehicleLike = defaults.VEHICLE, *, space_ahead: float | Non
     >>> round(plan.as_dict()["exit_gap_min"], 3)
     1.682
     """
-    from ffplan.manoeuvres.parking import plan_moveoff
+    import math
+
+    from ffplan.manoeuvres.tight import plan_moveoff_moves
 
     car = _vehicle(vehicle, vehicles_dir, max_steer_deg)
     parked = None if parked_vehicle is None else _vehicle(parked_vehicle, vehicles_dir)
-    return plan_moveoff(car, space_ahead=space_ahead, space_behind=space_behind, curve=curve, offset=offset,
-                        length=length, clearance=clearance, kerb=kerb,
-                        parked=parked).with_motion(speed, accel, steer_rate_deg_s)
+    sigma = None if max_steer_gradient_deg_m is None else math.radians(max_steer_gradient_deg_m)
+    return plan_moveoff_moves(car, space_ahead=space_ahead, space_behind=space_behind, max_moves=max_moves,
+                              tolerance=tolerance, curve=curve, offset=offset, length=length, clearance=clearance,
+                              kerb=kerb, parked=parked, max_steer_gradient=sigma).with_motion(speed, accel,
+                                                                                             steer_rate_deg_s)
 
 
 def lanechange(vehicle: VehicleLike = defaults.VEHICLE, *, speed: float, lane_width: float = defaults.LANE_WIDTH,

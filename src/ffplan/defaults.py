@@ -13,6 +13,8 @@ from __future__ import annotations
 __all__ = [
     "VEHICLE",
     "CLEARANCE",
+    "MAX_MOVES",
+    "TOLERANCE",
     "KERB_DEPTH",
     "PATH_STEP",
     "SPEED",
@@ -38,6 +40,10 @@ VEHICLE = "car"
 
 #: Clearance c kept to the parked cars and the kerb, m (paper eq. 29).
 CLEARANCE = 0.05
+#: The most moves (drives between two changes of gear) a park, a move-off or a turn may take (issue 8).
+MAX_MOVES = 15
+#: Largest final lateral error (m) and heading error (degrees) of a multi-move park or move-off.
+TOLERANCE = (0.01, 0.5)
 #: Depth of the pavement drawn (and reported as a rectangle) beyond the kerb line, m.
 KERB_DEPTH = 0.3
 #: Curve of ``park`` (the usable curve with the shortest gap_min; continuous steering on ties).

@@ -21,7 +21,7 @@ Terms (the paper's symbols in brackets; metres):
 * ``one_move_limit``: the shortest gap any single reverse manoeuvre with the
   same steering limit can use (arcs of radius R_min; Choi, Boussard and
   d'Andréa-Novel, IFAC 2011), with the same clearance:
-  TB + c + √((r_P + c)² − (R_min + W/2 − Wp)²), r_P = √((R_min + W/2)² + (L + TF)²),
+  TB + c + √((r_P + c)² − h²), r_P = √((R_min + W/2)² + (L + TF)²), h = max(R_min + W/2 − Wp, 0),
   which is TB + √((L + TF)² + 2·R_min·W) for c = 0 and parked cars as wide as the vehicle.
 """
 

@@ -37,9 +37,9 @@ def one_move_limit(vehicle: Vehicle, parked_width: ArrayLike | None = None, clea
 
 
 def _one_move(L, TF, TB, W, max_steer, Wp, c):
-    R = np.asarray(L) / np.tan(max_steer)
-    r_p = np.hypot(R + 0.5 * np.asarray(W), np.asarray(L) + TF)
-    return np.asarray(TB) + c + np.sqrt(np.maximum((r_p + c) ** 2 - (R + 0.5 * np.asarray(W) - Wp) ** 2, 0.0))
+    from ffplan.manoeuvres.one_move import one_move_gap
+
+    return one_move_gap(L, TF, TB, W, max_steer, Wp, c)
 
 
 

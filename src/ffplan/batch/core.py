@@ -44,6 +44,7 @@ from ffplan.batch.registry import (
     empty_column,
     is_empty,
     parse_cell,
+    shown,
     unknown_column_message,
 )
 from ffplan.errors import FieldError, InputError, ProfileError
@@ -174,6 +175,9 @@ class VehicleResolver:
             return str(exc)
         except InputError as exc:
             return str(exc)
+        except (OSError, ValueError, TypeError, RecursionError, MemoryError) as exc:  # a profile no reader expects
+            text = " ".join(str(exc).split())
+            return f"cannot read the profile {spec!r} ({type(exc).__name__}{': ' + text if text else ''})"
         return self._interned.setdefault(vehicle, vehicle)
 
 
@@ -265,6 +269,17 @@ def _as_result(values: object, kind: str, size: int) -> np.ndarray:
     return array
 
 
+#: The longest error message of a row (a message quotes cells, which may be long).
+MAX_MESSAGE = 500
+
+
+def bounded(message: str, limit: int = MAX_MESSAGE) -> str:
+    """``message`` on one line: control characters escaped (``\\x1b``), at most ``limit`` characters."""
+    if not message.isprintable():
+        message = "".join(c if c.isprintable() else (" " if c in "\n\r\t" else repr(c)[1:-1]) for c in message)
+    return message if len(message) <= limit else message[: limit - 3] + "..."
+
+
 def _row_label(i: int, first_row: int, lines: Sequence[int] | None) -> str:
     if lines is None:
         return f"row {first_row + i}"
@@ -345,7 +360,10 @@ def run_jobs(
     groups: dict[object, list[int]] = {}
     for i, raw in enumerate(commands):
         if error[i] is None:
-            groups.setdefault(raw.strip().lower() if isinstance(raw, str) else raw, []).append(i)  # as curves
+            if isinstance(raw, str):
+                groups.setdefault(raw.strip().lower(), []).append(i)  # as curves
+            else:  # null, a number, a list: not a command name
+                error[i] = f"{_row_label(i, first_row, lines)}: {_unknown_command(raw)}"
     answers = Answers(n, list(range(first_row, first_row + n)), commands,
                       {name: jobs.get(name) for name in echo_names()}, status, error)
     for name, index in groups.items():
@@ -360,6 +378,7 @@ def run_jobs(
             answers.parts.append(part)
     for i, message in enumerate(error):
         if message is not None:
+            error[i] = bounded(message)
             status[i] = FAILED
     for part in answers.parts:
         for i, ok in zip(part.index.tolist(), part.feasible.tolist()):
@@ -373,10 +392,10 @@ def _unknown_command(name: object) -> str:
     if is_empty(name):
         return f"column 'command' is empty; give one of {known}"
     if not isinstance(name, str):
-        return f"column 'command' must be text, got {name!r}"
-    close = difflib.get_close_matches(name, list(COMMANDS), n=1)
+        return f"column 'command' must be text, got {shown(name)}"
+    close = difflib.get_close_matches(name, list(COMMANDS), n=1) if len(name) <= 100 else []
     hint = f"did you mean {close[0]!r}? " if close else ""
-    return f"unknown command {name!r}; {hint}batch runs {known}"
+    return f"unknown command {shown(name)}; {hint}batch runs {known}"
 
 
 def _internal(exc: BaseException) -> str:
@@ -451,6 +470,8 @@ def _answer_command(
                     array[j] = parse_cell(option, raw)
                 except CellError as exc:
                     fail(j, f"column {option.name!r}: {exc}")
+                except (ValueError, TypeError, OverflowError, RecursionError) as exc:  # a value no rule foresaw
+                    fail(j, f"column {option.name!r}: cannot be used ({type(exc).__name__}), got {shown(raw)}")
         if option.required:
             for j, i in enumerate(index):
                 if cells is None or is_empty(cells[i]):

@@ -72,11 +72,71 @@ class Chunk:
     position: int = 0  # bytes of the input consumed when the chunk was complete (for progress), or 0
 
 
+#: The longest cell that can be a value (a profile path is at most a few thousand characters); a longer one makes
+#: its row an error row (a CSV of one 200 KB cell is not a reason to refuse the whole file).
+MAX_CELL = 4096
+#: The most digits a JSON integer may have (Python's own limit of int ↔ text conversions); more: an error row.
+MAX_DIGITS = 4300
+#: The csv module's limit of one field (a row with a longer one is an error row; the file is still read).
+_FIELD_LIMIT = 1 << 30
+
+
+class _TooManyDigits(ValueError):
+    def __init__(self, digits: int) -> None:
+        super().__init__(f"a number with {digits} digits (at most {MAX_DIGITS})")
+
+
+def _json_int(text: str) -> int:
+    digits = len(text) - (text[:1] == "-")
+    if digits > MAX_DIGITS:
+        raise _TooManyDigits(digits)
+    return int(text)
+
+
 def _source_error(name: str, line: int | None, exc: Exception) -> InputError:
     where = f"{name}: line {line}" if line else name
     if isinstance(exc, UnicodeDecodeError):
-        return InputError(f"{where}: not UTF-8 text ({exc.reason} at byte {exc.start} of a block)")
+        return InputError(f"{where}: not UTF-8 text ({exc.reason} at byte {exc.start + 1} of the line); "
+                          f"save the file as UTF-8")
     return InputError(f"{where}: {exc}")
+
+
+class _Lines:
+    """The lines of a text stream, one at a time, with the number of the last one read (1-based).
+
+    A :class:`io.TextIOWrapper` is read through its binary buffer and each line decoded alone, so that a byte
+    that is not UTF-8 is reported on its own line (a text stream decodes in blocks of thousands of lines). A
+    line ends at ``\\n``, ``\\r\\n`` or ``\\r``, as in a text stream opened with ``newline=""``; a byte-order mark
+    at the start is skipped.
+    """
+
+    def __init__(self, stream: TextIO, name: str) -> None:
+        self.number = 0
+        self.name = name
+        buffer = getattr(stream, "buffer", None) if isinstance(stream, io.TextIOWrapper) else None
+        self._source = self._decoded(buffer) if buffer is not None else iter(stream)
+
+    def _decoded(self, buffer) -> Iterator[str]:
+        first = True
+        for raw in buffer:
+            pieces = raw.splitlines(keepends=True) if b"\r" in raw else (raw,)
+            for piece in pieces:
+                try:
+                    text = piece.decode("utf-8")
+                except UnicodeDecodeError as exc:
+                    raise _source_error(self.name, self.number + 1, exc) from None
+                if first:
+                    text = text.removeprefix("\ufeff")
+                    first = False
+                yield text  # counted by __next__
+
+    def __iter__(self) -> "_Lines":
+        return self
+
+    def __next__(self) -> str:
+        text = next(self._source)
+        self.number += 1
+        return text
 
 
 def _checked_header(cells: list[str], name: str) -> tuple[str, ...]:
@@ -84,15 +144,49 @@ def _checked_header(cells: list[str], name: str) -> tuple[str, ...]:
     for k, column in enumerate(header, start=1):
         if not column:
             raise InputError(f"{name}: header column {k} has no name")
+        if len(column) > 100:
+            raise InputError(f"{name}: header column {k} is a name of {len(column)} characters; "
+                             f"column names are option names such as gap or max_steer")
     seen: set[str] = set()
     for column in header:
         if column in seen:
             raise InputError(f"{name}: header names column {column!r} twice")
         seen.add(column)
     if COMMAND not in header:
+        shown = ",".join(header)
+        shown = shown if len(shown) <= 200 else shown[:200] + "..."
         raise InputError(f"{name}: the header has no 'command' column; the first line must name the columns, "
-                         f"e.g. command,vehicle,gap (got {','.join(header)})")
+                         f"e.g. command,vehicle,gap (got {shown!r})")
     return header
+
+
+class _Row(list):
+    """The cells of a CSV row, and why it cannot be a job (``problem``), or None."""
+
+    problem: str | None = None
+
+
+def _csv_rows(lines: _Lines) -> Iterator[tuple[int, list[str]]]:
+    """(line where the row starts, cells) of each row; a row the csv module cannot read is a :class:`_Row`
+    with a problem, and reading goes on with the next line."""
+    previous = csv.field_size_limit()
+    csv.field_size_limit(_FIELD_LIMIT)
+    try:
+        reader = csv.reader(lines, strict=False)
+        while True:
+            start = lines.number + 1
+            try:
+                cells = next(reader)
+            except StopIteration:
+                return
+            except csv.Error as exc:
+                row = _Row()
+                row.problem = f"not a CSV row ({exc})"
+                yield start, row
+                continue
+            yield start, cells
+    finally:
+        csv.field_size_limit(previous)
 
 
 def read_csv(stream: TextIO, size: int, *, name: str = "input",
@@ -102,14 +196,18 @@ def read_csv(stream: TextIO, size: int, *, name: str = "input",
     Raises
     ------
     InputError
-        For a header without ``command``, a nameless or repeated column, text
-        that is not UTF-8 or a line the csv module cannot read (exit 2).
+        For a header without ``command``, a nameless or repeated column or
+        text that is not UTF-8 (exit 2; the message names the line).
     """
-    reader = csv.reader(stream, strict=False)
-    try:
-        first = next((cells for cells in reader if cells), None)
-    except (csv.Error, UnicodeDecodeError) as exc:
-        raise _source_error(name, reader.line_num, exc) from None
+    lines = _Lines(stream, name)
+    rows_of = _csv_rows(lines)
+    first = None
+    for start, cells in rows_of:
+        if isinstance(cells, _Row):
+            raise InputError(f"{name}: line {start}: the header is {cells.problem}")
+        if cells:
+            first = cells
+            break
     if first is None:
         raise InputError(f"{name}: empty; a CSV of jobs starts with a header naming its columns, e.g. command,vehicle,gap")
     header = _checked_header(first, name)
@@ -117,48 +215,67 @@ def read_csv(stream: TextIO, size: int, *, name: str = "input",
     def chunks() -> Iterator[Chunk]:
         row = 1
         rows: list[list[str]] = []
-        lines: list[int] = []
-        last = reader.line_num
-        try:
-            for cells in reader:
-                start, last = last + 1, reader.line_num
-                if not cells or (len(cells) == 1 and not cells[0].strip()):
-                    continue
-                rows.append(cells)
-                lines.append(start)
-                if len(rows) == size:
-                    yield Chunk("csv", header, rows, row, lines, position() if position else 0)
-                    row += len(rows)
-                    rows, lines = [], []
-        except (csv.Error, UnicodeDecodeError) as exc:
-            raise _source_error(name, reader.line_num, exc) from None
+        lines_of: list[int] = []
+        for start, cells in rows_of:
+            if not isinstance(cells, _Row) and (not cells or (len(cells) == 1 and not cells[0].strip())):
+                continue
+            rows.append(cells)
+            lines_of.append(start)
+            if len(rows) == size:
+                yield Chunk("csv", header, rows, row, lines_of, position() if position else 0)
+                row += len(rows)
+                rows, lines_of = [], []
         if rows:
-            yield Chunk("csv", header, rows, row, lines, position() if position else 0)
+            yield Chunk("csv", header, rows, row, lines_of, position() if position else 0)
 
     return header, chunks()
 
 
 def read_jsonl(stream: TextIO, size: int, *, name: str = "input",
                position: Callable[[], int] | None = None) -> Iterator[Chunk]:
-    """Chunks of ``size`` non-blank lines of a JSON Lines stream (parsed later, by :func:`decode`)."""
+    """Chunks of ``size`` non-blank lines of a JSON Lines stream (parsed later, by :func:`decode`).
+
+    Raises
+    ------
+    InputError
+        For text that is not UTF-8 (exit 2; the message names the line).
+    """
     row = 1
     rows: list[str] = []
     lines: list[int] = []
-    number = 0
-    try:
-        for number, text in enumerate(stream, start=1):
-            if not text.strip():
-                continue
-            rows.append(text)
-            lines.append(number)
-            if len(rows) == size:
-                yield Chunk("jsonl", None, rows, row, lines, position() if position else 0)
-                row += len(rows)
-                rows, lines = [], []
-    except UnicodeDecodeError as exc:
-        raise _source_error(name, number + 1, exc) from None
+    source = _Lines(stream, name)
+    for text in source:
+        if not text.strip():
+            continue
+        rows.append(text)
+        lines.append(source.number)
+        if len(rows) == size:
+            yield Chunk("jsonl", None, rows, row, lines, position() if position else 0)
+            row += len(rows)
+            rows, lines = [], []
     if rows:
         yield Chunk("jsonl", None, rows, row, lines, position() if position else 0)
+
+
+def _long_cell(cells, names) -> str | None:
+    """Why a row with a cell longer than :data:`MAX_CELL` is not a job, or None."""
+    for name, cell in zip(names, cells):
+        if isinstance(cell, str) and len(cell) > MAX_CELL:
+            return f"column {name!r}: a cell of {len(cell)} characters (at most {MAX_CELL})"
+    return None
+
+
+def _parse_json(text: str) -> tuple[object, str | None]:
+    """A JSON Lines line as a value, or ({}, why it is not one)."""
+    try:
+        return json.loads(text, parse_int=_json_int), None
+    except _TooManyDigits as exc:
+        return {}, f"not a usable JSON line ({exc})"
+    except RecursionError:
+        return {}, "not a usable JSON line (nested too deeply)"
+    except ValueError as exc:
+        msg, colno = getattr(exc, "msg", str(exc)), getattr(exc, "colno", None)
+        return {}, f"not valid JSON ({msg} at column {colno})" if colno else f"not valid JSON ({msg})"
 
 
 def decode(chunk: Chunk) -> tuple[dict[str, list[object]], list[str | None] | None]:
@@ -170,6 +287,11 @@ def decode(chunk: Chunk) -> tuple[dict[str, list[object]], list[str | None] | No
         width = len(header)
         rows = chunk.rows
         for r, cells in enumerate(rows):
+            problem = cells.problem if isinstance(cells, _Row) else _long_cell(cells, header)
+            if problem is not None:
+                errors[r] = problem
+                rows[r] = [""] * width
+                continue
             if len(cells) != width:
                 if len(cells) > width:
                     errors[r] = (f"{len(cells)} cells, but the header names {width} columns "
@@ -181,11 +303,13 @@ def decode(chunk: Chunk) -> tuple[dict[str, list[object]], list[str | None] | No
     else:
         objects: list[dict[str, object]] = []
         for r, text in enumerate(chunk.rows):
-            try:
-                value = json.loads(text)
-            except ValueError as exc:
-                errors[r] = f"not valid JSON ({exc.msg} at column {exc.colno})"
-                value = {}
+            value, errors[r] = _parse_json(text)
+            if isinstance(value, dict) and errors[r] is None:
+                long_key = next((key for key in value if len(key) > 100), None)
+                problem = (f"a column name of {len(long_key)} characters" if long_key is not None
+                           else _long_cell(value.values(), value.keys()))
+                if problem is not None:
+                    errors[r], value = problem, {}
             if not isinstance(value, dict):
                 if errors[r] is None:
                     errors[r] = f"must be a JSON object of column: value, got {type(value).__name__}"

@@ -79,9 +79,30 @@ class Done:
 def answer_chunk(chunk: Chunk, settings: Settings, resolver: VehicleResolver) -> Done:
     """Decode, answer and format one chunk."""
     jobs, row_errors = decode(chunk)
-    answers = run_jobs(jobs, first_row=chunk.first_row, lines=chunk.lines, resolver=resolver, row_errors=row_errors)
-    errors = [message for message in answers.error if message][:ERROR_SAMPLES]
-    return Done(format_chunk(answers, settings.output_format), answers.counts(), errors, answers.size, chunk.position)
+    try:
+        answers = [run_jobs(jobs, first_row=chunk.first_row, lines=chunk.lines, resolver=resolver,
+                            row_errors=row_errors)]
+    except Exception:  # a bug of ours: answer the rows one by one, so that only the rows that raise fail
+        answers = [_one_row(jobs, i, chunk, resolver, row_errors) for i in range(len(chunk.rows))]
+    counts = {key: sum(a.counts()[key] for a in answers) for key in answers[0].counts()}
+    errors = [message for a in answers for message in a.error if message][:ERROR_SAMPLES]
+    text = "".join(format_chunk(a, settings.output_format) for a in answers)
+    return Done(text, counts, errors, sum(a.size for a in answers), chunk.position)
+
+
+def _one_row(jobs: dict, i: int, chunk: Chunk, resolver: VehicleResolver, row_errors) -> object:
+    """The answer to row ``i`` of a chunk alone; an ``internal error`` row if it still raises."""
+    one = {name: cells[i : i + 1] for name, cells in jobs.items()}
+    known = None if row_errors is None else row_errors[i : i + 1]
+    try:
+        return run_jobs(one, first_row=chunk.first_row + i, lines=chunk.lines[i : i + 1], resolver=resolver,
+                        row_errors=known)
+    except Exception as exc:
+        text = " ".join(str(exc).split())[:200]
+        message = f"internal error: {type(exc).__name__}{': ' + text if text else ''} (please report it with this row)"
+        command = {"command": [c if isinstance(c, str) else None for c in jobs.get("command", [None] * (i + 1))[i : i + 1]]}
+        return run_jobs(command, first_row=chunk.first_row + i, lines=chunk.lines[i : i + 1], resolver=resolver,
+                        row_errors=[message])
 
 
 _WORKER: dict[str, object] = {}

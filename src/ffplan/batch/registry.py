@@ -246,15 +246,26 @@ def is_empty(raw: object) -> bool:
     return raw is None or (isinstance(raw, str) and not raw.strip())
 
 
+def shown(raw: object, limit: int = 200) -> str:
+    """``repr(raw)``, cut to about ``limit`` characters (a message quotes a cell, which may be long)."""
+    if isinstance(raw, int) and not isinstance(raw, bool) and abs(raw).bit_length() > 200:
+        return f"an integer of {len(str(abs(raw)))} digits"
+    text = repr(raw)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
 def _number(raw: object, what: str) -> float:
     if isinstance(raw, bool) or not isinstance(raw, (int, float, str)):
-        raise CellError(f"must be {what}, got {raw!r}")
+        raise CellError(f"must be {what}, got {shown(raw)}")
     if isinstance(raw, str):
         try:
             return float(raw)
         except ValueError:
-            raise CellError(f"must be {what}, got {raw!r}") from None
-    return float(raw)
+            raise CellError(f"must be {what}, got {shown(raw)}") from None
+    try:
+        return float(raw)
+    except OverflowError:
+        raise CellError(f"must be {what}, got {shown(raw)}") from None
 
 
 def parse_cell(option: Option, raw: object) -> object:
@@ -282,38 +293,38 @@ def parse_cell(option: Option, raw: object) -> object:
         try:
             return check(value, option.name)
         except FieldError as exc:  # the rule, with the cell as it was written
-            raise CellError(f"{exc.message.rsplit(', got ', 1)[0]}, got {raw!r}") from None
+            raise CellError(f"{exc.message.rsplit(', got ', 1)[0]}, got {shown(raw)}") from None
     if kind == "number":
         value = _number(raw, "a number")
         if not math.isfinite(value):
-            raise CellError(f"must be a finite number, got {raw!r}")
+            raise CellError(f"must be a finite number, got {shown(raw)}")
         return value
     if kind == "angle":
         value = _number(raw, "a number of degrees")
         if not math.isfinite(value) or not 0.0 < value < 90.0:
-            raise CellError(f"must be between 0 and 90 degrees (exclusive), got {raw!r}")
+            raise CellError(f"must be between 0 and 90 degrees (exclusive), got {shown(raw)}")
         return value
     if kind == "speed0":
         value = _number(raw, "a speed in m/s")
         if not math.isfinite(value) or value < 0.0:
-            raise CellError(f"must be a finite speed in m/s >= 0, got {raw!r}")
+            raise CellError(f"must be a finite speed in m/s >= 0, got {shown(raw)}")
         if value > 1e3:
-            raise CellError(f"must be at most 1000 m/s, got {raw!r}")
+            raise CellError(f"must be at most 1000 m/s, got {shown(raw)}")
         return value
     if kind == "limit":
         value = _number(raw, "a positive number, or inf for no limit")
         if math.isnan(value) or value <= 0.0:
-            raise CellError(f"must be a positive number, or inf for no limit, got {raw!r}")
+            raise CellError(f"must be a positive number, or inf for no limit, got {shown(raw)}")
         return value
     if kind == "flag":
         if isinstance(raw, bool):
             return raw
         flag = _FLAGS.get(str(raw).strip().lower())
         if flag is None:
-            raise CellError(f"must be true or false, got {raw!r}")
+            raise CellError(f"must be true or false, got {shown(raw)}")
         return flag
     if not isinstance(raw, str):
-        raise CellError(f"must be text, got {raw!r}")
+        raise CellError(f"must be text, got {shown(raw)}")
     text = raw.strip()
     if kind == "curve":
         key = _CURVE_ALIASES.get(text.lower(), text.lower())
@@ -325,7 +336,7 @@ def parse_cell(option: Option, raw: object) -> object:
         if key == "all":
             raise CellError(f"'all' is not available in batch: a row answers one curve; write one row per curve "
                             f"({valid})")
-        raise CellError(f"unknown curve {raw!r}; valid: {valid}")
+        raise CellError(f"unknown curve {shown(raw)}; valid: {valid}")
     if kind == "configuration":
         from ffplan.errors import FieldError
         from ffplan.manoeuvres.connect import Configuration
@@ -352,11 +363,11 @@ def empty_column(option: Option, size: int) -> np.ndarray:
 def unknown_column_message(column: str, command: Command) -> str:
     """Why ``column`` cannot be given to ``command``, with a hint."""
     if column in _CLI_ONLY:
-        return f"column {column!r} is not available in batch: {_CLI_ONLY[column]}"
+        return f"column {shown(column)} is not available in batch: {_CLI_ONLY[column]}"
     names = sorted(command.option_names)
-    close = difflib.get_close_matches(column.replace("-", "_"), names, n=1, cutoff=0.6)
+    close = difflib.get_close_matches(column.replace("-", "_"), names, n=1, cutoff=0.6) if len(column) <= 100 else []
     hint = f"did you mean {close[0]!r}?" if close else f"{command.name} takes {', '.join(o.name for o in command.options)}"
-    return f"column {column!r} is not an option of {command.name}; {hint}"
+    return f"column {shown(column)} is not an option of {command.name}; {hint}"
 
 
 _CLI_ONLY = {

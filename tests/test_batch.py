@@ -3,12 +3,14 @@ atomic files, the same numbers as the single commands, and the batch columns as 
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import json
 import os
 import pty
 import re
+import select
 import signal
 import subprocess
 import sys
@@ -452,7 +454,8 @@ def test_standard_input_and_piping_into_other_programs(ffplan_sub, tmp_path):
     run = ffplan_sub("batch", "-", "--input-format", "jsonl", "--format", "jsonl",
                      stdin='{"command": "xmin", "vehicle": "robot"}\n')
     assert json.loads(run.out)["wheelbase"] == 1.1
-    # `ffplan batch big.csv | head -3`: the reader going away is not an error, and leaves no traceback
+    # `ffplan batch big.csv | head -3`: the answers are incomplete, so the run ends by SIGPIPE as the single
+    # commands do (not exit 0), without a traceback
     jobs = tmp_path / "big.csv"
     jobs.write_text("command,vehicle\n" + "xmin,car\n" * 20000)
     proc = subprocess.Popen([*_ffplan_command(), "batch", str(jobs), "--jobs", "1"], stdout=subprocess.PIPE,
@@ -460,7 +463,7 @@ def test_standard_input_and_piping_into_other_programs(ffplan_sub, tmp_path):
     head = [proc.stdout.readline() for _ in range(3)]
     proc.stdout.close()
     err = proc.stderr.read().decode()
-    assert proc.wait(timeout=60) == 0
+    assert proc.wait(timeout=60) == -signal.SIGPIPE
     assert head[0].decode().startswith("row,command,") and head[1].startswith(b"1,xmin,car")
     assert "Traceback" not in err
 
@@ -540,25 +543,108 @@ def test_library_runs_are_identical_for_any_jobs_and_chunk_placement(tmp_path, o
 # --------------------------------------------------------------------------- atomic files
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
-def test_an_interrupted_run_leaves_no_file_under_the_final_name(tmp_path, sig):
+def _running_batch(tmp_path: Path, *args: str, stdout=subprocess.DEVNULL) -> subprocess.Popen:
+    """``ffplan batch - --jobs 2 ARGS`` fed 7,000 jobs on a pipe that stays open: the run cannot end by itself.
+
+    Chunk 1 (rows 1–2048) goes to the worker, chunk 2 is answered here; chunk 3 goes to the worker once it
+    has returned chunk 1, which is then written; chunk 4 waits for more input. So once the first answers
+    are out, the run is demonstrably in progress, with its worker started, and it stays so.
+    """
+    proc = subprocess.Popen([*_ffplan_command(), "batch", "-", "--jobs", "2", *args], cwd=tmp_path,
+                            stdin=subprocess.PIPE, stdout=stdout, stderr=subprocess.PIPE)
     rng = np.random.default_rng(1)
-    rows = [{"command": "park", "gap": f"{g:.5f}"} for g in rng.uniform(4.5, 8, 20000)]
-    write_csv(tmp_path / "jobs.csv", rows)
-    (tmp_path / "out.csv").write_text("previous answers\n")
-    proc = subprocess.Popen([*_ffplan_command(), "batch", "jobs.csv", "-o", "out.csv", "--jobs", "2"], cwd=tmp_path,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-    deadline = time.monotonic() + 60
-    while not any(p.name.startswith(".out.csv.") for p in tmp_path.iterdir()):  # writing has begun
-        assert proc.poll() is None and time.monotonic() < deadline
+    jobs = "".join(f"xmin,{v},{o:.4f}\n" for v, o in zip(rng.choice(["car", "truck"], 7000), rng.uniform(1, 4, 7000)))
+    proc.stdin.write(("command,vehicle,offset\n" + jobs).encode())
+    proc.stdin.flush()
+    return proc
+
+
+def _wait_for(condition, proc: subprocess.Popen, what: str, timeout: float = 120.0) -> None:
+    deadline = time.monotonic() + timeout
+    while not condition():
+        assert proc.poll() is None, f"ffplan ended before {what}: {proc.stderr.read().decode()}"
+        assert time.monotonic() < deadline, f"no {what} within {timeout} s"
         time.sleep(0.02)
-    time.sleep(0.5)
-    proc.send_signal(sig)
-    _, err = proc.communicate(timeout=60)
+
+
+def _temporary_files(directory: Path, name: str) -> list[Path]:
+    return [p for p in directory.iterdir() if p.name.startswith(f".{name}.")]
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP])
+def test_an_interrupted_run_leaves_no_file_under_the_final_name(tmp_path, sig):
+    (tmp_path / "out.csv").write_text("previous answers\n")
+    proc = _running_batch(tmp_path, "-o", "out.csv")
+    try:
+        # the first chunk's answers, from the worker, have reached the temporary file
+        _wait_for(lambda: any(p.stat().st_size > 0 for p in _temporary_files(tmp_path, "out.csv")), proc,
+                  "answers in the temporary file")
+        proc.send_signal(sig)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        proc.kill()
     assert proc.returncode == 130, err
-    assert b"interrupted" in err and b"Traceback" not in err
+    assert err.decode() == "ffplan: interrupted\n"  # nothing else: no traceback of a worker or the fork server
     assert (tmp_path / "out.csv").read_text() == "previous answers\n"
-    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".out.csv.")]
+    assert not _temporary_files(tmp_path, "out.csv")
+
+
+def _descendants(pid: int) -> set[int]:
+    """Processes below ``pid`` (Linux /proc), by parent links."""
+    parents: dict[int, int] = {}
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                stat = (entry / "stat").read_text()
+            except OSError:
+                continue
+            parents[int(entry.name)] = int(stat.rsplit(")", 1)[1].split()[1])
+    found, frontier = set(), {pid}
+    while frontier:
+        frontier = {child for child, parent in parents.items() if parent in frontier} - found
+        found |= frontier
+    return found
+
+
+def _alive(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return False
+    return state not in ("Z", "X")
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs Linux /proc to find the workers")
+def test_a_killed_run_leaves_no_worker_fork_server_or_resource_tracker(tmp_path):
+    proc = _running_batch(tmp_path, stdout=subprocess.PIPE)
+    try:
+        ready, _, _ = select.select([proc.stdout], [], [], 120)
+        assert ready, "no answer within 120 s"
+        assert proc.stdout.readline().startswith(b"row,command,")
+        ready, _, _ = select.select([proc.stdout], [], [], 120)
+        assert ready, "no answer within 120 s"
+        assert proc.stdout.readline().startswith(b"1,xmin,")  # the worker's first answer: the run is under way
+        helpers = _descendants(proc.pid)
+        assert helpers  # the fork server and a worker (and the resource tracker)
+        proc.kill()
+        proc.wait(timeout=60)
+        # `ffplan batch ... | gzip` ends: every process holding the pipe has gone
+        deadline = time.monotonic() + 60
+        while True:
+            ready, _, _ = select.select([proc.stdout], [], [], max(0.0, deadline - time.monotonic()))
+            assert ready, "the output pipe is still held open 60 s after the kill"
+            if not os.read(proc.stdout.fileno(), 65536):
+                break
+        # and each ends (the last ones may still be exiting when the pipe closes)
+        while [pid for pid in helpers if _alive(pid)]:
+            left = {pid: Path(f"/proc/{pid}/cmdline").read_bytes() for pid in helpers if _alive(pid)}
+            assert time.monotonic() < deadline, f"still running after 60 s: {left}"
+            time.sleep(0.05)
+    finally:
+        proc.kill()
+        for pid in _descendants(proc.pid):
+            with contextlib.suppress(OSError):
+                os.kill(pid, signal.SIGKILL)
 
 
 def test_a_run_that_fails_midway_leaves_the_previous_file(ffplan, tmp_path):

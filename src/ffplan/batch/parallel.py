@@ -5,14 +5,19 @@ decode, :func:`~ffplan.batch.core.run_jobs`, format), and the chunks are
 cut at a fixed number of rows, independent of the number of processes, so
 the output is the same bytes whatever ``jobs`` is.
 
-The pool is a :class:`concurrent.futures.ProcessPoolExecutor` on the
-``forkserver`` start method (``spawn`` where there is none): workers are
-forked from a server that has imported the planner once, not from the main
-process, which may run threads (the progress bar). This process answers
-every ``jobs``-th chunk itself and ``jobs − 1`` workers the others. At most
-``2 × jobs`` chunks are in flight, so memory stays bounded however long the input is.
-Each worker keeps one profile cache for the whole run. Workers ignore
-SIGINT; the main process stops them when interrupted.
+The workers are processes on the ``forkserver`` start method (``spawn``
+where there is none): they are forked from a server that has imported the
+planner once, not from the main process, which may run threads (the
+progress bar). Each talks to the main process through one pipe and nothing
+else (no queue, lock or semaphore). This process answers every
+``jobs``-th chunk itself and ``jobs − 1`` workers the others, one chunk in
+flight each, so memory stays bounded however long the input is. Each
+worker keeps one profile cache for the whole run.
+
+Shutdown belongs to the main process: workers ignore SIGINT; when the main
+process is interrupted it terminates them and waits for them; when it dies
+(``kill -KILL``) their pipes reach end of file and they end by themselves
+(within the chunk they are answering), and so does the fork server.
 """
 
 from __future__ import annotations
@@ -105,42 +110,111 @@ def _one_row(jobs: dict, i: int, chunk: Chunk, resolver: VehicleResolver, row_er
                         row_errors=[message])
 
 
-_WORKER: dict[str, object] = {}
+def _serve(connection, settings: Settings) -> None:
+    """A worker process: answer the chunks received on ``connection`` until it is closed.
 
-
-def _start_worker(settings: Settings) -> None:
+    The main process owns shutdown: a worker ignores SIGINT (a Ctrl-C reaches the whole process group) and
+    ends when the main process closes its end of the pipe, or dies (the pipe is then at end of file, so a
+    ``kill -KILL`` of ``ffplan batch`` leaves no worker behind), or terminates it.
+    """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if hasattr(signal, "SIGHUP"):
+        signal.signal(signal.SIGHUP, signal.SIG_DFL)
     os.chdir(settings.cwd)
     if settings.profiles_env is None:
         os.environ.pop(ENV_VAR, None)
     else:
         os.environ[ENV_VAR] = settings.profiles_env
-    _WORKER["settings"] = settings
-    _WORKER["resolver"] = VehicleResolver(settings.vehicles_dir)
-
-
-def _work(chunk: Chunk) -> Done:
-    return answer_chunk(chunk, _WORKER["settings"], _WORKER["resolver"])  # type: ignore[arg-type]
-
-
-def _pool(jobs: int, settings: Settings):
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
-
-    method = "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
-    context = multiprocessing.get_context(method)
-    if method == "forkserver":
-        context.set_forkserver_preload(_PRELOAD)
-    return ProcessPoolExecutor(jobs, mp_context=context, initializer=_start_worker, initargs=(settings,))
-
-
-def _stop(pool) -> None:
-    pool.shutdown(wait=False, cancel_futures=True)
-    for process in list(getattr(pool, "_processes", None) or {}):  # best effort: no public API
+    resolver = VehicleResolver(settings.vehicles_dir)
+    while True:
         try:
-            pool._processes[process].terminate()
-        except (KeyError, AttributeError, OSError):
-            pass
+            chunk = connection.recv()
+        except (EOFError, OSError):
+            return
+        try:
+            reply: object = answer_chunk(chunk, settings, resolver)
+        except Exception as exc:  # a bug of ours: the main process reports it
+            reply = _Failed(f"{type(exc).__name__}: {exc}")
+        try:
+            connection.send(reply)
+        except OSError:  # the main process has gone
+            return
+
+
+@dataclass
+class _Failed:
+    """A worker's report of an exception (a bug of ours)."""
+
+    message: str
+
+
+class _Workers:
+    """``count`` worker processes, each with one pipe and at most one chunk in flight.
+
+    No queue, lock or semaphore is shared with a worker (only its pipe), so that nothing a worker is still
+    starting with can be removed under it while the main process shuts down.
+    """
+
+    def __init__(self, count: int, settings: Settings) -> None:
+        import multiprocessing
+
+        method = "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
+        context = multiprocessing.get_context(method)
+        if method == "forkserver":
+            context.set_forkserver_preload(_PRELOAD)
+        self.processes = []
+        self.connections = []
+        try:
+            for _ in range(count):
+                mine, theirs = context.Pipe(duplex=True)
+                process = context.Process(target=_serve, args=(theirs, settings), daemon=True)
+                process.start()
+                theirs.close()
+                self.processes.append(process)
+                self.connections.append(mine)
+        except BaseException:
+            self.stop()
+            raise
+
+    def send(self, w: int, chunk: Chunk) -> None:
+        self.connections[w].send(chunk)
+
+    def ready(self, w: int) -> bool:
+        """Whether worker ``w`` has answered its chunk."""
+        return self.connections[w].poll()
+
+    def receive(self, w: int) -> Done:
+        try:
+            reply = self.connections[w].recv()
+        except (EOFError, OSError):
+            code = self.processes[w].exitcode
+            raise RuntimeError(f"batch worker {w + 1} ended unexpectedly (exit code {code})") from None
+        if isinstance(reply, _Failed):
+            raise RuntimeError(f"batch worker {w + 1} failed: {reply.message}")
+        return reply
+
+    def close(self) -> None:
+        """End the workers after their last chunk (they see the pipe closed)."""
+        for connection in self.connections:
+            connection.close()
+        for process in self.processes:
+            process.join(timeout=30)
+            if process.is_alive():  # pragma: no cover - a worker that does not end
+                process.kill()
+                process.join()
+
+    def stop(self) -> None:
+        """End the workers now (on an interrupt or an error), and wait for them."""
+        for connection in self.connections:
+            connection.close()
+        for process in self.processes:
+            if process.is_alive():
+                process.terminate()
+        for process in self.processes:
+            process.join(timeout=10)
+            if process.is_alive():  # pragma: no cover
+                process.kill()
+                process.join()
 
 
 def answer_chunks(chunks: Iterable[Chunk], settings: Settings, jobs: int = 1) -> Iterator[Done]:
@@ -148,8 +222,9 @@ def answer_chunks(chunks: Iterable[Chunk], settings: Settings, jobs: int = 1) ->
 
     With ``jobs`` = N > 1 and more than one chunk, N − 1 worker processes
     answer chunks while this process answers every N-th one itself: its
-    share of the work hides the start of the pool, and this process has
-    little else to do (reading and writing cost ~1 % of a park row).
+    share of the work hides the start of the workers, and this process has
+    little else to do (reading and writing cost ~1 % of a park row). Chunk k
+    goes to worker k mod N (or here), so the answers come back in order.
     """
     stream = iter(chunks)
     resolver = VehicleResolver(settings.vehicles_dir)
@@ -164,30 +239,35 @@ def answer_chunks(chunks: Iterable[Chunk], settings: Settings, jobs: int = 1) ->
     if second is None:
         yield answer_chunk(first, settings, resolver)
         return
-    pool = _pool(jobs - 1, settings)
+    workers = _Workers(jobs - 1, settings)
     try:
-        pending: deque = deque()  # futures of the pool, and chunks answered here, in input order
+        pending: deque = deque()  # Done, or the number of the worker answering that chunk, in input order
+        busy: set[int] = set()
         for k, chunk in enumerate(_chain(first, second, stream)):
-            if k % jobs == jobs - 1:
+            w = k % jobs
+            if w == jobs - 1:
                 pending.append(answer_chunk(chunk, settings, resolver))
             else:
-                pending.append(pool.submit(_work, chunk))
-            while pending and (len(pending) >= 2 * jobs or _ready(pending[0])):
-                yield _result(pending.popleft())
+                if w in busy:  # its previous chunk first: one chunk in flight per worker, so no pipe can jam
+                    at = next(i for i, item in enumerate(pending) if not isinstance(item, Done) and item == w)
+                    pending[at] = workers.receive(w)
+                    busy.discard(w)
+                workers.send(w, chunk)
+                busy.add(w)
+                pending.append(w)
+            while pending and (isinstance(pending[0], Done) or workers.ready(pending[0])):
+                item = pending.popleft()  # answers go out as soon as they are in order
+                if not isinstance(item, Done):
+                    busy.discard(item)
+                    item = workers.receive(item)
+                yield item
         while pending:
-            yield _result(pending.popleft())
+            item = pending.popleft()
+            yield item if isinstance(item, Done) else workers.receive(item)
     except BaseException:
-        _stop(pool)
+        workers.stop()
         raise
-    pool.shutdown(wait=True)
-
-
-def _ready(item: object) -> bool:
-    return isinstance(item, Done) or item.done()  # type: ignore[attr-defined]
-
-
-def _result(item: object) -> Done:
-    return item if isinstance(item, Done) else item.result()  # type: ignore[attr-defined]
+    workers.close()
 
 
 def _chain(first: Chunk, second: Chunk, rest: Iterator[Chunk]) -> Iterator[Chunk]:

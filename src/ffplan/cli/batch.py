@@ -3,7 +3,10 @@
 Reads, calls :func:`ffplan.batch.run_batch`, writes; nothing else. Exit
 codes: 0 every row answered (``ok`` or ``infeasible``), 1 every row answered
 but some are ``error`` rows, 2 the batch could not run (an unreadable file, a
-header without ``command``, a bad option), 130 interrupted.
+header without ``command``, a bad option), 130 interrupted (SIGINT, SIGTERM or SIGHUP; no
+output file is written). When the reader of stdout goes away before every row is written
+(``ffplan batch big.csv | head -3``) the process ends by SIGPIPE, as the single commands do
+(exit status 141 in a shell; 141 is also the exit code where SIGPIPE does not exist).
 """
 
 from __future__ import annotations
@@ -87,6 +90,21 @@ def _output_file(output: str):
     return opened()
 
 
+#: The exit code when stdout closed before every row was written and SIGPIPE cannot end the process (128 + 13).
+EXIT_BROKEN_PIPE = 141
+
+
+def _die_of_sigpipe() -> None:
+    """End this process by SIGPIPE (as `head` expects of a writer), or exit 141 where there is no SIGPIPE."""
+    import signal
+
+    if hasattr(signal, "SIGPIPE") and sys.stdout.fileno() == 1 and sys.stdout is sys.__stdout__:
+        sys.stdout.flush()
+        signal.signal(signal.SIGPIPE, signal.SIG_DFL)
+        os.kill(os.getpid(), signal.SIGPIPE)
+    raise typer.Exit(EXIT_BROKEN_PIPE)
+
+
 class _Progress:
     """A rich progress bar on stderr (rows, rate, ETA from the bytes read) — only when stderr is a terminal."""
 
@@ -138,7 +156,8 @@ def batch(
     inputs (in_<option>) and adds status (ok, infeasible, error), error and
     the command's --json fields, in input order. A summary goes to stderr.
     Exit 0 every row answered, 1 some rows are errors (all still answered),
-    2 the batch could not run, 130 interrupted.
+    2 the batch could not run, 130 interrupted (SIGINT, SIGTERM, SIGHUP);
+    killed by SIGPIPE (shell status 141) when stdout closes before every row is written.
     """
     from ffplan.batch.parallel import default_jobs
     from ffplan.batch.runner import run_batch
@@ -166,13 +185,15 @@ def batch(
 
     # Typer turns KeyboardInterrupt into a silent exit 130 and a broken pipe into exit 1 before the app's
     # handler sees them, so both are handled here: the atomic writer has removed its temporary file by then.
-    # A SIGTERM (kill, a job scheduler's timeout) is handled as Ctrl-C is, for the same clean-up.
+    # A SIGTERM (kill, a job scheduler's timeout) or SIGHUP (the terminal closed) is handled as Ctrl-C is,
+    # for the same clean-up.
     import signal
 
     def terminated(signum, frame):
         raise KeyboardInterrupt
 
-    previous = signal.signal(signal.SIGTERM, terminated)
+    hangup = getattr(signal, "SIGHUP", None)
+    previous = {sig: signal.signal(sig, terminated) for sig in (signal.SIGTERM, hangup) if sig is not None}
     try:
         if to_stdout:
             summary = run(sys.stdout)
@@ -185,13 +206,16 @@ def batch(
         sys.stderr.write("ffplan: interrupted\n")
         raise typer.Exit(130) from None
     except BrokenPipeError:
-        # the reader of stdout went away (ffplan batch ... | head): not an error of ours; keep Python's
-        # final flush of stdout from complaining
+        # The reader of stdout went away (ffplan batch ... | head) before every row was answered: end as the
+        # single commands and other Unix tools do, by SIGPIPE (the workers have been stopped by then), so
+        # that `set -o pipefail` sees that the answers are incomplete. Python's final flush of stdout must
+        # not complain first.
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
-        raise typer.Exit(0) from None
+        _die_of_sigpipe()
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
         source.close()
     for message in summary.first_errors:
         sys.stderr.write(f"ffplan: {message}\n")

@@ -105,6 +105,8 @@ _SLOW_TOL = 1e-9
 _CREEP = 1e-6
 #: At most this many samples per leg, however slow or long: the sampling refinements share it out.
 _MAX_SAMPLES = 200_000
+#: Refinement passes for max_time_step at most (each divides a step next to rest by about √pieces).
+_REFINE_PASSES = 12
 #: At least this many samples per leg, however short: the steering of a short transfer still peaks inside it.
 _MIN_SAMPLES = 33
 
@@ -568,18 +570,23 @@ def plan_trajectory(
         return segments, drives
 
     segments, drives = plan(parts)
-    # second pass: finer samples where the first took longer than max_time_step between two
-    refined = False
-    for seg, drive in zip(segments, drives):
-        dt = np.diff(drive.t)
-        start = 0
-        for index, size in zip(seg.parts, seg.sizes):
-            pieces = np.ceil(dt[start : start + size - 1] / max_time_step).astype(int)
-            if np.any(pieces > 1):
-                parts[index] = _subdivide(legs[index], wheelbase, parts[index], pieces)
-                refined = True
-            start += size
-    if refined:
+    # further passes: finer samples where a step took longer than max_time_step. Cutting a step into p
+    # pieces divides its time by p at speed, but only by about √p next to rest (there Δt = √(2Δs/a)), so
+    # the first and last steps of a segment that starts or ends at rest need a few passes.
+    for _ in range(_REFINE_PASSES):
+        refined = False
+        for seg, drive in zip(segments, drives):
+            dt = np.diff(drive.t)
+            start = 0
+            for index, size in zip(seg.parts, seg.sizes):
+                over = dt[start : start + size - 1] / max_time_step
+                if np.any(over > 1.0 + 1e-9) and parts[index].s.size < _MAX_SAMPLES:
+                    pieces = np.where(over > 1.0 + 1e-9, np.ceil(over * (1.0 + 1e-9)), 1.0).astype(int)
+                    parts[index] = _subdivide(legs[index], wheelbase, parts[index], pieces)
+                    refined = True
+                start += size
+        if not refined:
+            break
         segments, drives = plan(parts)
 
     rows: list[dict[str, FloatArray]] = []

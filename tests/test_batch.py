@@ -550,8 +550,10 @@ def _running_batch(tmp_path: Path, *args: str, stdout=subprocess.DEVNULL) -> sub
     has returned chunk 1, which is then written; chunk 4 waits for more input. So once the first answers
     are out, the run is demonstrably in progress, with its worker started, and it stays so.
     """
+    # SIGINT restored to its default: a background job of a script inherits it ignored, and then so would ffplan
     proc = subprocess.Popen([*_ffplan_command(), "batch", "-", "--jobs", "2", *args], cwd=tmp_path,
-                            stdin=subprocess.PIPE, stdout=stdout, stderr=subprocess.PIPE)
+                            stdin=subprocess.PIPE, stdout=stdout, stderr=subprocess.PIPE,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     rng = np.random.default_rng(1)
     jobs = "".join(f"xmin,{v},{o:.4f}\n" for v, o in zip(rng.choice(["car", "truck"], 7000), rng.uniform(1, 4, 7000)))
     proc.stdin.write(("command,vehicle,offset\n" + jobs).encode())
@@ -580,9 +582,11 @@ def test_an_interrupted_run_leaves_no_file_under_the_final_name(tmp_path, sig):
         _wait_for(lambda: any(p.stat().st_size > 0 for p in _temporary_files(tmp_path, "out.csv")), proc,
                   "answers in the temporary file")
         proc.send_signal(sig)
-        _, err = proc.communicate(timeout=60)
+        proc.wait(timeout=60)  # with its input still open: only the signal can have ended it
+        err = proc.stderr.read()
     finally:
         proc.kill()
+        proc.stdin.close()
     assert proc.returncode == 130, err
     assert err.decode() == "ffplan: interrupted\n"  # nothing else: no traceback of a worker or the fork server
     assert (tmp_path / "out.csv").read_text() == "previous answers\n"

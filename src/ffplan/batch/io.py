@@ -16,7 +16,14 @@ Input rules
 * JSON Lines: one JSON object per line; blank lines are skipped; a line that
   is not a JSON object is an error row. ``null`` is an empty cell.
 * ``row`` is the 1-based number of the job (data rows of a CSV, non-blank
-  lines of JSON Lines); messages also name the line of the file.
+  lines of JSON Lines); messages also name the line of the file where the
+  row starts (a quoted CSV cell may span lines).
+* Rows fail alone: a row the csv module cannot read, a cell longer than
+  :data:`MAX_CELL` characters, a JSON integer of more than
+  :data:`MAX_DIGITS` digits, JSON nested too deeply for the parser, a line
+  that is not a JSON object — each is one error row, and every other row is
+  answered. Only text that is not UTF-8 stops the run (exit 2), naming the
+  line of the bad byte: each line is decoded on its own.
 
 Output rules
 ------------

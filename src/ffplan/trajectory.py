@@ -488,6 +488,49 @@ def _drive(seg: _Segment, speed: float, accel: float | None, steer_rate: float |
 # --------------------------------------------------------------------------- planning
 
 
+def _end_speeds(index: int, count: int, start_speed: float, end_speed: float) -> tuple[float, float]:
+    """Speeds at the ends of segment ``index`` of ``count``: the route's at its ends, rest between segments."""
+    return (start_speed if index == 0 else 0.0), (end_speed if index == count - 1 else 0.0)
+
+
+def _sampled_drives(legs: list[Leg], wheelbase: float, *, speed: float, accel: float | None,
+                    steer_rate: float | None, start_speed: float, end_speed: float, step: float,
+                    max_steer_step: float, max_time_step: float) -> tuple[list[_Segment], list[_Drive]]:
+    """The samples of the driven ``legs``, grouped in segments, each with its speed profile.
+
+    Samples every ``step`` (finer where the steering changes by more than ``max_steer_step``), then refined
+    until no step between two samples takes longer than ``max_time_step``.
+    """
+    parts = [_sample_leg(leg, wheelbase, step, max_steer_step) for leg in legs]
+
+    def plan(parts: list[LegSamples]) -> tuple[list[_Segment], list[_Drive]]:
+        segments = _segments(parts)
+        drives = [_drive(seg, speed, accel, steer_rate, *_end_speeds(i, len(segments), start_speed, end_speed))
+                  for i, seg in enumerate(segments)]
+        return segments, drives
+
+    segments, drives = plan(parts)
+    # further passes: finer samples where a step took longer than max_time_step. Cutting a step into p
+    # pieces divides its time by p at speed, but only by about √p next to rest (there Δt = √(2Δs/a)), so
+    # the first and last steps of a segment that starts or ends at rest need a few passes.
+    for _ in range(_REFINE_PASSES):
+        refined = False
+        for seg, drive in zip(segments, drives):
+            dt = np.diff(drive.t)
+            start = 0
+            for index, size in zip(seg.parts, seg.sizes):
+                over = dt[start : start + size - 1] / max_time_step
+                if np.any(over > 1.0 + 1e-9) and parts[index].s.size < _MAX_SAMPLES:
+                    pieces = np.where(over > 1.0 + 1e-9, np.ceil(over * (1.0 + 1e-9)), 1.0).astype(int)
+                    parts[index] = _subdivide(legs[index], wheelbase, parts[index], pieces)
+                    refined = True
+                start += size
+        if not refined:
+            break
+        segments, drives = plan(parts)
+    return segments, drives
+
+
 def plan_trajectory(
     route: Route,
     vehicle: Vehicle,
@@ -559,35 +602,12 @@ def plan_trajectory(
 
     driven = [i for i, leg in enumerate(route.legs) if leg.shape.x_end - leg.shape.x_start > 0.0]
     legs = [route.legs[i] for i in driven]
-    parts = [_sample_leg(leg, wheelbase, step, max_steer_step) for leg in legs]
+    segments, drives = _sampled_drives(legs, wheelbase, speed=speed, accel=accel, steer_rate=steer_rate,
+                                       start_speed=start_speed, end_speed=end_speed, step=step,
+                                       max_steer_step=max_steer_step, max_time_step=max_time_step)
 
     def ends(index: int, count: int) -> tuple[float, float]:
-        return (start_speed if index == 0 else 0.0), (end_speed if index == count - 1 else 0.0)
-
-    def plan(parts: list[LegSamples]) -> tuple[list[_Segment], list[_Drive]]:
-        segments = _segments(parts)
-        drives = [_drive(seg, speed, accel, steer_rate, *ends(i, len(segments))) for i, seg in enumerate(segments)]
-        return segments, drives
-
-    segments, drives = plan(parts)
-    # further passes: finer samples where a step took longer than max_time_step. Cutting a step into p
-    # pieces divides its time by p at speed, but only by about √p next to rest (there Δt = √(2Δs/a)), so
-    # the first and last steps of a segment that starts or ends at rest need a few passes.
-    for _ in range(_REFINE_PASSES):
-        refined = False
-        for seg, drive in zip(segments, drives):
-            dt = np.diff(drive.t)
-            start = 0
-            for index, size in zip(seg.parts, seg.sizes):
-                over = dt[start : start + size - 1] / max_time_step
-                if np.any(over > 1.0 + 1e-9) and parts[index].s.size < _MAX_SAMPLES:
-                    pieces = np.where(over > 1.0 + 1e-9, np.ceil(over * (1.0 + 1e-9)), 1.0).astype(int)
-                    parts[index] = _subdivide(legs[index], wheelbase, parts[index], pieces)
-                    refined = True
-                start += size
-        if not refined:
-            break
-        segments, drives = plan(parts)
+        return _end_speeds(index, count, start_speed, end_speed)
 
     rows: list[dict[str, FloatArray]] = []
     warnings: list[str] = []

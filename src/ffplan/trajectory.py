@@ -624,34 +624,11 @@ def plan_trajectory(
 
     def standstill(state: tuple[float, float, float, float, float], steer_to: float, leg: int) -> None:
         nonlocal clock, standstill_time, standstill_phases
-        x, y, heading, steer_from, kappa = state
-        change = steer_to - steer_from
-        standstill_phases += 1
-        if abs(change) <= _STEER_TOL:
-            duration, rate = 0.0, 0.0
-            steers = np.array([steer_from])
-        else:
-            duration = 0.0 if steer_rate is None else abs(change) / steer_rate
-            rate = math.copysign(math.inf if steer_rate is None else steer_rate, change)
-            steers = np.array([steer_from, steer_to])
-        n = steers.size
-        rows.append(
-            {
-                "t": clock + np.array([0.0, duration][:n]),
-                "s": np.full(n, distance),
-                "x": np.full(n, x),
-                "y": np.full(n, y),
-                "heading": np.full(n, heading),
-                "steer": steers,
-                "speed": np.zeros(n),
-                "steer_rate": np.full(n, rate),
-                "curvature": np.full(n, kappa),
-                "gear": np.zeros(n, dtype=int),
-                "leg": np.full(n, leg),
-            }
-        )
+        phase, duration = _standstill_rows(state, steer_to, leg, clock, distance, steer_rate)
+        rows.append(phase)
         clock += duration
         standstill_time += duration
+        standstill_phases += 1
 
     for index, (seg, drive) in enumerate(zip(segments, drives)):
         first = index == 0
@@ -725,6 +702,35 @@ def plan_trajectory(
         steer_jumps=tuple(jumps),
         warnings=tuple(warnings),
     )
+
+
+def _standstill_rows(state: tuple[float, float, float, float, float], steer_to: float, leg: int, clock: float,
+                     distance: float, steer_rate: float | None) -> tuple[dict[str, FloatArray], float]:
+    """The rows of a standstill phase from ``state`` = (x, y, heading, steer, curvature) to ``steer_to``, and its
+    duration, s: one row if the steering is already there, else two (before and after, at the steering rate)."""
+    x, y, heading, steer_from, kappa = state
+    change = steer_to - steer_from
+    if abs(change) <= _STEER_TOL:
+        duration, rate = 0.0, 0.0
+        steers = np.array([steer_from])
+    else:
+        duration = 0.0 if steer_rate is None else abs(change) / steer_rate
+        rate = math.copysign(math.inf if steer_rate is None else steer_rate, change)
+        steers = np.array([steer_from, steer_to])
+    n = steers.size
+    return {
+        "t": clock + np.array([0.0, duration][:n]),
+        "s": np.full(n, distance),
+        "x": np.full(n, x),
+        "y": np.full(n, y),
+        "heading": np.full(n, heading),
+        "steer": steers,
+        "speed": np.zeros(n),
+        "steer_rate": np.full(n, rate),
+        "curvature": np.full(n, kappa),
+        "gear": np.zeros(n, dtype=int),
+        "leg": np.full(n, leg),
+    }, duration
 
 
 def _warnings(seg: _Segment, drive: _Drive, accel: float | None, steer_rate: float | None,

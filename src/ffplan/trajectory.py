@@ -105,6 +105,8 @@ _SLOW_TOL = 1e-9
 _CREEP = 1e-6
 #: At most this many samples per leg, however slow or long: the sampling refinements share it out.
 _MAX_SAMPLES = 200_000
+#: Refinement passes for max_time_step at most (each divides a step next to rest by about √pieces).
+_REFINE_PASSES = 12
 #: At least this many samples per leg, however short: the steering of a short transfer still peaks inside it.
 _MIN_SAMPLES = 33
 
@@ -539,6 +541,49 @@ def _drive(seg: _Segment, speed: float, accel: float | None, steer_rate: float |
 # --------------------------------------------------------------------------- planning
 
 
+def _end_speeds(index: int, count: int, start_speed: float, end_speed: float) -> tuple[float, float]:
+    """Speeds at the ends of segment ``index`` of ``count``: the route's at its ends, rest between segments."""
+    return (start_speed if index == 0 else 0.0), (end_speed if index == count - 1 else 0.0)
+
+
+def _sampled_drives(legs: list[Leg], wheelbase: float, *, speed: float, accel: float | None,
+                    steer_rate: float | None, start_speed: float, end_speed: float, step: float,
+                    max_steer_step: float, max_time_step: float) -> tuple[list[_Segment], list[_Drive]]:
+    """The samples of the driven ``legs``, grouped in segments, each with its speed profile.
+
+    Samples every ``step`` (finer where the steering changes by more than ``max_steer_step``), then refined
+    until no step between two samples takes longer than ``max_time_step``.
+    """
+    parts = [_sample_leg(leg, wheelbase, step, max_steer_step) for leg in legs]
+
+    def plan(parts: list[LegSamples]) -> tuple[list[_Segment], list[_Drive]]:
+        segments = _segments(parts)
+        drives = [_drive(seg, speed, accel, steer_rate, *_end_speeds(i, len(segments), start_speed, end_speed))
+                  for i, seg in enumerate(segments)]
+        return segments, drives
+
+    segments, drives = plan(parts)
+    # further passes: finer samples where a step took longer than max_time_step. Cutting a step into p
+    # pieces divides its time by p at speed, but only by about √p next to rest (there Δt = √(2Δs/a)), so
+    # the first and last steps of a segment that starts or ends at rest need a few passes.
+    for _ in range(_REFINE_PASSES):
+        refined = False
+        for seg, drive in zip(segments, drives):
+            dt = np.diff(drive.t)
+            start = 0
+            for index, size in zip(seg.parts, seg.sizes):
+                over = dt[start : start + size - 1] / max_time_step
+                if np.any(over > 1.0 + 1e-9) and parts[index].s.size < _MAX_SAMPLES:
+                    pieces = np.where(over > 1.0 + 1e-9, np.ceil(over * (1.0 + 1e-9)), 1.0).astype(int)
+                    parts[index] = _subdivide(legs[index], wheelbase, parts[index], pieces)
+                    refined = True
+                start += size
+        if not refined:
+            break
+        segments, drives = plan(parts)
+    return segments, drives
+
+
 def plan_trajectory(
     route: Route,
     vehicle: Vehicle,
@@ -613,30 +658,12 @@ def plan_trajectory(
               for piece in _standstill_pieces(leg)]
     driven = [i for i, _ in pieces]
     legs = [piece for _, piece in pieces]
-    parts = [_sample_leg(leg, wheelbase, step, max_steer_step) for leg in legs]
+    segments, drives = _sampled_drives(legs, wheelbase, speed=speed, accel=accel, steer_rate=steer_rate,
+                                       start_speed=start_speed, end_speed=end_speed, step=step,
+                                       max_steer_step=max_steer_step, max_time_step=max_time_step)
 
     def ends(index: int, count: int) -> tuple[float, float]:
-        return (start_speed if index == 0 else 0.0), (end_speed if index == count - 1 else 0.0)
-
-    def plan(parts: list[LegSamples]) -> tuple[list[_Segment], list[_Drive]]:
-        segments = _segments(parts)
-        drives = [_drive(seg, speed, accel, steer_rate, *ends(i, len(segments))) for i, seg in enumerate(segments)]
-        return segments, drives
-
-    segments, drives = plan(parts)
-    # second pass: finer samples where the first took longer than max_time_step between two
-    refined = False
-    for seg, drive in zip(segments, drives):
-        dt = np.diff(drive.t)
-        start = 0
-        for index, size in zip(seg.parts, seg.sizes):
-            pieces = np.ceil(dt[start : start + size - 1] / max_time_step).astype(int)
-            if np.any(pieces > 1):
-                parts[index] = _subdivide(legs[index], wheelbase, parts[index], pieces)
-                refined = True
-            start += size
-    if refined:
-        segments, drives = plan(parts)
+        return _end_speeds(index, count, start_speed, end_speed)
 
     rows: list[dict[str, FloatArray]] = []
     warnings: list[str] = []
@@ -653,34 +680,11 @@ def plan_trajectory(
 
     def standstill(state: tuple[float, float, float, float, float], steer_to: float, leg: int) -> None:
         nonlocal clock, standstill_time, standstill_phases
-        x, y, heading, steer_from, kappa = state
-        change = steer_to - steer_from
-        standstill_phases += 1
-        if abs(change) <= _STEER_TOL:
-            duration, rate = 0.0, 0.0
-            steers = np.array([steer_from])
-        else:
-            duration = 0.0 if steer_rate is None else abs(change) / steer_rate
-            rate = math.copysign(math.inf if steer_rate is None else steer_rate, change)
-            steers = np.array([steer_from, steer_to])
-        n = steers.size
-        rows.append(
-            {
-                "t": clock + np.array([0.0, duration][:n]),
-                "s": np.full(n, distance),
-                "x": np.full(n, x),
-                "y": np.full(n, y),
-                "heading": np.full(n, heading),
-                "steer": steers,
-                "speed": np.zeros(n),
-                "steer_rate": np.full(n, rate),
-                "curvature": np.full(n, kappa),
-                "gear": np.zeros(n, dtype=int),
-                "leg": np.full(n, leg),
-            }
-        )
+        phase, duration = _standstill_rows(state, steer_to, leg, clock, distance, steer_rate)
+        rows.append(phase)
         clock += duration
         standstill_time += duration
+        standstill_phases += 1
 
     for index, (seg, drive) in enumerate(zip(segments, drives)):
         first = index == 0
@@ -754,6 +758,35 @@ def plan_trajectory(
         steer_jumps=tuple(jumps),
         warnings=tuple(warnings),
     )
+
+
+def _standstill_rows(state: tuple[float, float, float, float, float], steer_to: float, leg: int, clock: float,
+                     distance: float, steer_rate: float | None) -> tuple[dict[str, FloatArray], float]:
+    """The rows of a standstill phase from ``state`` = (x, y, heading, steer, curvature) to ``steer_to``, and its
+    duration, s: one row if the steering is already there, else two (before and after, at the steering rate)."""
+    x, y, heading, steer_from, kappa = state
+    change = steer_to - steer_from
+    if abs(change) <= _STEER_TOL:
+        duration, rate = 0.0, 0.0
+        steers = np.array([steer_from])
+    else:
+        duration = 0.0 if steer_rate is None else abs(change) / steer_rate
+        rate = math.copysign(math.inf if steer_rate is None else steer_rate, change)
+        steers = np.array([steer_from, steer_to])
+    n = steers.size
+    return {
+        "t": clock + np.array([0.0, duration][:n]),
+        "s": np.full(n, distance),
+        "x": np.full(n, x),
+        "y": np.full(n, y),
+        "heading": np.full(n, heading),
+        "steer": steers,
+        "speed": np.zeros(n),
+        "steer_rate": np.full(n, rate),
+        "curvature": np.full(n, kappa),
+        "gear": np.zeros(n, dtype=int),
+        "leg": np.full(n, leg),
+    }, duration
 
 
 def _warnings(seg: _Segment, drive: _Drive, accel: float | None, steer_rate: float | None,

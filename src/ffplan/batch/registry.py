@@ -257,6 +257,11 @@ def _quote(raw: object) -> str:
     return quote(raw)
 
 
+def shown(raw: object) -> str:
+    """A cell quoted in a message: bounded in length, control characters escaped (:func:`ffplan.validation.quote`)."""
+    return _quote(raw)
+
+
 def _number(raw: object, what: str) -> float:
     """A cell as a number, by :func:`ffplan.validation.number` (the rules of profiles and options)."""
     from ffplan.errors import FieldError
@@ -353,11 +358,11 @@ def empty_column(option: Option, size: int) -> np.ndarray:
 def unknown_column_message(column: str, command: Command) -> str:
     """Why ``column`` cannot be given to ``command``, with a hint."""
     if column in _CLI_ONLY:
-        return f"column {column!r} is not available in batch: {_CLI_ONLY[column]}"
+        return f"column {shown(column)} is not available in batch: {_CLI_ONLY[column]}"
     names = sorted(command.option_names)
-    close = difflib.get_close_matches(column.replace("-", "_"), names, n=1, cutoff=0.6)
+    close = difflib.get_close_matches(column.replace("-", "_"), names, n=1, cutoff=0.6) if len(column) <= 100 else []
     hint = f"did you mean {close[0]!r}?" if close else f"{command.name} takes {', '.join(o.name for o in command.options)}"
-    return f"column {column!r} is not an option of {command.name}; {hint}"
+    return f"column {shown(column)} is not an option of {command.name}; {hint}"
 
 
 _CLI_ONLY = {

@@ -200,3 +200,37 @@ def test_sigterm_while_writing_leaves_the_previous_file_and_no_temporary(tmp_pat
     assert proc.stderr.strip() == f"ffplan: terminated by signal {int(signum)}"
     assert sorted(os.listdir(tmp_path)) == ["x.csv"]
     assert (tmp_path / "x.csv").read_text() == "previous\n"
+
+
+@pytest.mark.skipif(not hasattr(os, "O_TMPFILE"), reason="needs Linux O_TMPFILE")
+def test_a_write_killed_by_sigkill_leaves_no_file_behind(tmp_path):
+    # the file being written has no name until it is complete, so even SIGKILL (which no handler sees)
+    # leaves neither a partial output nor a temporary file
+    target = tmp_path / "answer.csv"
+    target.write_text("previous\n")
+    code = (
+        "import sys, time\n"
+        "from ffplan.output import atomic_writer\n"
+        f"with atomic_writer({str(target)!r}) as f:\n"
+        "    f.write('x' * 100000); f.flush()\n"
+        "    print('ready', flush=True); time.sleep(60)\n"
+    )
+    proc = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    try:
+        assert proc.stdout.readline().strip() == "ready"
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(timeout=60)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["answer.csv"]
+    assert target.read_text() == "previous\n"
+
+
+def test_without_anonymous_files_the_named_temporary_is_used_and_removed(tmp_path, monkeypatch):
+    from ffplan import output
+
+    monkeypatch.setattr(output, "_anonymous_file", lambda directory: None)
+    target = tmp_path / "a.csv"
+    with output.atomic_writer(target) as f:
+        f.write("new\n")
+        assert [p.name for p in tmp_path.iterdir() if p.name.endswith(".tmp")], "a named temporary while writing"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.csv"] and target.read_text() == "new\n"

@@ -18,6 +18,7 @@ import io
 import json
 import math
 import os
+import shutil
 import stat
 import sys
 import tempfile
@@ -118,8 +119,12 @@ def atomic_writer(path: Path | str, mode: str = "w", newline: str | None = None)
         raise InputError(f"cannot write {show_path(given)}: the file is read-only (permission denied); "
                          "make it writable or choose another name")
     directory = target.parent if str(target.parent) else Path(".")
+    prefix = f".{target.name[:200]}."
+    fd = _anonymous_file(directory)
+    tmp_name: str | None = None
     try:
-        fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name[:200]}.", suffix=".tmp", dir=directory)
+        if fd is None:  # no O_TMPFILE here: a named temporary file, removed on any failure we see
+            fd, tmp_name = tempfile.mkstemp(prefix=prefix, suffix=".tmp", dir=directory)
     except OSError as exc:
         raise _write_error(given, exc) from None
     try:
@@ -131,16 +136,72 @@ def atomic_writer(path: Path | str, mode: str = "w", newline: str | None = None)
             yield handle
             handle.flush()
             os.fsync(handle.fileno())
-        os.chmod(tmp_name, _file_mode(target))
+            os.fchmod(handle.fileno(), _file_mode(target))
+            if tmp_name is None:  # give the anonymous file a name only now that it is complete
+                tmp_name = _name_anonymous(handle.fileno(), directory, prefix)
         os.replace(tmp_name, target)
     except OSError as exc:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp_name)
+        if tmp_name is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp_name)
         raise _write_error(given, exc) from None
     except BaseException:
-        with contextlib.suppress(OSError):
-            os.unlink(tmp_name)
+        if tmp_name is not None:
+            with contextlib.suppress(OSError):
+                os.unlink(tmp_name)
         raise
+
+
+def _anonymous_file(directory: Path) -> int | None:
+    """A file descriptor of a new, nameless file in ``directory`` (Linux ``O_TMPFILE``), or None.
+
+    A nameless file vanishes with the process, so that even ``kill -KILL`` during a write leaves no
+    partial file behind; it gets a name (and then replaces the target) only once complete.
+    """
+    flag = getattr(os, "O_TMPFILE", None)
+    if flag is None or not os.path.isdir("/proc/self/fd"):
+        return None
+    try:
+        return os.open(directory, flag | os.O_WRONLY, 0o600)
+    except OSError:  # a file system or kernel without O_TMPFILE
+        return None
+
+
+def _name_anonymous(fd: int, directory: Path, prefix: str) -> str:
+    """Link the complete nameless file ``fd`` into ``directory`` under a fresh temporary name.
+
+    Where the link is refused, its content is copied to a named temporary file instead.
+    """
+    import secrets
+
+    source = f"/proc/self/fd/{fd}"
+    dir_fd = os.open(directory, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+    try:
+        for _ in range(100):
+            name = f"{prefix}{secrets.token_hex(4)}.tmp"
+            try:  # dst_dir_fd makes Python call linkat(..., AT_SYMLINK_FOLLOW): the file, not /proc's link
+                os.link(source, name, dst_dir_fd=dir_fd, follow_symlinks=True)
+                return os.path.join(directory, name)
+            except FileExistsError:
+                continue
+            except OSError as exc:
+                if exc.errno in (errno.ENOSPC, errno.EDQUOT):
+                    raise
+                break
+    finally:
+        os.close(dir_fd)
+    out, name = tempfile.mkstemp(prefix=prefix, suffix=".tmp", dir=directory)
+    try:
+        with open(source, "rb") as src, os.fdopen(out, "wb") as dst:
+            shutil.copyfileobj(src, dst)
+            dst.flush()
+            os.fsync(dst.fileno())
+        os.chmod(name, os.stat(source).st_mode & 0o7777)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(name)
+        raise
+    return name
 
 
 def write_text(text: str, path: Path | str | None) -> None:

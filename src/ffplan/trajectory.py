@@ -208,6 +208,14 @@ class Trajectory:
     steer_jumps: tuple[SteerJump, ...] = field(default=())
     warnings: tuple[str, ...] = field(default=())
 
+    def __repr__(self) -> str:
+        if not self.t.size:
+            return "Trajectory(empty)"
+        peak = float(np.max(np.abs(self.speed))) if self.speed.size else 0.0
+        return (f"Trajectory({self.t.size} rows, {self.duration:.2f} s, {float(self.s[-1]):.2f} m driven, "
+                f"peak speed {peak:.2f} m/s, {self.standstill_phases} standstill phases, "
+                f"{self.gear_changes} gear changes)")
+
     @property
     def duration(self) -> float:
         """Total time, s."""

@@ -199,3 +199,17 @@ def test_import_bad_name_and_missing_file(ffplan):
 def test_a_file_of_no_known_format(tmp_path, ffplan):
     path = write(tmp_path, "x.yaml", "colour: red\n")
     assert_input_error(ffplan("vehicles", "import", str(path)), str(path))
+
+
+@pytest.mark.parametrize("value, needles", [
+    ("1e-3", None),                                   # YAML 1.1 text for a number: read as a person means it
+    ("9" * 500, ("wheel_tread", "at most")),          # an absurd integer: refused before any conversion
+    ("[1, 2]", ("wheel_tread", "must be")),           # a structure where a number belongs
+])
+def test_numbers_in_other_formats_follow_the_rules_of_profiles(tmp_path, ffplan, value, needles):
+    path = write(tmp_path, "v.yaml", AUTOWARE_TEXT.replace("wheel_tread: 1.64", f"wheel_tread: {value}"))
+    run = ffplan("vehicles", "show", str(path), "--json")
+    if needles is None:
+        assert run.code == 0, run.err
+    else:
+        assert_input_error(run, *needles)

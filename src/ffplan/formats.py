@@ -51,10 +51,10 @@ import json
 import math
 import re
 from dataclasses import dataclass
-from numbers import Real
 from pathlib import Path
 
 from ffplan.errors import ProfileError
+from ffplan.validation import quote
 
 __all__ = [
     "FORMATS",
@@ -171,13 +171,22 @@ def _metres(table: dict, key: str, source: str, shown: str | None = None, *, zer
     if key not in table:
         raise ProfileError(source, shown, "missing (the format defines it; ffplan needs it)")
     value = table[key]
-    if isinstance(value, bool) or not isinstance(value, Real):
-        raise ProfileError(source, shown, f"must be a number of metres, got {value!r}")
-    number = float(value)
+    number = _read_number(value, source, shown, "a number of metres")
     if not math.isfinite(number) or number < 0.0 or (number == 0.0 and not zero):
         bound = ">= 0" if zero else "> 0"
-        raise ProfileError(source, shown, f"must be a finite number of metres {bound}, got {value!r}")
+        raise ProfileError(source, shown, f"must be a finite number of metres {bound}, got {quote(value)}")
     return number
+
+
+def _read_number(value: object, source: str, shown: str, what: str) -> float:
+    """A field as a number by the rules of every profile, option and batch cell (:func:`ffplan.validation.number`)."""
+    from ffplan.errors import FieldError
+    from ffplan.validation import number
+
+    try:
+        return number(value, shown, what)
+    except FieldError as exc:
+        raise ProfileError(source, shown, exc.message) from None
 
 
 def _radians(table: dict, key: str, source: str, shown: str) -> float:
@@ -185,14 +194,12 @@ def _radians(table: dict, key: str, source: str, shown: str) -> float:
     if key not in table:
         raise ProfileError(source, shown, "missing (the format defines it; ffplan needs the steering limit)")
     value = table[key]
-    if isinstance(value, bool) or not isinstance(value, Real):
-        raise ProfileError(source, shown, f"must be a number of radians, got {value!r}")
-    number = float(value)
+    number = _read_number(value, source, shown, "a number of radians")
     if not math.isfinite(number) or not 0.0 < number < math.pi / 2:
         hint = (f" ({number:g} looks like degrees: the format gives radians, e.g. {math.radians(number):.4g})"
                 if math.isfinite(number) and 1.0 < number < 90.0 else "")
         raise ProfileError(source, shown, f"must be a steering limit in radians, between 0 and pi/2 "
-                                          f"(exclusive), got {value!r}{hint}")
+                                          f"(exclusive), got {quote(value)}{hint}")
     return number
 
 

@@ -30,6 +30,12 @@ DPI = 100
 FIGURES: dict[str, list[str]] = {
     # the README's worked example: the car reversing into a 6.2 m gap
     "park-sweep.png": ["park", "--gap", "6.2", "--kerb", "0.3", "--png"],
+    # a 4.6 m gap, shorter than any one move allows: three moves at full lock
+    "park-moves.png": ["park", "--gap", "4.6", "--png"],
+    # turning round in a 6 m road: a three-point turn
+    "turn.png": ["turn", "--road-width", "6", "--png"],
+    # every registered curve's park side by side (car, default offset and clearance)
+    "curves.png": ["curves", "--png"],
     # a lane change at 10 m/s (the quintic, lengthened for 2 m/s² lateral acceleration)
     "lanechange.png": ["lanechange", "--speed", "10", "--png"],
     # passing a stationary 4.5 m obstacle at 10 m/s

@@ -572,13 +572,31 @@ def _temporary_files(directory: Path, name: str) -> list[Path]:
     return [p for p in directory.iterdir() if p.name.startswith(f".{name}.")]
 
 
+def _output_being_written(pid: int, directory: Path, name: str) -> int:
+    """Bytes in the file that process ``pid`` is writing in ``directory`` before it has a name (0: none yet).
+
+    That file is nameless (O_TMPFILE: /proc shows it as ``DIR/#N (deleted)``), or, without O_TMPFILE, a
+    temporary named ``.NAME.*``.
+    """
+    size = 0
+    for fd in Path(f"/proc/{pid}/fd").iterdir():
+        try:
+            target = os.readlink(fd)
+        except OSError:
+            continue
+        if target.startswith(f"{directory}/#") or target.startswith(f"{directory}/.{name}."):
+            with contextlib.suppress(OSError):
+                size = max(size, os.stat(fd).st_size)
+    return size
+
+
 @pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP])
 def test_an_interrupted_run_leaves_no_file_under_the_final_name(tmp_path, sig):
     (tmp_path / "out.csv").write_text("previous answers\n")
     proc = _running_batch(tmp_path, "-o", "out.csv")
     try:
         # the first chunk's answers, from the worker, have reached the temporary file
-        _wait_for(lambda: any(p.stat().st_size > 0 for p in _temporary_files(tmp_path, "out.csv")), proc,
+        _wait_for(lambda: _output_being_written(proc.pid, tmp_path, "out.csv") > 0, proc,
                   "answers in the temporary file")
         proc.send_signal(sig)
         proc.wait(timeout=60)  # with its input still open: only the signal can have ended it
@@ -648,6 +666,28 @@ def test_a_killed_run_leaves_no_worker_fork_server_or_resource_tracker(tmp_path)
         for pid in _descendants(proc.pid):
             with contextlib.suppress(OSError):
                 os.kill(pid, signal.SIGKILL)
+
+
+def test_a_run_killed_while_writing_its_output_file_leaves_nothing_behind(tmp_path):
+    # kill -KILL: no handler runs, yet the answers being written have no name yet (O_TMPFILE)
+    if not hasattr(os, "O_TMPFILE"):
+        pytest.skip("needs Linux O_TMPFILE")
+    (tmp_path / "out.csv").write_text("previous answers\n")
+    proc = _running_batch(tmp_path, "-o", "out.csv")
+    try:
+        _wait_for(lambda: _output_being_written(proc.pid, tmp_path, "out.csv") > 0, proc,
+                  "answers in the file being written")
+        helpers = _descendants(proc.pid)
+        proc.kill()
+        proc.wait(timeout=60)
+    finally:
+        proc.kill()
+        proc.stdin.close()
+        for pid in _descendants(proc.pid) | locals().get("helpers", set()):
+            with contextlib.suppress(OSError):
+                os.kill(pid, signal.SIGKILL)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["out.csv"]
+    assert (tmp_path / "out.csv").read_text() == "previous answers\n"
 
 
 def test_a_run_that_fails_midway_leaves_the_previous_file(ffplan, tmp_path):

@@ -976,3 +976,13 @@ def test_command_names_are_case_insensitive_like_curve_names():
     answers = run_jobs({"command": ["PARK", " Park ", "xMin"], "gap": ["6.2", "6.2", ""]})
     assert answers.status == ["ok", "ok", "ok"]
     assert answers.commands == ["PARK", " Park ", "xMin"]  # echoed as given
+
+
+def test_an_output_that_is_the_input_file_is_refused_and_the_jobs_kept(ffplan, tmp_path):
+    jobs = tmp_path / "jobs.csv"
+    jobs.write_text("command,vehicle\nxmin,car\n")
+    (tmp_path / "link.csv").symlink_to(jobs)
+    for output in ("jobs.csv", "./jobs.csv", "link.csv"):
+        run = ffplan("batch", "jobs.csv", "-o", output)
+        assert_input_error(run, "--output", "input file")
+        assert jobs.read_text() == "command,vehicle\nxmin,car\n"

@@ -21,6 +21,8 @@ from typing import Annotated, Optional
 
 import typer
 
+from ffplan import validation
+
 from ffplan.cli.app import app
 from ffplan.cli.options import VehiclesDirOpt
 from ffplan.errors import InputError
@@ -63,6 +65,15 @@ def _open_source(file: str):
         raise InputError(f"argument FILE: cannot read '{file}' ({exc.strerror})") from None
     size = path.stat().st_size if path.is_file() else None
     return io.TextIOWrapper(raw, encoding="utf-8-sig", newline=""), raw, size, file
+
+
+def _same_file(a: str, b: str) -> bool:
+    """Whether two names reach the same file (the same inode, or the same real path for a new name)."""
+    try:
+        sa, sb = os.stat(a), os.stat(b)
+    except OSError:
+        return os.path.realpath(a) == os.path.realpath(b)
+    return (sa.st_dev, sa.st_ino) == (sb.st_dev, sb.st_ino)
 
 
 def _output_file(output: str):
@@ -166,6 +177,9 @@ def batch(
         raise InputError(f"option --vehicles-dir: no such directory '{vehicles_dir}'")
     in_format = _format_of(file, input_format)
     out_format = _format_of(output, output_format)
+    if output not in (None, "-") and file != "-" and _same_file(file, output):
+        raise InputError(f"option --output: {validation.show_path(output)} is the input file {validation.show_path(file)}; "
+                         "the answers would replace the jobs: write them to another file")
     source, raw, size, name = _open_source(file)
     position = raw.tell if raw is not None else None
     to_stdout = output is None or output == "-"

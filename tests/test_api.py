@@ -287,3 +287,9 @@ def test_the_docstring_examples_run(name):
     result = doctest.testmod(module, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
     assert result.attempted > 0, f"{name} has no examples"
     assert result.failed == 0
+
+
+def test_the_namespace_is_the_facade_only():
+    import ffplan
+
+    assert [name for name in dir(ffplan) if not name.startswith("_")] == sorted(ffplan.__all__[1:])

@@ -30,11 +30,9 @@ True
 ParkPlan(car, gap 6.20 m: feasible, cosine X 5.82 m, start 0.89 m)
 """
 
-from __future__ import annotations
-
-import sys
-import types
-from importlib import import_module
+import sys as _sys
+import types as _types
+from importlib import import_module as _import_module
 
 __version__ = "0.1.0"
 
@@ -65,16 +63,16 @@ def __getattr__(name: str) -> object:
     module = _LAZY.get(name)
     if module is None:
         raise AttributeError(f"module 'ffplan' has no attribute {name!r}")
-    value = getattr(import_module(module), name)
+    value = getattr(_import_module(module), name)
     globals()[name] = value
     return value
 
 
 def __dir__() -> list[str]:
-    return sorted([*globals(), *_LAZY])
+    return sorted({*(name for name in globals() if not name.startswith("_")), *_LAZY, "__version__"})
 
 
-class _Facade(types.ModuleType):
+class _Facade(_types.ModuleType):
     """The package, whose public names stay the facade's.
 
     ``ffplan.vehicle`` and ``ffplan.trajectory`` are also modules of the package; importing a
@@ -84,9 +82,9 @@ class _Facade(types.ModuleType):
     """
 
     def __setattr__(self, name: str, value: object) -> None:
-        if name in _LAZY and isinstance(value, types.ModuleType):
+        if name in _LAZY and isinstance(value, _types.ModuleType):
             return
         super().__setattr__(name, value)
 
 
-sys.modules[__name__].__class__ = _Facade
+_sys.modules[__name__].__class__ = _Facade

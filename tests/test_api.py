@@ -290,6 +290,12 @@ def test_the_docstring_examples_run(name):
 
 
 def test_the_namespace_is_the_facade_only():
+    # in a fresh interpreter: submodules imported later are bound on the package, as Python does
+    import subprocess
+    import sys
+
+    code = "import ffplan; print(' '.join(n for n in dir(ffplan) if not n.startswith('_')))"
+    names = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout.split()
     import ffplan
 
-    assert [name for name in dir(ffplan) if not name.startswith("_")] == sorted(ffplan.__all__[1:])
+    assert names == sorted(ffplan.__all__[1:])

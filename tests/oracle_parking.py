@@ -19,7 +19,10 @@ transfer from (0, 0) to (X, Y), u = x/X:
   f = Y − R + √(R² − (X − x)²) beyond
 * fitted: a curve object with ``coefficients`` c_k; with s = 1 − 2u,
   f = Y(½ − ½p(s)), p(s) = (15s − 10s³ + 3s⁵)/8 + s(1 − s²)³ Σ c_k T_2k(s)
-  (Chebyshev T), built here with numpy.polynomial
+  (Chebyshev T), built here with numpy.polynomial; or, a curve object with
+  ``ramp`` = (a, b, d1, d2, d3): on u ≤ ½, f'' ∝ S(u/a)·P(2u)·S((½ − u)/b),
+  S(t) = 10t³ − 15t⁴ + 6t⁵ clipped to [0, 1], P(v) = 1 + d1 v + d2 v² + d3 v³,
+  point-reflected beyond ½; integrated here numerically on a fine grid
 
 The vehicle reverses along it: it travels towards +x with its front towards
 −x, front heading ψ = atan f'(x) + π.  A body point (a forward, l to the
@@ -172,6 +175,12 @@ def path(curve: object, X: float, Y: float, x: np.ndarray | float) -> tuple[np.n
     elif name == "cubic":
         f = Y * u**2 * (3.0 - 2.0 * u)
         df = (Y / X) * 6.0 * u * (1.0 - u)
+    elif name == "fitted" and getattr(curve, "ramp", None) is not None:
+        g, g1 = _ramp_shape(tuple(curve.ramp))
+        w = np.where(u > 0.5, 1.0 - u, u)
+        half_g, half_g1 = np.interp(w, _RAMP_W, g), np.interp(w, _RAMP_W, g1)
+        f = Y * np.where(u > 0.5, 1.0 - half_g, half_g)
+        df = (Y / X) * half_g1
     elif name == "fitted":
         from numpy.polynomial import Chebyshev, Polynomial
 
@@ -193,6 +202,21 @@ def path(curve: object, X: float, Y: float, x: np.ndarray | float) -> tuple[np.n
         f = 0.5 * Y * (1.0 - np.cos(np.pi * u))
         df = 0.5 * Y * (np.pi / X) * np.sin(np.pi * u)
     return f, df
+
+
+_RAMP_W = np.linspace(0.0, 0.5, 400001)
+
+
+def _ramp_shape(ramp: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """g and g' of a ramp member on _RAMP_W (trapezoidal integration of g'', normalised to g(½) = ½)."""
+    a, b, d1, d2, d3 = ramp
+    smooth = lambda t: (lambda c: c**3 * (10.0 - 15.0 * c + 6.0 * c * c))(np.clip(t, 0.0, 1.0))  # noqa: E731
+    v = 2.0 * _RAMP_W
+    h = smooth(_RAMP_W / a) * (1.0 + d1 * v + d2 * v**2 + d3 * v**3) * smooth((0.5 - _RAMP_W) / b)
+    step = _RAMP_W[1] - _RAMP_W[0]
+    g1 = np.concatenate([[0.0], np.cumsum(0.5 * step * (h[1:] + h[:-1]))])
+    g = np.concatenate([[0.0], np.cumsum(0.5 * step * (g1[1:] + g1[:-1]))])
+    return 0.5 * g / g[-1], 0.5 * g1 / g[-1]
 
 
 def _body_frame(dims: object) -> np.ndarray:

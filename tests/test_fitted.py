@@ -40,6 +40,25 @@ def test_every_member_meets_y_y1_y2_at_both_ends_exactly(c, length, ratio):
     np.testing.assert_allclose(t.dy(x), df, atol=1e-11)
 
 
+@settings(max_examples=20)
+@given(a=st.floats(0.005, 0.2), b=st.floats(0.005, 0.2), d=st.lists(st.floats(-0.4, 2.0), min_size=3, max_size=3),
+       length=st.floats(1.0, 20.0), ratio=st.floats(0.05, 1.0))
+def test_every_ramp_member_meets_the_end_conditions_and_its_derivatives_are_exact(a, b, d, length, ratio):
+    curve = Fitted(ramp=(a, b, *d))
+    t = ParallelTransfer(curve, length, ratio * length)
+    assert float(t.y(0.0)) == 0.0 and float(t.y(length)) == pytest.approx(ratio * length, rel=1e-12)
+    assert float(t.dy(0.0)) == 0.0 and abs(float(t.dy(length))) < 1e-12
+    assert float(t.d2y(0.0)) == 0.0 and abs(float(t.d2y(length))) < 1e-12
+    x = np.linspace(0.0, length, 41)
+    f, df = oracle.path(curve, length, ratio * length, x)  # the oracle integrates g'' numerically
+    np.testing.assert_allclose(t.y(x), f, atol=1e-9 * length)
+    np.testing.assert_allclose(t.dy(x), df, atol=1e-8)
+    # the third derivative against finite differences of the second (g'' is C2 across the pieces)
+    u = np.linspace(0.0, 1.0, 200001)
+    np.testing.assert_allclose(np.gradient(curve.g2(u), u)[2:-2], curve.g3(u)[2:-2],
+                               atol=2e-4 * np.abs(curve.g3(u)).max())
+
+
 def test_the_member_with_no_terms_is_the_quintic():
     u = np.linspace(0.0, 1.0, 101)
     for name in ("g", "g1", "g2", "g3"):
@@ -83,7 +102,7 @@ def test_fitted_never_needs_more_gap_than_the_quintic_under_the_same_bounds(prof
 def test_the_fitted_park_is_verified_by_the_oracle_and_touches_at_its_limit():
     car = resolve_vehicle("car")
     plan = plan_park(car, 6.5, curve="fitted", clearance=0.05)
-    assert plan.feasible and plan.curve.name == "fitted" and any(plan.curve.coefficients)
+    assert plan.feasible and plan.curve.name == "fitted" and plan.curve != Fitted()
     d = (car.width, car.front_overhang, car.wheelbase, car.rear_overhang)
     lim = plan.chosen
     a = oracle.start_offset_max(d, plan.curve, lim.length, car.offset, 0.05, n=4001)
@@ -93,6 +112,27 @@ def test_the_fitted_park_is_verified_by_the_oracle_and_touches_at_its_limit():
     got = oracle.clearances(d, plan.curve, lim.length, car.offset, plan.start_offset, 6.5, n=4001)
     assert got["car1"] >= 0.05 - 1e-6 and got["car2"] >= 0.05 - 1e-6
     assert oracle.collides(d, plan.curve, lim.length, car.offset, a + 0.01, lim.gap_min, clearance=0.05, n=4001)
+
+
+@pytest.mark.parametrize(("profile", "target"), [("car", 0.01), ("robot", 0.03)])
+@pytest.mark.parametrize("clearance", [0.0, 0.05])
+def test_with_no_gradient_bound_the_fitted_gap_is_within_the_target_of_the_one_move_limit(profile, target, clearance):
+    v = resolve_vehicle(profile)
+    fit = fitted_for(v, clearance=clearance, sigma=math.inf)
+    (fitted,) = curve_limits(v, fit.curve, clearance=clearance, length=fit.length)
+    assert fitted.one_move_limit - 1e-6 <= fitted.gap_min <= (1.0 + target) * fitted.one_move_limit
+
+
+def test_the_oracle_verifies_a_ramp_member_park():
+    car = resolve_vehicle("car")
+    fit = fitted_for(car, clearance=0.05, sigma=math.inf)
+    assert fit.curve.ramp is not None
+    (lim,) = curve_limits(car, fit.curve, clearance=0.05, length=fit.length)
+    d = (car.width, car.front_overhang, car.wheelbase, car.rear_overhang)
+    assert lim.start_offset_max == pytest.approx(oracle.start_offset_max(d, fit.curve, fit.length, car.offset, 0.05,
+                                                                         n=8001), abs=1e-5)
+    assert lim.car2_front_min == pytest.approx(oracle.car2_front_min(d, fit.curve, fit.length, car.offset, 0.05,
+                                                                     n=8001), abs=1e-5)
 
 
 def test_fitted_park_is_deterministic_and_says_what_it_used(ffplan):

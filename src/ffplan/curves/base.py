@@ -148,6 +148,10 @@ class Curve(ABC):
         r = np.asarray(ratio, dtype=float)
         return self.scaled_curvature(self.peak_u(r), r)
 
+    def peak_grid(self) -> FloatArray:
+        """The u ∈ [0, ½] that bracket the peak of |κ| (a uniform grid; a shape with short pieces adds points)."""
+        return np.linspace(0.0, 0.5, _PEAK_GRID)
+
     def numeric_peak_u(self, ratio: ArrayLike) -> FloatArray:
         """The peak of |κ| on u ∈ [0, ½], numerically (eq. 19).
 
@@ -160,11 +164,11 @@ class Curve(ABC):
 
         r = np.asarray(ratio, dtype=float)
         flat = np.atleast_1d(r).reshape(-1)
-        grid = np.linspace(0.0, 0.5, _PEAK_GRID)
+        grid = self.peak_grid()
         values = self.scaled_curvature(grid[None, :], flat[:, None])
         i = np.argmax(values, axis=1)
         lo = grid[np.maximum(i - 1, 0)]
-        hi = grid[np.minimum(i + 1, _PEAK_GRID - 1)]
+        hi = grid[np.minimum(i + 1, grid.size - 1)]
         best, _ = golden_minimise(lambda u: -self.scaled_curvature(u, flat), lo, hi, _PEAK_ITERATIONS)
         return best.reshape(r.shape)
 
@@ -181,7 +185,7 @@ class Curve(ABC):
         t = np.asarray(t, dtype=float)
         flat = np.atleast_1d(t).reshape(-1)
         top = min(self.max_ratio, 1e6)
-        grid = np.linspace(0.0, 0.5, _PEAK_GRID)
+        grid = self.peak_grid()
 
         def coarse(r: FloatArray) -> FloatArray:
             return self.scaled_curvature(grid[None, :], r[:, None]).max(axis=1)

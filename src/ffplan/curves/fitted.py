@@ -80,10 +80,14 @@ class Fitted(Curve):
     summary = ("quintic plus odd terms vanishing to y'' at both ends, optimised for the gap under "
                "|φ| ≤ φmax and |dφ/ds| ≤ σ; continuous steering")
 
-    def __init__(self, coefficients: Sequence[float] = (), sigma: float = math.inf) -> None:
+    def __init__(self, coefficients: Sequence[float] = (), sigma: float = math.inf,
+                 ramp: Sequence[float] | None = None) -> None:
         self.coefficients = tuple(float(c) for c in coefficients)
         #: The steering-gradient bound it was fitted for, rad/m (inf: none).
         self.sigma = float(sigma)
+        #: The ramp-and-plateau member's parameters (a, b, d1, d2, d3), or None (the polynomial member).
+        self.ramp = None if ramp is None else tuple(float(v) for v in ramp)
+        self._ramp = None if ramp is None else _RampShape(*self.ramp)
         q = np.zeros(1)
         for k, ck in enumerate(self.coefficients):
             term = ck * _cheb(k)
@@ -113,27 +117,139 @@ class Fitted(Curve):
         return -7.5 * (1.0 - 3.0 * s * s) + B[3] * q[0] + 3.0 * B[2] * q[1] + 3.0 * B[1] * q[2] + B[0] * q[3]
 
     def g(self, u: ArrayLike, ratio: ArrayLike | None = None) -> FloatArray:
+        if self._ramp is not None:
+            return self._ramp(u, 0)
         return 0.5 - 0.5 * self._p(u, 0)
 
     def g1(self, u: ArrayLike, ratio: ArrayLike | None = None) -> FloatArray:
+        if self._ramp is not None:
+            return self._ramp(u, 1)
         return self._p(u, 1)
 
     def g2(self, u: ArrayLike, ratio: ArrayLike | None = None) -> FloatArray:
+        if self._ramp is not None:
+            return self._ramp(u, 2)
         return -2.0 * self._p(u, 2)
 
     def g3(self, u: ArrayLike, ratio: ArrayLike | None = None) -> FloatArray:
+        if self._ramp is not None:
+            return self._ramp(u, 3)
         return 4.0 * self._p(u, 3)
 
+    @property
+    def breakpoints(self) -> tuple[float, ...]:
+        """u where the ramp-and-plateau member's pieces meet (dense sampling goes there); () for a polynomial."""
+        return () if self._ramp is None else self._ramp.breakpoints
+
+    def peak_grid(self) -> FloatArray:
+        """The uniform grid, and 33 points across each short ramp (so that no ramp falls between two)."""
+        grid = super().peak_grid()
+        if self._ramp is None:
+            return grid
+        a, m = self._ramp.breakpoints
+        dense = np.linspace(0.0, 1.0, 33)
+        return np.unique(np.concatenate([grid, a * dense, m + (0.5 - m) * dense, np.linspace(0.0, 0.5, 513)]))
+
+    def numeric_peak_u(self, ratio: ArrayLike) -> FloatArray:
+        """The peak of |κ| on u ∈ [0, ½] (eq. 19): golden sections from each of the grid's 4 highest local maxima.
+
+        A ramp member's curvature can have a near-tie between the top of a ramp
+        and the plateau; refining only the grid's highest point could pick the
+        lower one.
+        """
+        if self._ramp is None:
+            return super().numeric_peak_u(ratio)
+        from ffplan.minimise import golden_minimise
+
+        r = np.asarray(ratio, dtype=float)
+        flat = np.atleast_1d(r).reshape(-1)
+        grid = self.peak_grid()
+        values = self.scaled_curvature(grid[None, :], flat[:, None])
+        padded = np.pad(values, ((0, 0), (1, 1)), constant_values=-np.inf)
+        local = (values >= padded[:, :-2]) & (values >= padded[:, 2:])
+        order = np.argsort(np.where(local, -values, np.inf), axis=1, kind="stable")[:, :4]
+        lo = grid[np.maximum(order - 1, 0)].reshape(-1)
+        hi = grid[np.minimum(order + 1, grid.size - 1)].reshape(-1)
+        rr = np.repeat(flat, order.shape[1])
+        at, best = golden_minimise(lambda u: -self.scaled_curvature(u, rr), lo, hi, 48)
+        pick = np.argmin(best.reshape(flat.size, -1), axis=1)
+        return at.reshape(flat.size, -1)[np.arange(flat.size), pick].reshape(r.shape)
+
     def __eq__(self, other: object) -> bool:
-        return isinstance(other, Fitted) and other.coefficients == self.coefficients and other.sigma == self.sigma
+        return (isinstance(other, Fitted) and other.coefficients == self.coefficients and other.sigma == self.sigma
+                and other.ramp == self.ramp)
 
     def __hash__(self) -> int:
-        return hash((self.name, self.coefficients, self.sigma))
+        return hash((self.name, self.coefficients, self.sigma, self.ramp))
 
     def __repr__(self) -> str:
+        if self.ramp is not None:
+            return f"<curve fitted ramp={list(self.ramp)}>"
         if not any(self.coefficients):
             return "<curve fitted (not fitted yet: the quintic)>"
         return f"<curve fitted c={list(self.coefficients)}>"
+
+
+class _RampShape:
+    """g(u) of a ramp-and-plateau member, exactly (piecewise polynomials, integrated exactly).
+
+    On the first half, u ∈ [0, ½], g'' = A·S(u/a)·P(u) · S((½ − u)/b) with the quintic
+    smoothstep S(t) = 10t³ − 15t⁴ + 6t⁵ (S = 1 for t ≥ 1) and the plateau shape
+    P(u) = 1 + d1·v + d2·v² + d3·v³, v = 2u: a rise from straight wheels over
+    u ∈ [0, a], a plateau, and a fall to zero over [½ − b, ½]; the second half is
+    the point reflection (g(1 − u) = 1 − g(u)), so g'' is odd about ½ and the
+    steering reverses smoothly through straight at the middle. g''(0) = g''(1) = 0,
+    g'(0) = g'(1) = 0 and g(0) = 0, g(1) = 1 exactly (A normalises g(½) = ½); g''
+    is C² (S' = S'' = 0 at both ends of the ramps).
+    """
+
+    def __init__(self, a: float, b: float, d1: float, d2: float, d3: float) -> None:
+        if not (a > 0.0 and b > 0.0 and a + b <= 0.5):
+            raise ValueError(f"ramp widths a = {a}, b = {b} must be positive with a + b <= 1/2")
+        self.breakpoints = (a, 0.5 - b)
+        self._edges = np.array([0.0, a, 0.5 - b, 0.5])
+        plateau = np.array([1.0, 2.0 * d1, 4.0 * d2, 8.0 * d3])
+        # each piece in its local variable t = u − edge (well conditioned for short ramps)
+        rise = np.array([0.0, 0.0, 0.0, 10.0 / a**3, -15.0 / a**4, 6.0 / a**5])  # S(t/a)
+        fall = _compose_shift(np.array([0.0, 0.0, 0.0, 10.0, -15.0, 6.0]), 1.0, -1.0 / b)  # S(1 − t/b)
+        pieces = [np.convolve(rise, _compose_shift(plateau, 0.0, 1.0)),
+                  _compose_shift(plateau, a, 1.0),
+                  np.convolve(fall, _compose_shift(plateau, 0.5 - b, 1.0))]
+        widths = np.diff(self._edges)
+        levels = [pieces]
+        for _ in range(2):  # g'' -> g' -> g, continuous at the edges, zero at u = 0
+            out, value = [], 0.0
+            for k, piece in enumerate(levels[-1]):
+                integral = np.concatenate([[value], piece / np.arange(1, piece.size + 1)])
+                value = float(_horner(integral, np.array(widths[k])))
+                out.append(integral)
+            levels.append(out)
+        scale = 0.5 / value
+        self._levels = [[scale * c for c in levels[2]], [scale * c for c in levels[1]],
+                        [scale * c for c in levels[0]], [scale * _derivative(c) for c in levels[0]]]
+
+    def __call__(self, u: ArrayLike, order: int) -> np.ndarray:
+        u = np.asarray(u, dtype=float)
+        second = u > 0.5
+        w = np.where(second, 1.0 - u, u)
+        piece = np.clip(np.searchsorted(self._edges, w, side="right") - 1, 0, 2)
+        t = w - self._edges[piece]
+        out = np.empty_like(w)
+        for k, coeffs in enumerate(self._levels[order]):
+            mask = piece == k
+            out[mask] = _horner(coeffs, t[mask])
+        if order == 0:
+            return np.where(second, 1.0 - out, out)
+        return np.where(second, -out, out) if order == 2 else out
+
+
+def _compose_shift(coeffs: np.ndarray, shift: float, factor: float) -> np.ndarray:
+    """Ascending coefficients in t of c(shift + factor·t)."""
+    out = np.zeros(1)
+    for a in coeffs[::-1]:
+        out = np.convolve(out, np.array([shift, factor]))
+        out[0] += a
+    return out
 
 
 def fitted_member(coefficients: Sequence[float], sigma: float = math.inf) -> Fitted:

@@ -106,6 +106,21 @@ def _bounded_ratio(g1, g2, g3, offset, wheelbase, max_steer, sigma):
     return lo
 
 
+def _search_grid(curve) -> np.ndarray:
+    """The u at which the bounds are checked during the search: a uniform grid, dense on short ramps."""
+    points = getattr(curve, "breakpoints", ())
+    if not points:
+        return _GRID
+    a, m = points[0], points[1]
+    extra = np.concatenate([a * _DENSE, m + (0.5 - m) * _DENSE])
+    extra = np.concatenate([extra, 1.0 - extra])
+    return np.unique(np.concatenate([_GRID, extra]))
+
+
+#: Relative positions of the extra samples on each ramp.
+_DENSE = np.linspace(0.0, 1.0, 41)
+
+
 def peak_steer_gradient(curve, length: float, offset: float, wheelbase: float, samples: int = 801) -> tuple[float, float]:
     """max |dφ/ds| (rad/m) along a transfer and where (u = x/X): a grid, then golden sections (exact derivatives)."""
     from ffplan.minimise import golden_minimise
@@ -120,9 +135,11 @@ def peak_steer_gradient(curve, length: float, offset: float, wheelbase: float, s
         return np.abs(wheelbase * dk / (1.0 + (wheelbase * kappa) ** 2))
 
     u = np.linspace(0.0, 1.0, samples)
+    if getattr(curve, "breakpoints", ()):  # short ramps: sample them densely too
+        u = np.unique(np.concatenate([u, _search_grid(curve)]))
     values = rate(u)
     i = int(np.argmax(values))
-    lo, hi = np.array([u[max(i - 1, 0)]]), np.array([u[min(i + 1, samples - 1)]])
+    lo, hi = np.array([u[max(i - 1, 0)]]), np.array([u[min(i + 1, u.size - 1)]])
     at, best = golden_minimise(lambda x: -rate(x), lo, hi, 40)
     return max(float(-best[0]), float(values[i])), float(at[0])
 
@@ -183,11 +200,12 @@ def _fit(key: tuple[float, ...]) -> FitResult:
     clearance = np.array([c])
     evaluations = 0
 
-    def gap_of(coefficients: np.ndarray) -> tuple[float, float, Fitted]:
+    def gap_of(coefficients) -> tuple[float, float, Fitted]:
         nonlocal evaluations
         evaluations += 1
-        curve = Fitted(tuple(float(v) for v in coefficients))
-        g1, g2, g3 = curve.g1(_GRID), curve.g2(_GRID), curve.g3(_GRID)
+        curve = coefficients if isinstance(coefficients, Fitted) else Fitted(tuple(float(v) for v in coefficients))
+        grid = _search_grid(curve)
+        g1, g2, g3 = curve.g1(grid), curve.g2(grid), curve.g3(grid)
         if np.any(g1 < 0.0):  # not monotone: the transfer would wander back
             return math.inf, math.nan, curve
         X = Y / _bounded_ratio(g1, g2, g3, Y, L, phi, sigma)
@@ -202,13 +220,59 @@ def _fit(key: tuple[float, ...]) -> FitResult:
 
     start = np.zeros(TERMS)
     quintic_gap, _, _ = gap_of(start)
-    result = minimize(lambda v: gap_of(v)[0], start, method="Nelder-Mead",
-                      options={"maxfev": _EVALUATIONS, "initial_simplex": _simplex(), "xatol": 1e-6, "fatol": 1e-7})
-    best = result.x if result.fun < quintic_gap else start
-    gap, _, curve = gap_of(best)
-    fitted = Fitted(curve.coefficients, sigma)
+    candidates = [(quintic_gap, Fitted((), sigma))]
+    if math.isfinite(sigma):  # the polynomial members: a bounded gradient wants long, gentle ramps
+        result = minimize(lambda v: gap_of(v)[0], start, method="Nelder-Mead",
+                          options={"maxfev": _EVALUATIONS, "initial_simplex": _simplex(), "xatol": 1e-6,
+                                   "fatol": 1e-7})
+        if result.fun < quintic_gap:
+            candidates.append((float(result.fun), Fitted(tuple(float(v) for v in result.x), sigma)))
+
+    def ramp_gap(p: np.ndarray) -> float:
+        try:
+            member = Fitted(sigma=sigma, ramp=_ramp_params(p))
+        except ValueError:
+            return math.inf
+        return gap_of(member)[0]
+
+    for start_ramp in _RAMP_STARTS[math.isfinite(sigma)]:
+        p0 = _ramp_vector(*start_ramp)
+        result = minimize(ramp_gap, p0, method="Nelder-Mead",
+                          options={"maxfev": _RAMP_EVALUATIONS, "initial_simplex": _ramp_simplex(p0),
+                                   "xatol": 1e-7, "fatol": 1e-8})
+        if math.isfinite(result.fun):
+            candidates.append((float(result.fun), Fitted(sigma=sigma, ramp=_ramp_params(result.x))))
+    # the exact length and the search's gap of each candidate; the shortest gap wins (ties: the first)
+    best_gap, fitted = min(candidates, key=lambda item: item[0])
     X = steer_bounds_length(fitted, Y, L, phi, sigma) * (1.0 + 1e-12)
-    return FitResult(fitted, X, gap, quintic_gap, evaluations)
+    return FitResult(fitted, X, best_gap, quintic_gap, evaluations)
+
+
+#: Starting ramp members (a, b, d1, d2, d3): short ramps for a free gradient ([0]), wide ones for a bounded one ([1]).
+_RAMP_STARTS = (((0.03, 0.03, 0.5, 0.0, 0.0),), ((0.22, 0.22, 0.0, 0.0, 0.0),))
+#: The shortest ramp, as a fraction of X: the steering rises from straight over at least this much of the path.
+_MIN_RAMP = 0.01
+#: Nelder-Mead evaluations of each ramp start.
+_RAMP_EVALUATIONS = 150
+
+
+def _ramp_params(p: np.ndarray) -> tuple[float, ...]:
+    """(a, b, d1, d2, d3) from the unconstrained vector (softmax widths: a, b > 0, a + b < ½)."""
+    e0, e1 = math.exp(min(float(p[0]), 50.0)), math.exp(min(float(p[1]), 50.0))
+    total, free = 1.0 + e0 + e1, 0.5 - 2.0 * _MIN_RAMP
+    return (_MIN_RAMP + free * e0 / total, _MIN_RAMP + free * e1 / total, float(p[2]), float(p[3]), float(p[4]))
+
+
+def _ramp_vector(a: float, b: float, d1: float, d2: float, d3: float) -> np.ndarray:
+    """The inverse of :func:`_ramp_params`."""
+    a, b = a - _MIN_RAMP, b - _MIN_RAMP
+    rest = 0.5 - 2.0 * _MIN_RAMP - a - b
+    return np.array([math.log(a / rest), math.log(b / rest), d1, d2, d3])
+
+
+def _ramp_simplex(p0: np.ndarray) -> np.ndarray:
+    steps = np.array([0.7, 0.7, 0.3, 0.3, 0.3])
+    return np.vstack([p0, p0 + np.diag(steps)])
 
 
 def _simplex() -> np.ndarray:

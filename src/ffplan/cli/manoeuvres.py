@@ -259,6 +259,11 @@ def overtake(
         float, typer.Option("--gap-ahead", metavar="G", callback=non_negative_length,
                             help="Return only when the rear bumper is G m past the obstacle's front, m.")
     ] = defaults.GAP_AHEAD,
+    curve: Annotated[
+        CurveName, typer.Option("--curve", "-c", case_sensitive=False,
+                                help="Curve of both transfers: quintic, or fitted (fitted to the same limits for "
+                                     "the shortest X, never longer); others need standstill steering: exit 1.")
+    ] = CurveName.quintic,
     accel: AccelOpt = DEFAULT_ACCEL,
     steer_rate: SteerRateOpt = DEFAULT_STEER_RATE_DEG_S,
     trajectory: TrajectoryOpt = None,
@@ -286,6 +291,7 @@ def overtake(
         obstacle_speed=obstacle_speed, max_steer_deg=max_steer,
         max_lat_accel=None if math.isinf(max_lat_accel) else max_lat_accel,
         clearance=clearance, gap_ahead=gap_ahead, accel=a, steer_rate=r,
+        curve="cosine" if curve.value == "triangular" else curve.value,
     )
     columns = None
     if csv is not None:
@@ -413,6 +419,7 @@ class ConnectCurve(str, Enum):
     auto = "auto"
     quintic = "quintic"
     cubic = "cubic"
+    fitted = "fitted"  # accepted so that every command takes every curve name; refused with the reason
 
 
 def _configuration(value: Optional[str]):
@@ -438,7 +445,8 @@ def connect(
     ],
     curve: Annotated[
         ConnectCurve, typer.Option("--curve", "-c", case_sensitive=False,
-                                   help="quintic (eq. 9-10), cubic (eq. 11), or auto: quintic when STEER_DEG is given.")
+                                   help="quintic (eq. 9-10), cubic (eq. 11), or auto: quintic when STEER_DEG is given "
+                                        "(fitted: exit 2, it is a parallel transfer).")
     ] = ConnectCurve.auto,
     reverse: Annotated[
         bool, typer.Option("--reverse", help="Drive backwards (the headings stay those of the front).")
@@ -467,6 +475,10 @@ def connect(
     """
     from ffplan.manoeuvres.connect import plan_connect
 
+    if curve is ConnectCurve.fitted:
+        raise OptionError("--curve", "fitted is a parallel transfer (level at both ends, fitted to a park or a "
+                                     "transfer); connect fits between two arbitrary configurations: use quintic, "
+                                     "cubic or auto")
     car = load_vehicle(vehicle, vehicles_dir, max_steer_deg=max_steer)
     a, r = limits(accel, steer_rate)
     try:

@@ -331,3 +331,56 @@ def fitted_for(vehicle, *, offset: float | None = None, clearance: float = 0.05,
                     rear_overhang=vehicle.rear_overhang, width=vehicle.width, max_steer=vehicle.max_steer,
                     parked_width=parked.width, offset=vehicle.offset if offset is None else offset,
                     clearance=clearance, kerb=math.nan if kerb is None else kerb, sigma=default_sigma(sigma))
+
+
+def fit_transfer(*, wheelbase: float, offset: float, max_steer: float, sigma: float = math.inf) -> Fitted:
+    """The fitted member with the shortest transfer X under |φ| ≤ φmax and |dφ/ds| ≤ σ (a transfer in motion).
+
+    In motion the space is the length of the transfer itself (a lane change,
+    an overtake), so the objective is X: the largest slope ratio r = Y/X that
+    meets both bounds (the same bounds as the park's search, on the same
+    grids). Nelder-Mead from the quintic over the polynomial members, and,
+    without a gradient bound, from short ramps over the ramp members; the
+    quintic (no terms) is returned if nothing beats it.
+
+    Parameters
+    ----------
+    wheelbase, offset : float
+        L and Y, m.
+    max_steer : float
+        The steering limit of the manoeuvre, radians (the lateral-acceleration limit included).
+    sigma : float
+        Bound on |dφ/ds|, rad/m (a steering rate over the speed; inf: none).
+    """
+    return _fit_transfer(float(wheelbase), abs(float(offset)), float(max_steer), float(sigma))
+
+
+@lru_cache(maxsize=256)
+def _fit_transfer(L: float, Y: float, phi: float, sigma: float) -> Fitted:
+    from scipy.optimize import minimize
+
+    def ratio_of(curve: Fitted) -> float:
+        grid = _search_grid(curve)
+        g1 = curve.g1(grid)
+        if np.any(g1 < 0.0):
+            return 0.0
+        return _bounded_ratio(g1, curve.g2(grid), curve.g3(grid), Y, L, phi, sigma)
+
+    quintic = Fitted((), sigma)
+    candidates = [(-ratio_of(quintic), quintic)]
+    result = minimize(lambda v: -ratio_of(Fitted(tuple(float(c) for c in v))), np.zeros(TERMS), method="Nelder-Mead",
+                      options={"maxfev": _EVALUATIONS, "initial_simplex": _simplex(), "xatol": 1e-6, "fatol": 1e-9})
+    candidates.append((float(result.fun), Fitted(tuple(float(c) for c in result.x), sigma)))
+    if not math.isfinite(sigma):
+        def ramp_objective(p: np.ndarray) -> float:
+            try:
+                return -ratio_of(Fitted(ramp=_ramp_params(p)))
+            except ValueError:
+                return 0.0
+
+        p0 = _ramp_vector(*_RAMP_STARTS[0][0])
+        result = minimize(ramp_objective, p0, method="Nelder-Mead",
+                          options={"maxfev": _RAMP_EVALUATIONS, "initial_simplex": _ramp_simplex(p0),
+                                   "xatol": 1e-7, "fatol": 1e-10})
+        candidates.append((float(result.fun), Fitted(sigma=sigma, ramp=_ramp_params(result.x))))
+    return min(candidates, key=lambda item: item[0])[1]

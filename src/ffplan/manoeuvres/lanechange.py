@@ -210,6 +210,31 @@ def transfer_length_in_motion(
     return TransferLength(length, x_steer, x_lat, x_rate, governed, limit_deg)
 
 
+def fit_in_motion(fit: Curve, choice: TransferLength, vehicle: Vehicle, *, offset: float, speed: float,
+                  max_lat_accel: float | None, max_steer_deg: float,
+                  steer_rate: float | None) -> tuple[Curve, TransferLength]:
+    """The ``fitted`` member for a transfer at speed, and its X: never longer than the quintic's.
+
+    The member minimises X under the manoeuvre's own limits
+    (:func:`ffplan.manoeuvres.fitting.fit_transfer`): |φ| ≤ min(φmax,
+    atan(L·a/v²)) (steering limit and lateral acceleration) and |dφ/ds| ≤
+    steer_rate / v (the steering rate at speed). Its X is then found exactly
+    like any curve's (:func:`transfer_length_in_motion`), and the member with
+    no terms (the quintic's shape) is kept if the fit is not shorter. ``fit``
+    and ``choice``: the registered ``fitted`` and its X (the quintic's).
+    """
+    from ffplan.manoeuvres.fitting import fit_transfer
+
+    limit = math.radians(min(float(max_steer_deg), vehicle.max_steer_deg))
+    if max_lat_accel is not None and math.isfinite(max_lat_accel):
+        limit = min(limit, math.atan(vehicle.wheelbase * max_lat_accel / speed**2))
+    sigma = math.inf if steer_rate is None or not math.isfinite(steer_rate) else steer_rate / speed
+    member = fit_transfer(wheelbase=vehicle.wheelbase, offset=offset, max_steer=limit, sigma=sigma)
+    fitted = transfer_length_in_motion(member, vehicle, offset=offset, speed=speed, max_lat_accel=max_lat_accel,
+                                       max_steer_deg=max_steer_deg, steer_rate=steer_rate)
+    return (member, fitted) if fitted.length < choice.length else (fit, choice)
+
+
 @dataclass(frozen=True)
 class LaneChangePlan(PlotMixin):
     """A lane change at speed (§4.4): the transfer, its figures and its trajectory.
@@ -348,6 +373,9 @@ def plan_lanechange(
         fit, vehicle, offset=lane_width, speed=speed, max_lat_accel=max_lat_accel,
         max_steer_deg=max_steer_deg, steer_rate=steer_rate,
     )
+    if fit.name == "fitted":
+        fit, choice = fit_in_motion(fit, choice, vehicle, offset=lane_width, speed=speed,
+                                    max_lat_accel=max_lat_accel, max_steer_deg=max_steer_deg, steer_rate=steer_rate)
     transfer = ParallelTransfer(fit, choice.length, lane_width)
     peak = peak_steer(transfer, vehicle.wheelbase)
     jump = math.degrees(math.atan(vehicle.wheelbase * abs(float(curvature(transfer, 0.0)))))

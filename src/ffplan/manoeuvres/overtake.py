@@ -43,7 +43,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ffplan import defaults
-from ffplan.curves import ParallelTransfer, get_curve
+from ffplan.curves import QUINTIC, Curve, ParallelTransfer, get_curve
 from ffplan.errors import FieldError
 from ffplan.footprint import Rect, body_corners, minimize_along, signed_distance
 from ffplan.manoeuvres.lanechange import (
@@ -51,6 +51,7 @@ from ffplan.manoeuvres.lanechange import (
     DEFAULT_MAX_LAT_ACCEL,
     DEFAULT_MAX_STEER_IN_MOTION_DEG,
     TransferLength,
+    fit_in_motion,
     transfer_length_in_motion,
 )
 from ffplan.results import PlotMixin, verdict
@@ -248,6 +249,8 @@ class OvertakePlan(PlotMixin):
     trajectory : Trajectory
     feasible : bool
     reason : str
+    curve : Curve
+        The transfers' curve (the quintic unless ``fitted`` was asked for).
     """
 
     vehicle: Vehicle
@@ -274,6 +277,7 @@ class OvertakePlan(PlotMixin):
     trajectory: Trajectory
     feasible: bool
     reason: str
+    curve: Curve = QUINTIC
 
     @property
     def moving(self) -> bool:
@@ -322,7 +326,7 @@ class OvertakePlan(PlotMixin):
         return {
             "manoeuvre": "overtake",
             "vehicle": self.vehicle.name,
-            "curve": "quintic",
+            "curve": self.curve.name,
             "speed": self.speed,
             "obstacle_speed": self.obstacle_speed,
             "obstacle_moving": self.moving,
@@ -398,6 +402,7 @@ def plan_overtake(
     accel: float | None = None,
     steer_rate: float | None = None,
     step: float = DEFAULT_STEP,
+    curve: Curve | str = "quintic",
 ) -> OvertakePlan:
     """Plan passing (vo = 0) or overtaking (0 < vo < v) an obstacle ahead in the same lane.
 
@@ -426,6 +431,9 @@ def plan_overtake(
         Limits for the trajectory (m/s², rad/s).
     step : float
         Trajectory sample spacing, m.
+    curve : Curve or str
+        The transfers' curve: the quintic, or ``fitted`` (fitted to the same limits for the shortest X,
+        never longer than the quintic's); a curve with standstill steering is infeasible in motion.
 
     Returns
     -------
@@ -448,19 +456,25 @@ def plan_overtake(
     if not 0.0 < float(max_steer_deg) < 90.0:
         raise FieldError("max_steer_deg", f"must be between 0 and 90 degrees (exclusive), got {max_steer_deg!r}")
 
-    quintic = get_curve("quintic")
+    fit = get_curve(curve)
     choice = transfer_length_in_motion(
-        quintic, vehicle, offset=offset, speed=speed, max_lat_accel=max_lat_accel,
+        fit, vehicle, offset=offset, speed=speed, max_lat_accel=max_lat_accel,
         max_steer_deg=max_steer_deg, steer_rate=steer_rate,
     )
+    if fit.name == "fitted":
+        fit, choice = fit_in_motion(fit, choice, vehicle, offset=offset, speed=speed, max_lat_accel=max_lat_accel,
+                                    max_steer_deg=max_steer_deg, steer_rate=steer_rate)
     x = choice.length
-    out = ParallelTransfer(quintic, x, offset)
-    back = ParallelTransfer(quintic, x, -offset)
+    out = ParallelTransfer(fit, x, offset)
+    back = ParallelTransfer(fit, x, -offset)
     peak = peak_steer(out, vehicle.wheelbase)
     lateral_gap = offset - 0.5 * (vehicle.width + obstacle_width)
     relative = 1.0 - obstacle_speed / speed  # share of the vehicle's advance it gains on the obstacle
 
     reasons = []
+    if not fit.steering_continuous_in_motion:
+        reasons.append(f"the {fit.name} curve needs the steering to change at standstill (eq. 8), impossible at "
+                       f"{speed:g} m/s: use the quintic or fitted")
     if obstacle_speed >= speed:
         reasons.append(
             f"the obstacle's speed {obstacle_speed:g} m/s is not below the vehicle's {speed:g} m/s: "
@@ -569,4 +583,5 @@ def plan_overtake(
         trajectory=trajectory,
         feasible=feasible,
         reason="; ".join(reasons),
+        curve=fit,
     )

@@ -327,7 +327,8 @@ def plan_shift(
     advance : float
         Location 2's position along x relative to location 1, m.
     curve : Curve or str
-        The fitting curve of both transfers.
+        The fitting curve of both transfers. ``fitted``: the member with the shortest X under the
+        steering limit (no gradient bound, like every curve's X_min here) for half the offset.
     speed, accel, steer_rate :
         Trajectory limits (m/s, m/s², rad/s).
     step : float
@@ -347,6 +348,12 @@ def plan_shift(
     if not math.isfinite(advance):
         raise FieldError("advance", f"must be a finite number of metres, got {advance!r}")
     fit = get_curve(curve)
+    if fit.name == "fitted" and fit == get_curve("fitted"):
+        # the shortest transfer under the steering limit alone (the shift's legs are X_min for every curve),
+        # fitted to half the offset (the legs' split when advance = 0)
+        from ffplan.manoeuvres.fitting import fit_transfer
+
+        fit = fit_transfer(wheelbase=vehicle.wheelbase, offset=0.5 * abs(offset), max_steer=vehicle.max_steer)
     options = tuple(_option(s, fit, vehicle, offset, advance, space_ahead, space_behind) for s in STRATEGIES)
     feasible_options = [o for o in options if o.feasible]
     if feasible_options:

@@ -187,10 +187,21 @@ def test_arcs_outside_their_family_is_bad_input_in_one_line(ffplan, argv, word):
     assert len(run.err.strip().splitlines()) == 1 and word in run.err and "arcs" in run.err
 
 
-def test_batch_rows_of_arcs_outside_their_family_are_infeasible_quietly(ffplan, tmp_path):
-    (tmp_path / "jobs.csv").write_text("command,vehicle,curve,gap,offset\npark,car,arcs,6,6\nmoveoff,car,arcs,,6\n"
-                                       "park,car,arcs,6,2.4\n")
+def test_batch_rows_of_arcs_outside_their_family_are_error_rows_like_the_cli(ffplan, tmp_path):
+    (tmp_path / "jobs.csv").write_text("command,vehicle,curve,gap,offset,length\npark,car,arcs,6,6,\n"
+                                       "moveoff,car,arcs,,6,\npark,car,arcs,6,2.4,\npark,car,arcs,6,2.4,2\n")
     run = ffplan("batch", "jobs.csv", "--jobs", "1")
-    assert "Warning" not in run.err and len(run.err.strip().splitlines()) == 1
-    status = [line.split(",")[run.out.splitlines()[0].split(",").index("status")] for line in run.out.splitlines()[1:]]
-    assert status == ["infeasible", "infeasible", "ok"]
+    assert "Warning" not in run.err
+    header = run.out.splitlines()[0].split(",")
+    import csv
+    import io
+
+    rows = list(csv.DictReader(io.StringIO(run.out)))
+    assert [r["status"] for r in rows] == ["error", "error", "ok", "error"]
+    assert "column 'offset'" in rows[0]["error"] and "2·R_min = 5.720 m" in rows[0]["error"]
+    assert "column 'offset'" in rows[1]["error"]
+    assert "column 'length'" in rows[3]["error"]
+    assert "status" in header
+    # the same message as the command line's exit 2
+    cli = ffplan("park", "--gap", "6", "--curve", "arcs", "--offset", "6")
+    assert cli.code == 2 and "2·R_min = 5.720 m" in cli.err

@@ -141,7 +141,30 @@ def _with_names(rows, scene) -> CommandOutput:
                "parked_vehicle": _names(scene["parked"])}
     columns.pop("feasible")
     ordered.update(columns)
-    return CommandOutput(ordered, feasible)
+    return CommandOutput(ordered, feasible, _family_errors(ordered, scene))
+
+
+def _family_errors(out: dict, scene) -> list[str | None] | None:
+    """Rows whose curve has no member there (two arcs: Y ≥ 2 R_min, or X ≤ Y) are bad input, as on the CLI."""
+    from ffplan.curves import ParallelTransfer, get_curve
+    from ffplan.errors import FieldError
+
+    errors: list[str | None] = [None] * len(out["curve"])
+    for i, name in enumerate(out["curve"]):
+        fit = get_curve(name) if isinstance(name, str) else None
+        if fit is None or not math.isfinite(fit.max_ratio):
+            continue
+        offset = float(out["offset"][i])
+        r_min = float(scene["arrays"]["wheelbase"][i]) / math.tan(float(scene["arrays"]["max_steer"][i]))
+        if not math.isfinite(float(out["length"][i])):
+            errors[i] = (f"column 'offset': the {fit.name} curve needs an offset below 2·R_min = {2 * r_min:.3f} m "
+                         f"for {_names(scene['vehicle'])[i]}, got {offset:g} m")
+            continue
+        try:
+            ParallelTransfer(fit, float(out["length"][i]), offset)
+        except FieldError as exc:
+            errors[i] = f"column '{exc.field}': {exc.message}"
+    return errors if any(errors) else None
 
 
 def _limits(cases: Cases, i: int) -> dict[str, float]:
@@ -165,6 +188,8 @@ def _motion(cases: Cases, output: CommandOutput, reverse: bool) -> CommandOutput
     names = [r.name for r in results_of(MOTION_RESULTS)]
     columns = {name: [None] * cases.size for name in names}
     wanted = ~(np.isnan(cases["speed"]) & np.isnan(cases["accel"]) & np.isnan(cases["steer_rate"]))
+    if output.errors is not None:  # bad-input rows have no trajectory
+        wanted &= np.array([e is None for e in output.errors])
     out = output.columns
     for i in np.flatnonzero(wanted).tolist():
         vehicle = cases["vehicle"][i]

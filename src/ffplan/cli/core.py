@@ -88,7 +88,8 @@ def path(
     curve: Annotated[CurveName, typer.Option("--curve", "-c", case_sensitive=False, help="Fitting curve.")] = CurveName.quintic,
     length: Annotated[
         Optional[float],
-        typer.Option("--length", "-x", metavar="X", callback=positive_length, help="Transfer length X, m (default: X_min of the curve)."),
+        typer.Option("--length", "-x", metavar="X", callback=positive_length, help="Transfer length X, m (default: X_min of the curve; fitted: the length park drives, "
+                                   "within the default steering gradient too)."),
     ] = None,
     offset: OffsetOpt = None,
     vehicle: VehicleOpt = defaults.VEHICLE,
@@ -122,6 +123,11 @@ def path(
     if length is None and not math.isfinite(limit.x_min):
         raise fail(f"option --offset: the {fit.name} curve has no member at the offset {car.offset:g} m for "
                    f"{car.name} (two arcs need an offset below 2·R_min = {2 * car.r_min:.3f} m)")
+    if length is None and fit.name == "fitted":
+        # the length park drives: the shortest meeting both |φ| ≤ φmax and |dφ/ds| ≤ σ (the default σ)
+        from ffplan.manoeuvres.fitting import fitted_for
+
+        length = fitted_for(car).length
     transfer = ParallelTransfer(fit, limit.x_min if length is None else length, car.offset)
     if transfer.length / step > 1e6:
         raise fail(f"option --step: {step:g} m gives more than a million samples over {transfer.length:g} m; use a larger step")

@@ -1,29 +1,41 @@
 """``fitted``: a smooth curve whose shape and length are optimised for the park gap.
 
-The family (a documented choice): with s = 1 − 2u (u = x/X), y = Y·g(u),
+Two families (documented choices), both y = Y·g(u), u = x/X, point-symmetric
+about the middle, with y, y', y'' met exactly at both ends (eq. 6, 13: y'' = 0,
+so the steering is continuous and straight at both ends and the transfer can
+be driven without standstill steering, like the quintic):
 
-    g(u) = ½ − ½·p(s),   p(s) = (15s − 10s³ + 3s⁵)/8  +  (1 − s²)³ · s · Σ_k c_k·T_2k(s),   k = 0 … K−1,
+* polynomial members, by coefficients c_k (for a bounded steering gradient):
+  with s = 1 − 2u,
 
-the quintic (eq. 14; all c_k = 0) plus odd polynomial terms that vanish to the
-third order at both ends (T_2k: Chebyshev polynomials, for conditioning). Every
-member therefore meets y, y', y'' at both ends exactly (eq. 6, 13): the
-steering is continuous and straight at both ends, so it can be driven without
-standstill steering, like the quintic. It is point-symmetric about the middle.
+      g(u) = ½ − ½·p(s),   p(s) = (15s − 10s³ + 3s⁵)/8  +  (1 − s²)³ · s · Σ_k c_k·T_2k(s),   k = 0 … K−1,
 
-Derivatives (d/du): g' = p'(s), g'' = −2p''(s), g''' = 4p'''(s).
+  the quintic (eq. 14; all c_k = 0) plus odd polynomial terms that vanish to
+  the third order at both ends (T_2k: Chebyshev polynomials, for conditioning).
+  Derivatives (d/du): g' = p'(s), g'' = −2p''(s), g''' = 4p'''(s).
+* ramp-and-plateau members, by (a, b, d1, d2, d3) (for a free or large
+  gradient: they approach the two-arc limit): on u ≤ ½,
+  g'' = A·S(u/a)·P(u)·S((½ − u)/b) with the quintic smoothstep S and a cubic
+  plateau P (see :class:`_RampShape`): the steering rises from straight over
+  u ∈ [0, a], holds near full lock, and falls back through straight at the
+  middle over [½ − b, ½]. Piecewise polynomials, integrated exactly: every
+  derivative is exact.
 
-:func:`ffplan.manoeuvres.fitting.fit_park` chooses the coefficients c and the
-length X for one park (vehicle, parked cars, clearance, kerb) that minimise
-the gap, subject to |φ| ≤ φmax and |dφ/ds| ≤ σ along the whole path. The
-registered ``fitted`` curve (all c = 0, the quintic) stands for "fit it to
-the case": ``park``, ``moveoff`` and batch rows of them replace it with the
-member fitted to each case; ``path``, ``xmin`` and ``curves`` fit it to the
-vehicle's park (clearance 0.05 m unless given, default σ).
+:func:`ffplan.manoeuvres.fitting.fit_park` chooses the member and the length
+X for one park (vehicle, parked cars, clearance, kerb) that minimise the gap,
+subject to |φ| ≤ φmax and |dφ/ds| ≤ σ along the whole path. The registered
+``fitted`` curve (no terms: the quintic) stands for "fit it to the case":
+``park``, ``moveoff`` and batch rows of them replace it with the member fitted
+to each case; ``path``, ``xmin`` and ``curves`` fit it to the vehicle's park
+(clearance 0.05 m unless given, default σ).
 
-In motion (``lanechange``, ``shift``) the fit is not done yet: ``fitted``
-there is the registered member with no terms, i.e. exactly the quintic, so
-it is never worse than the quintic but no better either. ``overtake`` (the
-quintic only) and ``connect`` (its own quintic/cubic meaning) do not take it.
+In motion (``lanechange``, ``overtake``)
+:func:`ffplan.manoeuvres.fitting.fit_transfer` fits it to the manoeuvre's own
+limits for the shortest X (steering limit and lateral acceleration as one
+steering bound, σ = steering rate / speed), and the quintic's X is kept when
+the fit is not shorter. ``shift`` fits it for the shortest legs under the
+steering limit. ``connect`` (a fit between two arbitrary configurations, eq.
+9-11) refuses it: it is a parallel transfer.
 """
 
 from __future__ import annotations

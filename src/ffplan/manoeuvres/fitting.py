@@ -16,10 +16,24 @@ terms that keep y, y', y'' at both ends). For coefficients c:
    whole footprint against both parked cars with the clearance; a kerb that
    the body would come within c of is a penalty).
 
-The coefficients minimise that gap (scipy.optimize, Nelder-Mead from the
-quintic, c = 0, a fixed number of evaluations: deterministic). The answer is
-never worse than the quintic under the same bounds: the quintic is the
-starting point and is kept if nothing beats it.
+The parameters minimise that gap (scipy.optimize, Nelder-Mead, a fixed
+number of evaluations from fixed starts: deterministic). With a finite σ the
+polynomial members are searched from the quintic (c = 0) and the ramp members
+from wide ramps; with σ = inf only the ramp members, from short ramps (each
+ramp at least :data:`_MIN_RAMP` of X: the steering rises from straight over
+at least 1 % of the transfer). The answer is never worse than the quintic
+under the same bounds: the quintic is a candidate and is kept if nothing
+beats it.
+
+How a curve with standstill steering "meets σ": its steering jumps (cubic,
+cosine, arcs at their ends; arcs at the middle) happen at rest, so only the
+in-motion gradient counts; the cubic's and cosine's are small (14 and 16 °/m
+for the car at X_min), so they meet the default 30 °/m at X_min, with two
+standstill phases. A curve driven without standstill steering (y'' = 0 at
+the ends) has to ramp its steering from 0 to φmax within σ, so at the default
+σ the fitted gap is shorter than the lengthened quintic's but longer than the
+cubic's and cosine's at X_min: the price of steering only in motion, which
+``ffplan curves`` reports.
 """
 
 from __future__ import annotations

@@ -192,6 +192,8 @@ def plot(
     """Draw the paper's Figures 3, 4, 5 and 7 for a vehicle: the three curves, their heading, the steering they need, and eq. 20.
 
     The defaults reproduce the paper's figures: X = 6 m, Y = 2.4 m, L = 2.4 m (the car).
+
+    These are the paper's figures of its three curves at one X, so plot takes no --curve; every curve (arcs and fitted too, each at its own X) is drawn by ffplan curves --png.
     """
     car = load_vehicle(vehicle, vehicles_dir, offset=offset, max_steer_deg=max_steer)
     from ffplan import plotting

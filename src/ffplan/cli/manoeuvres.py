@@ -171,7 +171,8 @@ def lanechange(
     max_steer: MaxSteerInMotionOpt = defaults.MAX_STEER_IN_MOTION_DEG,
     curve: Annotated[
         CurveName, typer.Option("--curve", "-c", case_sensitive=False,
-                                help="Fitting curve; only the quintic has continuous steering, as driving needs.")
+                                help="Fitting curve: quintic, or fitted (fitted to these limits for the shortest X, "
+                                     "never longer than the quintic's); the others need standstill steering: exit 1.")
     ] = CurveName.quintic,
     accel: AccelOpt = DEFAULT_ACCEL,
     steer_rate: SteerRateOpt = DEFAULT_STEER_RATE_DEG_S,

@@ -19,7 +19,8 @@ X ∝ v once the lateral limit governs). ffplan does what is physically right.
 Only a curve with continuous steering can be driven in motion: the cubic
 and cosine curves need the steering to jump at both ends (eq. 8), which a
 moving vehicle cannot do, so a lane change along them is infeasible (the plan
-says by how many degrees the steering would have to jump).
+says by how many degrees the steering would have to jump). ``fitted`` is
+fitted to the lane change's own limits (:func:`fit_in_motion`).
 """
 
 from __future__ import annotations
@@ -347,7 +348,8 @@ def plan_lanechange(
     max_steer_deg : float
         Steering limit in motion, degrees, in (0, 90); capped at the vehicle's limit.
     curve : Curve or str
-        Fitting curve; only the quintic can be driven in motion.
+        Fitting curve; only curves with continuous steering can be driven in motion: the quintic, or
+        ``fitted`` (fitted to these limits by :func:`fit_in_motion`: never longer than the quintic).
     accel : float or None
         Acceleration limit for the trajectory, m/s² (used only if it must slow down).
     steer_rate : float or None

@@ -249,7 +249,10 @@ def _fit(key: tuple[float, ...]) -> FitResult:
             return math.inf
         return gap_of(member)[0]
 
-    for start_ramp in _RAMP_STARTS[math.isfinite(sigma)]:
+    # the ramp members pay off where the gradient bound leaves room: none, or above the quintic's own peak
+    # gradient at its steering X_min (the car's 95 °/m, the robot's 169 °/m); below it the polynomials win
+    ramps = not math.isfinite(sigma) or sigma > _quintic_gradient(L, Y, phi)
+    for start_ramp in _RAMP_STARTS[math.isfinite(sigma)] if ramps else ():
         p0 = _ramp_vector(*start_ramp)
         result = minimize(ramp_gap, p0, method="Nelder-Mead",
                           options={"maxfev": _RAMP_EVALUATIONS, "initial_simplex": _ramp_simplex(p0),
@@ -260,6 +263,14 @@ def _fit(key: tuple[float, ...]) -> FitResult:
     best_gap, fitted = min(candidates, key=lambda item: item[0])
     X = steer_bounds_length(fitted, Y, L, phi, sigma) * (1.0 + 1e-12)
     return FitResult(fitted, X, best_gap, quintic_gap, evaluations)
+
+
+def _quintic_gradient(wheelbase: float, offset: float, max_steer: float) -> float:
+    """The quintic's peak |dφ/ds| at its steering X_min, rad/m."""
+    from ffplan.curves import QUINTIC
+
+    return peak_steer_gradient(QUINTIC, steer_bounds_length(QUINTIC, offset, wheelbase, max_steer, math.inf),
+                               offset, wheelbase)[0]
 
 
 #: Starting ramp members (a, b, d1, d2, d3): short ramps for a free gradient ([0]), wide ones for a bounded one ([1]).

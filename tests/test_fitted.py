@@ -164,3 +164,13 @@ def test_curves_command_lists_every_curve_and_the_arcs_reach_the_limit(ffplan, t
     assert (tmp_path / "c.png").stat().st_size > 10_000
     table = ffplan("curves", "--vehicle", "robot")
     assert table.code == 0 and "one-move limit" in table.out and "fitted" in table.out
+
+
+def test_the_fit_without_a_gradient_bound_is_deterministic():
+    from ffplan.manoeuvres import fitting
+
+    robot = resolve_vehicle("robot")
+    first = fitting.fitted_for(robot, clearance=0.05, sigma=math.inf)
+    fitting._fit.cache_clear()
+    second = fitting.fitted_for(robot, clearance=0.05, sigma=math.inf)
+    assert first is not second and first.curve.ramp == second.curve.ramp and first.length == second.length

@@ -12,7 +12,7 @@ quintic    eq. 14, continuous steering                          :mod:`.paper`
 cubic      eq. 16, steering set at standstill at both ends      :mod:`.paper`
 cosine     eq. 17 ("triangular"), standstill at both ends       :mod:`.paper`
 arcs       two arcs of radius R, reversed at standstill midway  :mod:`.arcs`
-fitted     quintic + odd terms, optimised for the park gap      :mod:`.fitted`
+fitted     quintic + odd terms, or ramps; fitted to the gap    :mod:`.fitted`
 =========  ==================================================  ===================
 
 Adding a curve is one class (a subclass of :class:`Curve` with g … g''') and

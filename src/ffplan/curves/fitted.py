@@ -89,8 +89,8 @@ class Fitted(Curve):
     in_all = False  # `--curve all` and `auto` keep the paper's curves (their recorded answers)
     in_auto = False
     colour = "tab:purple"
-    summary = ("quintic plus odd terms vanishing to y'' at both ends, optimised for the gap under "
-               "|φ| ≤ φmax and |dφ/ds| ≤ σ; continuous steering")
+    summary = ("y'' = 0 at both ends (quintic plus odd terms, or a steering ramp, plateau and reversal), "
+               "shape and length optimised for the gap under |φ| ≤ φmax and |dφ/ds| ≤ σ; continuous steering")
 
     def __init__(self, coefficients: Sequence[float] = (), sigma: float = math.inf,
                  ramp: Sequence[float] | None = None) -> None:

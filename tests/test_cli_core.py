@@ -244,3 +244,13 @@ def test_every_profile_error_through_the_command_line(ffplan_sub, tmp_path, text
     path = tmp_path / "van.yaml"
     path.write_text(text)
     assert_input_error(ffplan_sub("xmin", "--vehicle", str(path)), f"{path}: field '{field}'", words)
+
+
+def test_a_curve_that_cannot_make_the_offset_is_bad_input_for_xmin_and_left_out_by_curves(ffplan):
+    # two arcs of R_min reach at most 2·R_min = 5.72 m sideways for the car
+    assert_input_error(ffplan("xmin", "--curve", "arcs", "--offset", "6"), "--offset", "arcs", "5.720")
+    assert ffplan("xmin", "--curve", "arcs", "--offset", "5.7").code == 0
+    run = ffplan("curves", "--offset", "6", "--json")
+    assert run.code == 0, run.err
+    names = [row["curve"] for row in json.loads(run.out)]
+    assert "arcs" not in names and "quintic" in names

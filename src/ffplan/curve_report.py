@@ -80,7 +80,7 @@ def compare_curves(vehicle: Vehicle, *, offset: float | None = None, clearance: 
             curve, length = fit.curve, fit.length
         (lim,) = curve_limits(vehicle, curve, offset=offset, clearance=clearance, kerb=kerb, length=length,
                               parked=parked)
-        if not math.isfinite(lim.length):
+        if lim.length is None or not math.isfinite(lim.length):
             continue  # the family cannot make this offset (two arcs: Y ≥ 2 R_min)
         gradient = peak_steer_gradient(curve, lim.length, offset, vehicle.wheelbase)[0]
         route = Route([Leg(ParallelTransfer(curve, lim.length, offset), reverse=True)])

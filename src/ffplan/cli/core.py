@@ -52,6 +52,11 @@ def xmin(
 
     car = load_vehicle(vehicle, vehicles_dir, offset=offset, max_steer_deg=max_steer)
     results = [x_min_for(car, _case_curve(car, name)) for name in curve_names(curve)]
+    for r in results:
+        if r.x_min is None or not math.isfinite(r.x_min):  # a family that cannot make this offset
+            raise typer.BadParameter(
+                f"the {r.curve.name} curve has no transfer at Y = {r.offset:g} m: it needs an offset below "
+                f"2·R_min = {2 * car.r_min:.3f} m for {car.name}", param_hint="'--offset'")
     if json:
         typer.echo(dumps_json([r.as_dict() for r in results]))
         return

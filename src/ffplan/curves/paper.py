@@ -98,6 +98,17 @@ class Quintic(Curve):
         bisection, then k2 = 1/r.
         """
         t = np.asarray(t, dtype=float)
+        shape = t.shape
+        t = t.reshape(-1)
+        k1 = self._k1_by_newton(t)
+        bad = np.flatnonzero(np.isnan(k1))
+        if bad.size:
+            k1[bad] = self._k1_by_bisection(t[bad])
+        k1 = k1.reshape(shape)[()]  # a scalar for a scalar t, as the bisection gave
+        return quintic_k2_of_k1(k1), k1
+
+    def _k1_by_bisection(self, t: FloatArray) -> FloatArray:
+        """The bisection of :meth:`k2_at_limit`, 64 steps from (0, u0): the reference answer, shape of t."""
         lo = np.zeros_like(t)
         hi = np.full_like(t, _QUINTIC_U0)
         for _ in range(_BISECTION_STEPS):
@@ -105,14 +116,77 @@ class Quintic(Curve):
             above = self._scaled_peak_on_ridge(mid) > t
             lo = np.where(above, mid, lo)
             hi = np.where(above, hi, mid)
-        k1 = 0.5 * (lo + hi)
-        return quintic_k2_of_k1(k1), k1
+        return 0.5 * (lo + hi)
+
+    def _k1_by_newton(self, t: FloatArray) -> FloatArray:
+        """The bisection's k1 without its 64 steps, shape (n,) like t; NaN where it cannot vouch for the bits.
+
+        An interpolated first guess (a table of Y·κmax along the ridge of eq. 20)
+        and two Newton steps on the same equation land within a few ulps of the
+        root; the bisection's predicate, Y·κmax(k1) > t, is then evaluated on the
+        9 floats around it. Where it switches exactly once inside that window
+        (the predicate is monotone there) the bisection, whose decisions away
+        from the root are certain, ends on the same adjacent pair of floats, and
+        its last midpoint is returned: the same bits. Elsewhere (outside the
+        table, k1 < 2^-10 where 64 halvings do not reach one ulp, or a predicate
+        that wobbles at the ulp level) NaN: those rows take the bisection.
+        """
+        table_k, table_h, slope = _quintic_ridge_table(self)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            i = np.searchsorted(-table_h, -t) - 1
+            ok = (i >= 0) & (i < table_k.size - 1)
+            i = np.clip(i, 0, table_k.size - 2)
+            k = table_k[i] + (t - table_h[i]) * slope[i]
+            k = _quintic_ridge_newton(_quintic_ridge_newton(k, t), t)
+            ok &= (k > 2.0**-10) & (k < _QUINTIC_U0)
+            k = np.where(ok, k, 0.1)
+            ints = k.view(np.int64)[:, None] + _WINDOW
+            above = self._scaled_peak_on_ridge(ints.view(np.float64)) > t[:, None]
+        ok &= above[:, 0] & ~above[:, -1] & np.all(above[:, :-1] >= above[:, 1:], axis=1)
+        j = np.clip(np.count_nonzero(above, axis=1) - 1, 0, _WINDOW.size - 2)[:, None]
+        lo = np.take_along_axis(ints, j, axis=1)[:, 0].view(np.float64)
+        hi = np.take_along_axis(ints, j + 1, axis=1)[:, 0].view(np.float64)
+        return np.where(ok, 0.5 * (lo + hi), np.nan)
 
     def _scaled_peak_on_ridge(self, k1: FloatArray) -> FloatArray:
         with np.errstate(divide="ignore", invalid="ignore"):
             r2 = 1.0 / quintic_k2_of_k1(k1) ** 2
             d1 = self.g1(k1)
             return r2 * self.g2(k1) / (1.0 + r2 * d1 * d1) ** 1.5
+
+
+#: Offsets, in ulps, of the floats around Newton's root on which the bisection's predicate is checked.
+_WINDOW = np.arange(-4, 5, dtype=np.int64)
+_RIDGE_TABLE: list[tuple[FloatArray, FloatArray, FloatArray]] = []
+
+
+def _quintic_ridge_table(quintic: "Quintic") -> tuple[FloatArray, FloatArray, FloatArray]:
+    """k1 on a geometric grid over (u0/1024, u0), shape (1024,); Y·κmax there (decreasing); dk1/d(Y·κmax), shape (1023,)."""
+    if not _RIDGE_TABLE:
+        k = np.geomspace(_QUINTIC_U0 / 1024.0, _QUINTIC_U0, 1025)[:-1]
+        h = quintic._scaled_peak_on_ridge(k)
+        _RIDGE_TABLE.append((k, h, np.diff(k) / np.diff(h)))
+    return _RIDGE_TABLE[0]
+
+
+def _quintic_ridge_newton(k: FloatArray, t: FloatArray) -> FloatArray:
+    """One Newton step on h(k1) = Y·κmax = t along the ridge of eq. 20 (its derivative in closed form).
+
+    h = r²g''/(1 + r²g'²)^(3/2) with r² = 1/k2(k1)² (eq. 20); d ln h/dk1 = d ln r² + g'''/g''
+    - (3/2)·r²g'(g'·d ln r² + 2g'')/(1 + r²g'²), where d ln r² = -2·d ln k2.
+    """
+    d1 = 30.0 * (k * (1.0 - k)) ** 2
+    d2 = 60.0 * k * (1.0 - k) * (1.0 - 2.0 * k)
+    d3 = 60.0 + k * (-360.0 + 360.0 * k)
+    a = 18.0 * k * k - 18.0 * k + 5.0
+    b = 6.0 * k * k - 6.0 * k + 1.0
+    k2 = 30.0 * (1.0 - k) ** 2 * k**2 * np.sqrt(a) / np.sqrt(b)
+    r2 = 1.0 / k2**2
+    q = 1.0 + r2 * d1 * d1
+    h = r2 * d2 / q**1.5
+    dlr2 = -2.0 * (2.0 / k - 2.0 / (1.0 - k) + (18.0 * k - 9.0) / a - (6.0 * k - 3.0) / b)
+    dlh = dlr2 + d3 / d2 - 1.5 * (r2 * d1 * (dlr2 * d1 + 2.0 * d2)) / q
+    return k - (h - t) / (h * dlh)
 
 
 def quintic_k2_of_k1(k1: ArrayLike) -> FloatArray:

@@ -1,0 +1,44 @@
+"""Fast paths give the bits of the reference computations they replace (issue 12)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ffplan.curves.paper import QUINTIC
+
+
+def _limits() -> np.ndarray:
+    """t = Y·tan φmax / L over vehicles, offsets and limits, plus extremes outside the table."""
+    rng = np.random.default_rng(12)
+    y = rng.uniform(0.3, 4.5, 20_000)
+    wheelbase = rng.uniform(0.5, 7.0, y.size)
+    phi = np.radians(rng.uniform(15.0, 55.0, y.size))
+    return np.concatenate([y * np.tan(phi) / wheelbase, np.geomspace(1e-8, 1e12, 2_000)])
+
+
+def test_quintic_k1_equals_the_bisection_bit_for_bit():
+    t = _limits()
+    reference = QUINTIC._k1_by_bisection(t)
+    k2, k1 = QUINTIC.k2_at_limit(t)
+    assert np.array_equal(k1.view(np.int64), reference.view(np.int64))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        from ffplan.curves.paper import quintic_k2_of_k1
+
+        assert np.array_equal(k2, quintic_k2_of_k1(reference), equal_nan=True)
+
+
+def test_the_newton_route_answers_most_rows_and_leaves_the_rest_to_the_bisection():
+    t = _limits()
+    newton = QUINTIC._k1_by_newton(t)
+    vouched = ~np.isnan(newton)
+    assert vouched[:20_000].mean() > 0.9  # vehicles as they come: otherwise the fast path is no faster
+    assert np.isnan(newton[t > 1e9]).all()  # k1 below 2^-10: 64 halvings do not reach one ulp there
+    assert np.array_equal(newton[vouched], QUINTIC._k1_by_bisection(t[vouched]))
+
+
+def test_scalar_and_shaped_limits_keep_their_shape():
+    k2, k1 = QUINTIC.k2_at_limit(1.3)
+    assert np.ndim(k1) == 0 and np.ndim(k2) == 0
+    assert float(k1) == float(QUINTIC._k1_by_bisection(np.array([1.3]))[0])
+    k2, k1 = QUINTIC.k2_at_limit(np.full((2, 3), 1.3))
+    assert k1.shape == (2, 3) and k2.shape == (2, 3)

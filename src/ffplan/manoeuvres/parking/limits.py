@@ -110,7 +110,7 @@ def limits_arrays(
     everything = slice(None)
     rows_in = L.shape[0]
     want_contact, contact = contact, None
-    if contact and rows_in <= 32 and np.any(c > 0):
+    if want_contact and rows_in <= 32 and np.any(c > 0):
         # few rows: the limits without clearance (for the corner comparison) ride along as extra rows
         both = np.concatenate([np.arange(rows_in), np.arange(rows_in)])
         lim = geometry(both, np.concatenate([X, X])).limits(np.concatenate([c, np.zeros_like(c)]))

@@ -87,15 +87,26 @@ class _Shapes:
         present = distinct(codes)
         self.single = CURVE_CODES[int(present[0])] if present.size == 1 else None
         self.present = [int(k) for k in present]
+        self._curves = [CURVE_CODES[k] for k in self.present]
+        self._by_ndim: dict[int, tuple[FloatArray, list[NDArray[np.bool_]]]] = {}
+
+    def _column(self, ndim: int) -> tuple[FloatArray, list[NDArray[np.bool_]]]:
+        """The ratio and each present curve's row mask, shaped (R, 1, ...) to broadcast against u of ``ndim``."""
+        cached = self._by_ndim.get(ndim)
+        if cached is None:
+            shape = (-1,) + (1,) * (ndim - 1)
+            codes = self.codes.reshape(shape)
+            cached = (self.ratio.reshape(shape), [codes == k for k in self.present] if self.single is None else [])
+            self._by_ndim[ndim] = cached
+        return cached
 
     def _pick(self, method: str, u: FloatArray) -> FloatArray:
-        ratio = self.ratio.reshape((-1,) + (1,) * (u.ndim - 1))
+        ratio, masks = self._column(u.ndim)
         if self.single is not None:
             return getattr(self.single, method)(u, ratio)
-        codes = self.codes.reshape((-1,) + (1,) * (u.ndim - 1))
-        out = np.zeros(np.broadcast_shapes(u.shape, codes.shape))
-        for k in self.present:
-            out = np.where(codes == k, getattr(CURVE_CODES[k], method)(u, ratio), out)
+        out = np.zeros(np.broadcast_shapes(u.shape, masks[0].shape))
+        for mask, curve in zip(masks, self._curves):
+            out = np.where(mask, getattr(curve, method)(u, ratio), out)
         return out
 
     def g(self, u: FloatArray) -> FloatArray:

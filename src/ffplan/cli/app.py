@@ -142,6 +142,27 @@ def _flush_stdout() -> None:
         sys.exit(EXIT_INPUT)
 
 
+def _click_command(args: list[str]):
+    """The click command to run ``args``: for one top-level command, a group holding only that command.
+
+    Typer builds every command's options from its signature before running any (tens of
+    milliseconds for all of them); a run of one command needs only its own. The usage lines,
+    help and errors of that command are the same; anything else (no command, ``--help``, a group
+    such as ``vehicles``, an unknown name) gets the whole application.
+    """
+    name = args[0] if args else ""
+    if name and not name.startswith("-"):
+        for info in app.registered_commands:
+            if (info.name or typer.main.get_command_name(info.callback.__name__)) == name:
+                commands, groups = app.registered_commands, app.registered_groups
+                try:
+                    app.registered_commands, app.registered_groups = [info], []
+                    return typer.main.get_command(app)
+                finally:
+                    app.registered_commands, app.registered_groups = commands, groups
+    return typer.main.get_command(app)
+
+
 def main(argv: Sequence[str] | None = None) -> None:
     """Run the CLI; every error is one line on stderr and an exit code, never a traceback."""
     try:  # typer >= 0.26 vendors click
@@ -149,8 +170,8 @@ def main(argv: Sequence[str] | None = None) -> None:
     except ImportError:  # pragma: no cover - older typer depends on click
         from click import exceptions as click_errors
 
-    command = typer.main.get_command(app)
     args = list(sys.argv[1:] if argv is None else argv)
+    command = _click_command(args)
     clash = _stdout_clash(args)
     if clash:
         sys.stderr.write(f"ffplan: error: option {clash} - and --json both write to stdout; give {clash} a file\n")

@@ -83,7 +83,8 @@ def _xmin(cases: Cases) -> CommandOutput:
     for code in np.unique(codes):
         rows = codes == code
         x_min[rows], k1[rows], k2[rows] = x_min_array(curves[int(code)], L[rows], offset[rows], max_steer[rows])
-    chosen = [curves[int(k)] for k in codes]
+    by_code = {k: curves[k] for k in set(codes.tolist())}  # one registry look-up per curve, not per row
+    chosen = [by_code[k] for k in codes.tolist()]
     return CommandOutput({
         "vehicle": _names(vehicles),
         "curve": [c.name for c in chosen],

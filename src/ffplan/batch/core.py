@@ -43,7 +43,9 @@ from ffplan.batch.registry import (
     Option,
     empty_column,
     is_empty,
+    NUMERIC_KINDS,
     parse_cell,
+    plain_numbers,
     shown,
     unknown_column_message,
 )
@@ -462,12 +464,22 @@ def _answer_command(
         array = empty_column(option, m)
         cells = jobs.get(option.name)
         if cells is not None:
-            for j, i in enumerate(index):
-                raw = cells[i]
+            raws = [cells[i] for i in index]
+            slow = range(m)
+            if option.kind in NUMERIC_KINDS:  # plain numbers within range at C speed; the rest cell by cell
+                slow = plain_numbers(option, raws, array)
+            memo: dict[str, object] = {}  # text cells (curves, vehicles, flags) repeat: parse each text once
+            for j in slow:
+                raw = raws[j]
                 if is_empty(raw):
                     continue
                 try:
-                    array[j] = parse_cell(option, raw)
+                    if type(raw) is str and option.kind not in NUMERIC_KINDS:
+                        if raw not in memo:
+                            memo[raw] = parse_cell(option, raw)
+                        array[j] = memo[raw]
+                    else:
+                        array[j] = parse_cell(option, raw)
                 except CellError as exc:
                     fail(j, f"column {option.name!r}: {exc}")
                 except (ValueError, TypeError, OverflowError, RecursionError) as exc:  # a value no rule foresaw

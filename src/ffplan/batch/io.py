@@ -295,7 +295,10 @@ def decode(chunk: Chunk) -> tuple[dict[str, list[object]], list[str | None] | No
         width = len(header)
         rows = chunk.rows
         for r, cells in enumerate(rows):
-            problem = cells.problem if isinstance(cells, _Row) else _long_cell(cells, header)
+            if isinstance(cells, _Row):
+                problem = cells.problem
+            else:  # text cells of the csv module: their lengths looked at in C first
+                problem = _long_cell(cells, header) if max(map(len, cells), default=0) > MAX_CELL else None
             if problem is not None:
                 errors[r] = problem
                 rows[r] = [""] * width
@@ -392,9 +395,43 @@ def format_csv(answers: Answers) -> str:
             for i, cell in zip(part.index.tolist(), cells):
                 target[i] = cell
     columns.extend(filled.get(name, blank) for name in types)
-    buffer = io.StringIO()
-    csv.writer(buffer, lineterminator="\n").writerows(zip(*columns))
-    return buffer.getvalue()
+    return _csv_lines(columns, blank)
+
+
+#: Characters that make the csv module quote a cell (the delimiter, the quote, line ends, NUL).
+_QUOTED = (",", '"', "\n", "\r", "\x00")
+
+
+def _csv_lines(columns: list[list[str]], blank: list[str]) -> str:
+    """The bytes ``csv.writer(lineterminator="\\n").writerows(zip(*columns))`` writes, column-wise.
+
+    A batch row has ~130 cells, most of them blank for a given command: columns blank in every
+    row become runs of commas in one line template, filled with ``str.format`` per row. Any
+    column with a cell the csv module would quote (an error message with a comma, ...) sends the
+    chunk to the csv module itself.
+    """
+    if not blank:
+        return ""
+    template, kept = [], []
+    for k, column in enumerate(columns):
+        if column is not blank and any(column):
+            try:
+                text = "".join(column)
+            except TypeError:  # not all text: the csv module's own conversions
+                text = _QUOTED[0]
+            if any(mark in text for mark in _QUOTED):
+                kept = []
+                break
+            kept.append(column)
+            template.append("," + "{}" if k else "{}")
+        else:
+            template.append("," if k else "")
+    if not kept or len(columns) == 1:  # a cell to quote, or the csv module's rules for one-cell rows
+        buffer = io.StringIO()
+        csv.writer(buffer, lineterminator="\n").writerows(zip(*columns))
+        return buffer.getvalue()
+    line = "".join(template) + "\n"
+    return "".join(map(line.format, *kept))
 
 
 _json_value = to_jsonable  # one JSON conversion (ffplan.jsonable)

@@ -290,6 +290,45 @@ def _range_of(kind: str):
     }[kind]
 
 
+#: The option kinds whose cells are numbers (parsed by :func:`ffplan.validation.number` and a range).
+NUMERIC_KINDS = frozenset(_NUMERIC)
+
+
+def _cell_range(option: Option):
+    from ffplan import validation
+
+    if option.kind == "limit" and "steer_rate" in option.name:
+        return validation.STEER_RATE_DEG_S
+    return _range_of(option.kind)
+
+
+def plain_numbers(option: Option, raws: list[object], out: np.ndarray) -> list[int]:
+    """Parse the cells ``raws`` of a numeric ``option`` that are plain numbers within its range into ``out``.
+
+    A cell taken here is text of at most :data:`ffplan.validation.MAX_DIGITS` characters that
+    ``float`` reads to a finite value inside the range: exactly what :func:`parse_cell` returns for
+    it. Returns the positions left for :func:`parse_cell` (empty cells, other types, bad or out of
+    range values, inf), whose messages stay those of the rules.
+    """
+    from ffplan.validation import MAX_DIGITS
+
+    values = np.full(len(raws), np.nan)
+    for j, raw in enumerate(raws):
+        if type(raw) is str and len(raw) <= MAX_DIGITS:
+            try:
+                values[j] = float(raw)
+            except ValueError:
+                pass
+    range_ = _cell_range(option)
+    size = np.abs(values) if range_.symmetric else values
+    with np.errstate(invalid="ignore"):
+        good = np.isfinite(values) & (size >= range_.low) & (size <= range_.high)
+        if not range_.symmetric:
+            good &= (values >= 0.0) & ~((range_.low > 0.0) & (values == 0.0))
+    out[good] = values[good]
+    return np.flatnonzero(~good).tolist()
+
+
 def parse_cell(option: Option, raw: object) -> object:
     """Parse a non-empty cell of ``option`` (vehicles and directories stay text: they are resolved later).
 

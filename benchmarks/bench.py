@@ -464,7 +464,36 @@ def speed(args: argparse.Namespace) -> None:
         print(f"csv module alone, read + parse + write 9 columns: {t_bare9 * 10:.1f} us/row; "
               f"all {columns} output columns: {t_bare * 10:.1f} us/row")
         print(f"ratio ffplan batch / bare csv streaming of the same {columns} columns: {t_batch / t_bare:.2f} "
-              f"(the issue's bound is on the batch's own I/O share: <= 2)")
+              f"(the whole run, start-up and X_min included)")
+        # the batch's own share: the whole run less its start-up (a run of one row) and the X_min arithmetic
+        one = root / "one.csv"
+        one.write_text("command,vehicle,curve,offset\nxmin,car,quintic,2.4\n")
+        t_start = statistics.median(wall([*exe, "batch", str(one), "--jobs", "1", "-o", str(out)], tmp)
+                                    for _ in range(max(3, repeat // 2)))
+        from ffplan.profiles import resolve_vehicle as _resolve
+        cars = [_resolve(n) for n in ("car", "truck", "robot")]
+        Lr = np.array([cars[i % 3].wheelbase for i in range(100_000)])
+        Yr = rng.uniform(0.5, 4.0, 100_000)
+        pr = np.array([cars[i % 3].max_steer for i in range(100_000)])
+        t_math = sum(_median_call(lambda c=c: x_min_array(c, Lr[:33_334], Yr[:33_334], pr[:33_334]), 1, 3)
+                     for c in ("quintic", "cubic", "cosine"))
+        own = t_batch - t_start - t_math
+        print(f"the batch's own reading, validating and writing: {own:.2f} s (run {t_batch:.2f} s - start-up "
+              f"{t_start:.2f} s - X_min {t_math:.3f} s) = {own / t_bare:.2f} x bare csv streaming of the same "
+              f"{columns} columns {'ok' if own / t_bare <= 2 else 'MISSED'} (<= 2)")
+
+        # a park row in batch, per core: ffplan batch --jobs 1 of distinct park rows, start-up subtracted
+        park_jobs = root / "park.csv"
+        with park_jobs.open("w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["command", "vehicle", "gap", "offset", "clearance"])
+            for _ in range(20_000):
+                w.writerow(["park", "car", f"{pyrng.uniform(4.5, 9.0):.6f}", f"{pyrng.uniform(1.5, 3.0):.6f}",
+                            f"{pyrng.uniform(0.0, 0.2):.6f}"])
+        t_park = statistics.median(wall([*exe, "batch", str(park_jobs), "--jobs", "1", "-o", str(out)], tmp)
+                                   for _ in range(3))
+        per_row = (t_park - t_start) / 20_000
+        line("a park row in `ffplan batch --jobs 1` (20,000 rows, start-up out)", per_row, 0.25)
 
 def timeit_once(func) -> float:
     start = time.perf_counter()
@@ -485,6 +514,43 @@ def startup12(args: argparse.Namespace) -> None:
     medians = cold_start(commands, args.repeat)
     names = list(commands)
     report("Cold start (issue 12)", medians, names[0], {names[1]: 1.3, names[2]: 1.1, names[3]: 1.1})
+
+
+@section("memory12")
+def memory12(args: argparse.Namespace) -> None:
+    """Issue 12: peak memory flat in rows: xmin 1,000,000 against 10,000 rows, park 200,000 against 10,000."""
+    import random
+
+    exe = ffplan_exe()
+    rng = random.Random(20261215)
+
+    def xmin_rows(count: int):
+        for _ in range(count):
+            yield ("xmin", rng.choice(("car", "truck", "robot")), rng.choice(("quintic", "cubic", "cosine")),
+                   f"{rng.uniform(0.5, 4.0):.9f}")
+
+    def park_rows(count: int):
+        for _ in range(count):
+            yield ("park", "car", f"{rng.uniform(4.5, 9.0):.6f}", f"{rng.uniform(1.5, 3.0):.6f}",
+                   f"{rng.uniform(0.0, 0.2):.6f}")
+
+    with tempfile.TemporaryDirectory() as tmp:
+        root = Path(tmp)
+        cases = {
+            "xmin": (["command", "vehicle", "curve", "offset"], xmin_rows, 10_000, 1_000_000),
+            "park": (["command", "vehicle", "gap", "offset", "clearance"], park_rows, 10_000, 200_000),
+        }
+        print("\n## Peak memory (issue 12): ffplan batch --jobs 1, large against small (target ratio <= 1.2)")
+        print(f"{'command':<8} {'small':>9} {'large':>9} {'small MB':>9} {'large MB':>9} {'ratio':>6}  large rows/s")
+        for name, (header, rows, small, large) in cases.items():
+            sizes = {}
+            for count in (small, large):
+                path = _write_jobs(root / f"{name}_{count}.csv", header, rows(count))
+                single, _, seconds = peak_memory([*exe, "batch", str(path), "--jobs", "1", "-o", str(root / "m.csv")], tmp)
+                sizes[count] = (single, seconds)
+            ratio = sizes[large][0] / sizes[small][0]
+            print(f"{name:<8} {small:>9,} {large:>9,} {sizes[small][0]:9.1f} {sizes[large][0]:9.1f} {ratio:6.2f}"
+                  f" {'ok' if ratio <= 1.2 else 'MISSED'}  {large / sizes[large][1]:9,.0f}")
 
 
 def main() -> None:

@@ -360,7 +360,17 @@ def _cells(values: np.ndarray, kind: str) -> list[str]:
             for j in np.flatnonzero(missing).tolist():
                 cells[j] = ""
         return cells
-    return [_text(v) for v in values.tolist()]
+    return _texts(values.tolist())
+
+
+def _texts(items: list[object]) -> list[str]:
+    """``[_text(v) for v in items]``: text as it is, None as blank, at C speed when that is all there is."""
+    kinds = set(map(type, items))
+    if kinds <= {str}:
+        return items
+    if kinds <= {str, type(None)}:
+        return ["" if v is None else v for v in items]
+    return [_text(v) for v in items]
 
 
 def csv_header() -> str:
@@ -374,12 +384,12 @@ def format_csv(answers: Answers) -> str:
     """CSV lines (no header) of the answers, one per row."""
     n = answers.size
     blank = [""] * n
-    columns: list[list[str]] = [list(map(str, answers.rows)), [_text(v) for v in answers.commands]]
+    columns: list[list[str]] = [list(map(str, answers.rows)), _texts(list(answers.commands))]
     for name in echo_names():
         column = answers.echo.get(name)
-        columns.append(blank if column is None else [_text(v) for v in column])
+        columns.append(blank if column is None else _texts(list(column)))
     columns.append(answers.status)
-    columns.append([_text(v) for v in answers.error])
+    columns.append(_texts(list(answers.error)))
     types = result_types()
     filled: dict[str, list[str]] = {}
     for part in answers.parts:

@@ -28,6 +28,7 @@ from ffplan.batch import COMMANDS, Command, output_columns, row_by_row, run_batc
 from ffplan.batch.io import csv_header, format_csv, format_jsonl
 from ffplan.errors import FieldError
 from ffplan.manoeuvres.parking import plan_moveoff, plan_park
+from ffplan.manoeuvres.tight import plan_moveoff_moves, plan_park_moves
 from ffplan.profiles import resolve_vehicle
 from ffplan.steering import x_min_for
 
@@ -44,7 +45,13 @@ XMIN_RESULTS = [
 
 PARK_OPTIONS = [
     'vehicle', 'gap', 'curve', 'offset', 'start', 'length', 'clearance', 'kerb', 'parked_vehicle',
-    'max_steer', 'speed', 'accel', 'steer_rate', 'vehicles_dir'
+    'max_steer', 'speed', 'accel', 'steer_rate', 'vehicles_dir', 'max_moves'
+]
+
+#: Every park and moveoff row ends with these (issue 8: several moves; ``legs`` as a count).
+MOVES_RESULTS = [
+    'moves', 'max_moves', 'shape', 'legs', 'worst_clearance', 'closest', 'final_lateral_error',
+    'final_heading_error_deg', 'multi_move_start_offset', 'multi_move_driven_distance', 'multi_move_gap_min'
 ]
 
 PARK_RESULTS = [
@@ -55,12 +62,12 @@ PARK_RESULTS = [
     'kerb_swing', 'duration', 'driven_distance', 'peak_speed', 'peak_accel', 'peak_steer_rate_deg_s',
     'peak_lateral_accel', 'standstill_time', 'standstill_phases', 'gear_changes',
     'slowed_for_steer_rate', 'time_added_for_steer_rate', 'steer_jump_in_motion_deg', 'speed_limit',
-    'accel_limit', 'steer_rate_limit_deg_s'
+    'accel_limit', 'steer_rate_limit_deg_s', *MOVES_RESULTS
 ]
 
 MOVEOFF_OPTIONS = [
     'vehicle', 'space_ahead', 'space_behind', 'curve', 'offset', 'length', 'clearance', 'kerb',
-    'parked_vehicle', 'max_steer', 'speed', 'accel', 'steer_rate', 'vehicles_dir'
+    'parked_vehicle', 'max_steer', 'speed', 'accel', 'steer_rate', 'vehicles_dir', 'max_moves'
 ]
 
 MOVEOFF_RESULTS = [
@@ -70,7 +77,7 @@ MOVEOFF_RESULTS = [
     'clearance_kerb', 'road_sweep', 'kerb_swing', 'duration', 'driven_distance', 'peak_speed',
     'peak_accel', 'peak_steer_rate_deg_s', 'peak_lateral_accel', 'standstill_time', 'standstill_phases',
     'gear_changes', 'slowed_for_steer_rate', 'time_added_for_steer_rate', 'steer_jump_in_motion_deg',
-    'speed_limit', 'accel_limit', 'steer_rate_limit_deg_s'
+    'speed_limit', 'accel_limit', 'steer_rate_limit_deg_s', *MOVES_RESULTS
 ]
 
 LANECHANGE_OPTIONS = [
@@ -153,7 +160,9 @@ HEADER = (
     "start_distance,start_gap,straight_length,straight_relative,obstacle_travel_on_straight,total_length,"
     "obstacle_travel,return_gap,end_gap,min_clearance,min_clearance_leg,advance,order,strategy,"
     "needed_ahead,needed_behind,spare_ahead,spare_behind,reverse,chord_length,chord_heading_deg,"
-    "start_angle_to_chord_deg,goal_angle_to_chord_deg"
+    "start_angle_to_chord_deg,goal_angle_to_chord_deg,moves,max_moves,shape,legs,worst_clearance,closest,"
+    "final_lateral_error,final_heading_error_deg,multi_move_start_offset,multi_move_driven_distance,"
+    "multi_move_gap_min,in_max_moves"
 )
 
 FROZEN = {
@@ -184,11 +193,13 @@ def test_registered_results_are_the_scalar_fields_of_the_single_commands_json():
     car = resolve_vehicle("car")
 
     def scalars(data: dict) -> list[str]:
-        return [k for k, v in data.items() if not isinstance(v, (list, dict))]
+        return [k for k, v in data.items() if not isinstance(v, (list, dict)) or k == "legs"]  # legs: a count
 
-    # the plans' as_dict ends with the trajectory's summary, as the command's --json does
-    assert [r.name for r in COMMANDS["park"].results] == scalars(plan_park(car, 6.2, kerb=0.3).as_dict())
-    assert [r.name for r in COMMANDS["moveoff"].results] == scalars(plan_moveoff(car, space_behind=1.0).as_dict())
+    # the plans' as_dict ends with the trajectory's summary, then the moves' keys, as the command's --json does
+    assert [r.name for r in COMMANDS["park"].results] == scalars(plan_park_moves(car, 6.2, kerb=0.3).as_dict())
+    assert [r.name for r in COMMANDS["park"].results] == scalars(plan_park_moves(car, 4.6).as_dict())
+    assert [r.name for r in COMMANDS["moveoff"].results] == scalars(
+        plan_moveoff_moves(car, space_behind=1.0).as_dict())
     assert [r.name for r in COMMANDS["xmin"].results] == scalars(x_min_for(car, "quintic").as_dict())
 
 
@@ -201,7 +212,8 @@ def test_batch_rows_carry_every_scalar_key_of_the_commands_json(ffplan, name, ar
     """The batch result fields are the command's ``--json`` fields as the command line prints them."""
     data = json.loads(ffplan(name, *args, "--json").out)
     data = data[0] if isinstance(data, list) else data
-    scalars = [k for k, v in data.items() if not isinstance(v, (list, dict))]
+    counted = ("legs",) if name in ("park", "moveoff") else ()  # a park's legs: a count in batch
+    scalars = [k for k, v in data.items() if not isinstance(v, (list, dict)) or k in counted]
     missing = [k for k in scalars if k not in {r.name for r in COMMANDS[name].results}]
     assert not missing, f"{name} --json has fields the batch rows lack: {missing}"
     assert [r.name for r in COMMANDS[name].results] == scalars
@@ -252,7 +264,7 @@ def read_answers(text: str) -> list[dict[str, str]]:
 MIXED = [
     {"command": "xmin", "vehicle": "truck", "curve": "cubic"},
     {"command": "park", "vehicle": "car", "gap": "6.2"},
-    {"command": "park", "vehicle": "car", "gap": "4.9"},  # too short: infeasible
+    {"command": "park", "vehicle": "car", "gap": "4.9", "max_moves": "1"},  # too short for one move: infeasible
     {"command": "moveoff", "vehicle": "car", "space_ahead": "1.8"},
     {"command": "uturn", "vehicle": "car"},  # no such command
     {"command": "park", "vehicle": "car", "gap": "six"},  # bad number
@@ -689,9 +701,12 @@ PARK_CASES = [
     {"gap": "9", "vehicle": "profiles/van.yaml", "clearance": "0", "kerb": "0.05"},
     {"gap": "6.2", "speed": "0.7", "steer_rate": "20"},  # with the trajectory figures
     {"gap": "5.6", "curve": "quintic", "accel": "inf"},
+    {"gap": "4.6"},  # several moves (issue 8)
+    {"gap": "4.6", "max_moves": "1"},  # the one-move answer: infeasible
+    {"gap": "4.8", "kerb": "0.2", "speed": "0.7"},  # several moves, with the trajectory of every move
 ]
 #: The trajectory figures: in a batch row only when it gives speed, accel or steer_rate (each costs ~1 ms).
-MOTION_KEYS = set(PARK_RESULTS[PARK_RESULTS.index("duration"):])
+MOTION_KEYS = set(PARK_RESULTS[PARK_RESULTS.index("duration"):PARK_RESULTS.index("steer_rate_limit_deg_s") + 1])
 
 
 def _compared(keys, options):
@@ -704,10 +719,11 @@ def test_a_park_row_is_the_park_commands_json(ffplan, tmp_path, options):
     _van(tmp_path / "profiles")
     row = _batch_row(ffplan, tmp_path, {"command": "park", **options})
     args = [f"--{k.replace('_', '-')}={v}" for k, v in options.items()]
-    single = ffplan("park", *args, "--max-moves=1", "--json")  # batch park rows are the one-move park
+    single = ffplan("park", *args, "--json")
     assert single.code in (0, 1)
     expected = json.loads(single.out)
     assert row["status"] == ("ok" if expected["feasible"] else "infeasible")
+    expected["legs"] = len(expected["legs"])
     for key in _compared(PARK_RESULTS, options):
         assert row[key] == expected[key], key  # the same floats, to the last bit
     if not any(k in options for k in ("speed", "accel", "steer_rate")):
@@ -720,6 +736,7 @@ MOVEOFF_CASES = [
     {"space_ahead": "0.4", "curve": "auto", "kerb": "0.2", "clearance": "0.1"},
     {"vehicle": "truck", "parked_vehicle": "robot", "offset": "3.0", "length": "14"},
     {"space_ahead": "2", "speed": "1.5"},
+    {"space_ahead": "0.5", "space_behind": "0.5"},  # several moves (issue 8)
 ]
 
 
@@ -728,6 +745,7 @@ def test_a_moveoff_row_is_the_moveoff_commands_json(ffplan, tmp_path, options):
     row = _batch_row(ffplan, tmp_path, {"command": "moveoff", **options})
     args = [f"--{k.replace('_', '-')}={v}" for k, v in options.items()]
     expected = json.loads(ffplan("moveoff", *args, "--json").out)
+    expected["legs"] = len(expected["legs"])
     for key in _compared(MOVEOFF_RESULTS, options):
         assert row[key] == expected[key], key
 

@@ -107,9 +107,16 @@ def test_move_count_is_monotone_in_the_gap():
 
 def test_one_move_when_it_fits_and_max_moves_one_is_todays_answer():
     car = resolve_vehicle("car")
-    assert "moves" not in plan_park_moves(car, 6.2).as_dict()
-    one = plan_park_moves(car, 4.5, max_moves=1)
-    assert not one.feasible and "moves" not in one.as_dict()
+    from ffplan.manoeuvres.parking import plan_park
+
+    fits = plan_park_moves(car, 6.2).as_dict()
+    today = plan_park(car, 6.2).as_dict()
+    assert {k: fits[k] for k in today} == today  # every key of the one-move answer, unchanged
+    assert (fits["moves"], fits["shape"], len(fits["legs"])) == (1, "one-move", 1)
+    assert fits["worst_clearance"] == min(fits["clearance_car1"], fits["clearance_car2"])
+    one = plan_park_moves(car, 4.5, max_moves=1).as_dict()
+    assert not one["feasible"] and one["moves"] is None and one["legs"] == [] and one["max_moves"] == 1
+    assert one["gap_min"] == plan_park(car, 4.5).gap_min  # gap_min stays the one-move gap
 
 
 @pytest.mark.parametrize("seed", range(4))

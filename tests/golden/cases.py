@@ -12,21 +12,21 @@ named relative to its working directory.
 
 from __future__ import annotations
 
-BATCH_CSV = """command,vehicle,curve,gap,offset,clearance,kerb,speed,space_ahead,length,from,to,obstacle_length,obstacle_speed
-xmin,car,cubic,,,,,,,,,,,
-xmin,truck,quintic,,3.5,,,,,,,,,
-xmin,robot,cosine,,2.0,,,,,,,,,
-park,car,,6.2,,,,,,,,,,
-park,car,cosine,6.2,,0.0,0.3,,,,,,,
-park,truck,,16,,,,,,,,,,
-park,robot,,3.9,,,,0.5,,,,,,
-park,car,,5.2,,,,,,,,,,
-moveoff,car,,,,,,,1.8,,,,,
-moveoff,truck,quintic,,,,,,3,,,,,
-lanechange,car,,,,,,25,,,,,,
-overtake,car,,,,,,25,,,,,4.5,20
-shift,car,,,1.5,,,,4,,,,,
-connect,car,,,,,,,,,"0,0,30,5","12,4,-10,-3",,
+BATCH_CSV = """command,vehicle,curve,gap,offset,clearance,kerb,speed,space_ahead,length,from,to,obstacle_length,obstacle_speed,max_moves
+xmin,car,cubic,,,,,,,,,,,,
+xmin,truck,quintic,,3.5,,,,,,,,,,
+xmin,robot,cosine,,2.0,,,,,,,,,,
+park,car,,6.2,,,,,,,,,,,
+park,car,cosine,6.2,,0.0,0.3,,,,,,,,
+park,truck,,16,,,,,,,,,,,
+park,robot,,3.9,,,,0.5,,,,,,,
+park,car,,5.2,,,,,,,,,,,1
+moveoff,car,,,,,,,1.8,,,,,,
+moveoff,truck,quintic,,,,,,3,,,,,,
+lanechange,car,,,,,,25,,,,,,,
+overtake,car,,,,,,25,,,,,4.5,20,
+shift,car,,,1.5,,,,4,,,,,,
+connect,car,,,,,,,,,"0,0,30,5","12,4,-10,-3",,,
 """
 
 CASES: list[tuple[str, list[str], list[str]]] = [

@@ -156,6 +156,9 @@ def _limits(cases: Cases, i: int) -> dict[str, float]:
             "steer_rate": given("steer_rate", DEFAULT_STEER_RATE_DEG_S)}
 
 
+_MOTION_NAMES = frozenset(r.name for r in results_of(MOTION_RESULTS))
+
+
 def _motion(cases: Cases, output: CommandOutput, reverse: bool) -> CommandOutput:
     """Add the trajectory figures to the rows that give a trajectory option (the others leave them empty)."""
     from ffplan.motion import motion_report
@@ -181,13 +184,91 @@ def _motion(cases: Cases, output: CommandOutput, reverse: bool) -> CommandOutput
     return output
 
 
+#: The columns every park and moveoff row ends with (``legs`` as a count): ffplan.manoeuvres.tight.MOVES_KEYS.
+MOVES_RESULTS = ("moves:int max_moves:int shape:str legs:int worst_clearance closest:str final_lateral_error "
+                 "final_heading_error_deg multi_move_start_offset multi_move_driven_distance multi_move_gap_min")
+MAX_MOVES = Option("max_moves", "moves", default=defaults.MAX_MOVES,
+                   help=f"most moves allowed, 1 for the one-move answer only (default {defaults.MAX_MOVES})",
+                   appended=True)
+
+
+def _several_moves(cases: Cases, output: CommandOutput, names: tuple[str, ...], candidates: np.ndarray,
+                   plan_row) -> CommandOutput:
+    """Add the moves columns; rows in ``candidates`` (one move does not fit) are planned again in several moves.
+
+    A row planned again takes every column from the planner's answer (``plan_row(i)``, as the command's
+    ``--json`` computes it), so that it is the command's answer for the same options.
+    """
+    from ffplan.manoeuvres.tight import MOVES_KEYS, worst_clearance
+
+    out = output.columns
+    if candidates.any():  # rows planned again get any value: plain lists
+        for key, column in out.items():
+            out[key] = column.tolist() if isinstance(column, np.ndarray) else list(column)
+    size = cases.size
+    moves = {key: [None] * size for key in MOVES_KEYS}
+    feasible = np.asarray(output.feasible, dtype=bool).copy()
+    wanted = ~(np.isnan(cases["speed"]) & np.isnan(cases["accel"]) & np.isnan(cases["steer_rate"]))
+    for i in range(size):
+        moves["max_moves"][i] = int(cases["max_moves"][i])
+        if candidates[i]:
+            plan = plan_row(i)
+            if wanted[i]:
+                lim = _limits(cases, i)
+                plan = plan.with_motion(lim["speed"], lim["accel"], lim["steer_rate"])
+            data = plan.as_dict()
+            for key, column in out.items():
+                if key in data and (wanted[i] or key not in _MOTION_NAMES):
+                    column[i] = data[key]
+            for key in MOVES_KEYS:
+                moves[key][i] = len(data[key]) if key == "legs" else data[key]
+            feasible[i] = bool(data["feasible"])
+            out["feasible"][i] = feasible[i]
+        elif feasible[i]:
+            worst, closest = worst_clearance({n: out[n][i] for n in names}, names)
+            moves["moves"][i], moves["shape"][i], moves["legs"][i] = 1, "one-move", 1
+            moves["worst_clearance"][i], moves["closest"][i] = worst, closest
+        else:
+            moves["legs"][i] = 0
+    out.update(moves)
+    return CommandOutput(out, feasible, output.errors)
+
+
+def _row_vehicle(cases: Cases, i: int):
+    vehicle = cases["vehicle"][i]
+    steer = float(cases["max_steer"][i])
+    return vehicle if math.isnan(steer) else vehicle.with_overrides(max_steer_deg=steer)
+
+
+def _given(cases: Cases, name: str, i: int) -> float | None:
+    value = float(cases[name][i])
+    return None if math.isnan(value) else value
+
+
 def _park(cases: Cases) -> CommandOutput:
     from ffplan.manoeuvres.parking import park_rows
+    from ffplan.batch.registry import CURVE_AUTO
 
     scene = _scene(cases)
     rows = park_rows(**scene["arrays"], gap=cases["gap"], clearance=cases["clearance"], kerb=cases["kerb"],
                      start=cases["start"], length=cases["length"], curve=cases["curve"])
-    return _motion(cases, _with_names(rows, scene), reverse=True)
+    output = _motion(cases, _with_names(rows, scene), reverse=True)
+    out = output.columns
+    # the rows one move cannot park in: too short a gap, auto curve, no start or length given (as plan_park_moves)
+    candidates = (~np.asarray(output.feasible, dtype=bool)) & (cases["max_moves"] > 1) & np.isnan(cases["start"]) \
+        & np.isnan(cases["length"]) & (cases["curve"] == CURVE_AUTO) \
+        & (np.asarray(out["gap"], dtype=float) < np.asarray(out["gap_min"], dtype=float) - 1e-9)
+
+    def plan_row(i: int):
+        from ffplan.manoeuvres.tight import plan_park_moves
+
+        return plan_park_moves(_row_vehicle(cases, i), float(cases["gap"][i]), curve="auto",
+                               offset=_given(cases, "offset", i), clearance=float(cases["clearance"][i]),
+                               kerb=_given(cases, "kerb", i), parked=scene["parked"][i],
+                               max_moves=int(cases["max_moves"][i]))
+
+    return _several_moves(cases, output, ("clearance_car1", "clearance_car2", "clearance_kerb"), candidates,
+                          plan_row)
 
 
 _PLAN_RESULTS = "feasible:bool reason:str vehicle:str parked_vehicle:str curve:str offset:float"
@@ -208,11 +289,13 @@ PARK = register(Command(
         MAX_STEER,
         *MOTION,
         VEHICLES_DIR,
+        MAX_MOVES,
     ),
     results=results_of(
         f"{_PLAN_RESULTS} gap clearance kerb length x_min peak_steer_deg max_steer_deg start_offset "
         "start_offset_min start_offset_max start_offset_max_contact start_offset_max_corner corner_test_binding:bool "
-        f"gap_min one_move_limit clearance_car1 clearance_car2 clearance_kerb road_sweep kerb_swing {MOTION_RESULTS}"),
+        f"gap_min one_move_limit clearance_car1 clearance_car2 clearance_kerb road_sweep kerb_swing {MOTION_RESULTS}")
+    + results_of(MOVES_RESULTS, appended=True),
     answer=_park,
 ))
 
@@ -224,7 +307,38 @@ def _moveoff(cases: Cases) -> CommandOutput:
     rows = moveoff_rows(**scene["arrays"], clearance=cases["clearance"], space_ahead=cases["space_ahead"],
                         space_behind=cases["space_behind"], kerb=cases["kerb"], length=cases["length"],
                         curve=cases["curve"])
-    return _motion(cases, _with_names(rows, scene), reverse=False)
+    output = _motion(cases, _with_names(rows, scene), reverse=False)
+    reasons = output.columns["reason"]
+    # as plan_moveoff_moves: both spaces given, no length, and one move short of space
+    candidates = (~np.asarray(output.feasible, dtype=bool)) & (cases["max_moves"] > 1) \
+        & ~np.isnan(cases["space_ahead"]) & ~np.isnan(cases["space_behind"]) & np.isnan(cases["length"]) \
+        & np.array(["space" in str(r) for r in reasons], dtype=bool)
+
+    def plan_row(i: int):
+        from ffplan.manoeuvres.tight import plan_moveoff_moves
+
+        curves = _curves_of(cases, i)
+        return plan_moveoff_moves(_row_vehicle(cases, i), space_ahead=float(cases["space_ahead"][i]),
+                                  space_behind=float(cases["space_behind"][i]), curve=curves,
+                                  offset=_given(cases, "offset", i), clearance=float(cases["clearance"][i]),
+                                  kerb=_given(cases, "kerb", i), parked=scene["parked"][i],
+                                  max_moves=int(cases["max_moves"][i]))
+
+    return _several_moves(cases, output, ("clearance_ahead", "clearance_behind", "clearance_kerb"), candidates,
+                          plan_row)
+
+
+def _curves_of(cases: Cases, i: int) -> str:
+    from ffplan.batch.registry import CURVE_AUTO
+
+    code = int(cases["curve"][i])
+    return "auto" if code == CURVE_AUTO else _curve_names()[code]
+
+
+def _curve_names() -> tuple:
+    from ffplan.curves import CURVES
+
+    return tuple(CURVES)
 
 
 MOVEOFF = register(Command(
@@ -244,11 +358,12 @@ MOVEOFF = register(Command(
         MAX_STEER,
         *MOTION,
         VEHICLES_DIR,
+        MAX_MOVES,
     ),
     results=results_of(
         f"{_PLAN_RESULTS} space_ahead space_behind clearance kerb length x_min peak_steer_deg max_steer_deg "
         "exit_gap_min exit_gap_min_corner space_behind_min gap_min clearance_ahead clearance_behind clearance_kerb "
-        f"road_sweep kerb_swing {MOTION_RESULTS}"),
+        f"road_sweep kerb_swing {MOTION_RESULTS}") + results_of(MOVES_RESULTS, appended=True),
     answer=_moveoff,
 ))
 

@@ -78,13 +78,19 @@ OK, INFEASIBLE, FAILED = "ok", "infeasible", "error"
 # --------------------------------------------------------------------------- columns
 
 
-def echo_names() -> list[str]:
-    """Option names of every registered command, in registry order, each once."""
-    names: dict[str, None] = {}
+def echo_names(placed: str = "all") -> list[str]:
+    """Option names of every registered command, in registry order, each once.
+
+    ``placed``: ``"all"``, ``"first"`` (the echo columns before ``status``) or ``"last"`` (options marked
+    ``appended``, whose echo columns come after the results: added after the columns were frozen).
+    """
+    names: dict[str, bool] = {}
     for command in COMMANDS.values():
         for option in command.options:
-            names.setdefault(option.name, None)
-    return list(names)
+            names.setdefault(option.name, option.appended)
+    if placed == "all":
+        return list(names)
+    return [n for n, late in names.items() if late == (placed == "last")]
 
 
 def result_types() -> dict[str, str]:
@@ -96,8 +102,9 @@ def result_types() -> dict[str, str]:
         When two commands declare one result name with different types (a registry bug).
     """
     types: dict[str, str] = {}
-    for command in COMMANDS.values():
-        for result in command.results:
+    ordered = [(c, r) for late in (False, True) for c in COMMANDS.values() for r in c.results if r.appended == late]
+    for command, result in ordered:
+        if True:
             known = types.setdefault(result.name, result.type)
             if known != result.type:
                 raise ValueError(f"result {result.name!r} is {known} in one command and {result.type} in {command.name}")
@@ -106,13 +113,16 @@ def result_types() -> dict[str, str]:
 
 def output_columns() -> list[str]:
     """The batch output columns, in order (see the module docstring)."""
-    return [ROW, COMMAND, *(ECHO_PREFIX + n for n in echo_names()), STATUS, ERROR, *result_types()]
+    return [ROW, COMMAND, *(ECHO_PREFIX + n for n in echo_names("first")), STATUS, ERROR, *result_types(),
+            *(ECHO_PREFIX + n for n in echo_names("last"))]
 
 
 def output_types() -> dict[str, str]:
     """Type of each output column: ``int`` (row), ``str`` (command, echoes, status, error), then the results'."""
-    types = {ROW: "int", COMMAND: "str", **{ECHO_PREFIX + n: "str" for n in echo_names()}, STATUS: "str", ERROR: "str"}
+    types = {ROW: "int", COMMAND: "str", **{ECHO_PREFIX + n: "str" for n in echo_names("first")}, STATUS: "str",
+             ERROR: "str"}
     types.update(result_types())
+    types.update({ECHO_PREFIX + n: "str" for n in echo_names("last")})
     return types
 
 
@@ -232,9 +242,12 @@ class Answers:
         """Every output column as a list of plain Python values (None: empty; NaN floats become None)."""
         n = self.size
         out: dict[str, list[object]] = {ROW: list(self.rows), COMMAND: list(self.commands)}
-        for name in echo_names():
-            column = self.echo.get(name)
-            out[ECHO_PREFIX + name] = [None] * n if column is None else [None if is_empty(v) else v for v in column]
+        def echo(names: list[str]) -> None:
+            for name in names:
+                column = self.echo.get(name)
+                out[ECHO_PREFIX + name] = [None] * n if column is None else [None if is_empty(v) else v for v in column]
+
+        echo(echo_names("first"))
         out[STATUS] = list(self.status)
         out[ERROR] = list(self.error)
         for name in result_types():
@@ -244,6 +257,7 @@ class Answers:
                 column = out[name]
                 for i, value in zip(part.index.tolist(), plain_values(values)):
                     column[i] = value
+        echo(echo_names("last"))
         return out
 
 

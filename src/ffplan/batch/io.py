@@ -372,9 +372,12 @@ def format_csv(answers: Answers) -> str:
     n = answers.size
     blank = [""] * n
     columns: list[list[str]] = [list(map(str, answers.rows)), [_text(v) for v in answers.commands]]
-    for name in echo_names():
-        column = answers.echo.get(name)
-        columns.append(blank if column is None else [_text(v) for v in column])
+    def echo(names: list[str]) -> None:
+        for name in names:
+            column = answers.echo.get(name)
+            columns.append(blank if column is None else [_text(v) for v in column])
+
+    echo(echo_names("first"))
     columns.append(answers.status)
     columns.append([_text(v) for v in answers.error])
     types = result_types()
@@ -392,6 +395,7 @@ def format_csv(answers: Answers) -> str:
             for i, cell in zip(part.index.tolist(), cells):
                 target[i] = cell
     columns.extend(filled.get(name, blank) for name in types)
+    echo(echo_names("last"))
     buffer = io.StringIO()
     csv.writer(buffer, lineterminator="\n").writerows(zip(*columns))
     return buffer.getvalue()

@@ -94,8 +94,9 @@ KINDS: dict[str, str] = {
     "number": "any finite number",
     "configuration": "X,Y,HEADING_DEG[,STEER_DEG]: metres and degrees",
     "flag": "true or false (also 1/0, yes/no)",
+    "moves": "a whole number of moves from 1 to 99",
 }
-_NUMERIC = {"length", "distance", "coordinate", "angle", "speed", "speed0", "limit", "signed", "number"}
+_NUMERIC = {"length", "distance", "coordinate", "angle", "speed", "speed0", "limit", "signed", "number", "moves"}
 _FLAGS = {"true": True, "1": True, "yes": True, "false": False, "0": False, "no": False}
 
 
@@ -122,6 +123,9 @@ class Option:
         For ``curve``: whether ``auto`` is accepted.
     help : str
         One line for the documentation.
+    appended : bool
+        Its echo column ``in_<name>`` comes after the result columns (an option added after the output
+        columns were frozen: existing columns keep their places).
     """
 
     name: str
@@ -130,6 +134,7 @@ class Option:
     required: bool = False
     auto: bool = False
     help: str = ""
+    appended: bool = False
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
@@ -146,18 +151,20 @@ class Result:
 
     name: str
     type: str
+    #: After every other command's results in the output (a column added after they were frozen).
+    appended: bool = False
 
     def __post_init__(self) -> None:
         if self.type not in ("float", "bool", "str", "int"):
             raise ValueError(f"result {self.name}: unknown type {self.type!r}")
 
 
-def results_of(spec: str) -> tuple[Result, ...]:
-    """Results from a compact ``"name:type name:type ..."`` string."""
+def results_of(spec: str, appended: bool = False) -> tuple[Result, ...]:
+    """Results from a compact ``"name:type name:type ..."`` string (``appended``: see :class:`Result`)."""
     out = []
     for item in spec.split():
         name, _, kind = item.partition(":")
-        out.append(Result(name, kind or "float"))
+        out.append(Result(name, kind or "float", appended))
     return tuple(out)
 
 
@@ -299,6 +306,14 @@ def parse_cell(option: Option, raw: object) -> object:
         With the rule the value breaks, as the command-line option says it.
     """
     kind = option.kind
+    if kind == "moves":
+        try:
+            value = float(str(raw).strip()) if not isinstance(raw, bool) else math.nan
+        except ValueError:
+            value = math.nan
+        if not (math.isfinite(value) and value.is_integer() and 1 <= value <= 99):
+            raise CellError(f"must be a whole number of moves from 1 to 99, got {_quote(raw)}")
+        return value
     if kind in _NUMERIC:
         from ffplan import validation
         from ffplan.errors import FieldError

@@ -631,7 +631,7 @@ def plan_park_moves(vehicle: Vehicle, gap: float, *, max_moves: int = DEFAULT_MA
     beside = one.offset - parked_width >= one.clearance - 1e-9
     if one.feasible or max_moves == 1 or not short or not beside or options.get("start") is not None \
             or options.get("length") is not None or options.get("curve", "auto") != "auto":
-        return one
+        return _extend(MultiMoveParkPlan, one, {}, multi=None, max_moves=max_moves)
     parked = options.get("parked") or vehicle
     offset = one.offset
     clearance = one.clearance
@@ -680,6 +680,62 @@ def _leg_min(vehicle: Vehicle, multi: MultiMovePlan, rect: Rect) -> float:
     return min(_leg_clearance(vehicle, leg, (rect,), multi.clearance)[0] for leg in multi.route.legs)
 
 
+#: The keys every park and moveoff answer ends with (after the trajectory's), in order; see :func:`moves_keys`.
+MOVES_KEYS = ("moves", "max_moves", "shape", "legs", "worst_clearance", "closest", "final_lateral_error",
+              "final_heading_error_deg", "multi_move_start_offset", "multi_move_driven_distance", "multi_move_gap_min")
+#: The obstacle each clearance column measures.
+_CLOSEST = {"clearance_car1": "car1", "clearance_car2": "car2", "clearance_kerb": "kerb",
+            "clearance_ahead": "car_ahead", "clearance_behind": "car_behind"}
+
+
+def worst_clearance(values: dict[str, object], names: tuple[str, ...]) -> tuple[float | None, str | None]:
+    """The smallest of the clearance columns ``names`` present in ``values`` (m) and its obstacle; (None, None)."""
+    given = [(float(values[n]), _CLOSEST[n]) for n in names if values.get(n) is not None]
+    if not given:
+        return None, None
+    return min(given, key=lambda item: item[0])
+
+
+def moves_keys(plan, names: tuple[str, ...], gap_needed: float | None) -> dict[str, object]:
+    """The keys :data:`MOVES_KEYS` of a park or moveoff answer (one move or several).
+
+    ``moves``: moves driven (1 for a one-move answer, null when infeasible); ``max_moves``: the most allowed;
+    ``shape``: ``"one-move"`` (one fitted curve: ``curve``, ``length``, ``x_min``, ``gap_min`` and the
+    road sweep describe it) or ``"multi-move"`` (the legs in ``legs``; ``curve``, ``length`` and ``gap_min``
+    then remain those of the best one-move plan, which did not fit); ``legs``: one object per leg driven;
+    ``worst_clearance`` and ``closest``: the smallest clearance over everything driven (m) and to what;
+    ``final_lateral_error`` (m) and ``final_heading_error_deg``: of a multi-move plan's last pose (null for
+    one move, whose curve meets its end conditions exactly, eq. 9-10); ``multi_move_start_offset`` and
+    ``multi_move_driven_distance`` (m); ``multi_move_gap_min``: when several moves were tried and failed,
+    the smallest gap that would do with ``max_moves`` (m), else null.
+    """
+    values = plan.columns()
+    worst, closest = worst_clearance(values, names)
+    multi = plan.multi
+    out: dict[str, object] = dict.fromkeys(MOVES_KEYS)
+    out["max_moves"] = plan.max_moves
+    out["multi_move_gap_min"] = gap_needed
+    out["legs"] = []
+    if multi is not None:
+        out.update(moves=multi.moves, shape="multi-move", legs=list(multi.legs_info),
+                   final_lateral_error=multi.final_lateral_error,
+                   final_heading_error_deg=multi.final_heading_error_deg,
+                   multi_move_start_offset=multi.start_offset, multi_move_driven_distance=multi.driven_distance)
+    elif plan.feasible:
+        leg = plan.route.legs[0]
+        s = leg.sample(plan.vehicle.wheelbase, count=2)
+        start, end = leg.start_pose, leg.end_pose
+        out.update(moves=1, shape="one-move", legs=[{
+            "move": 1, "gear": "forward" if leg.direction > 0 else "reverse", "shape": plan.curve.name,
+            "length": leg.arc_length(),
+            "start": _pose_dict((start.x, start.y, start.heading), float(s.steer[0])),
+            "end": _pose_dict((end.x, end.y, end.heading), float(s.steer[-1])),
+            "clearance": worst, "closest": closest}])
+    if plan.feasible or multi is not None:
+        out.update(worst_clearance=worst, closest=closest)
+    return out
+
+
 def _multi_park_class():
     from ffplan.manoeuvres.parking import ParkPlan
 
@@ -702,14 +758,8 @@ def _multi_park_class():
             return self.multi.moves if self.multi is not None else 0
 
         def as_dict(self) -> dict[str, object]:
-            out = super().as_dict()
-            if self.multi is not None:
-                out.update(self.multi.as_dict())
-            else:
-                out.update(moves=None, legs=[], final_lateral_error=None, final_heading_error_deg=None,
-                           multi_move_gap_min=self.multi_move_gap_min)
-            out["max_moves"] = self.max_moves
-            return out
+            return {**super().as_dict(), **moves_keys(self, ("clearance_car1", "clearance_car2", "clearance_kerb"),
+                                                      self.multi_move_gap_min)}
 
     return MultiMoveParkPlan
 
@@ -763,11 +813,11 @@ def plan_moveoff_moves(vehicle: Vehicle, *, space_ahead: float | None = None, sp
     one = plan_moveoff(vehicle, space_ahead=space_ahead, space_behind=space_behind, **options)
     if one.feasible or max_moves == 1 or space_ahead is None or space_behind is None \
             or options.get("length") is not None or "space" not in one.reason:
-        return one
+        return _extend(MultiMoveOffPlan, one, {}, multi=None, max_moves=max_moves)
     parked = options.get("parked") or vehicle
     offset, clearance, kerb = one.offset, one.clearance, options.get("kerb")
     if offset - parked.width < clearance - 1e-9:
-        return one
+        return _extend(MultiMoveOffPlan, one, {}, multi=None, max_moves=max_moves)
     car1_at = vehicle.wheelbase + vehicle.front_overhang + space_ahead
     gap = car1_at + vehicle.rear_overhang + space_behind
     escape = plan_escape(vehicle, gap, offset=offset, clearance=clearance, kerb=kerb, parked=parked,
@@ -805,13 +855,8 @@ def _multi_moveoff_class():
         max_moves: int = DEFAULT_MAX_MOVES
 
         def as_dict(self) -> dict[str, object]:
-            out = super().as_dict()
-            if self.multi is not None:
-                out.update(self.multi.as_dict())
-            else:
-                out.update(moves=None, legs=[], final_lateral_error=None, final_heading_error_deg=None)
-            out["max_moves"] = self.max_moves
-            return out
+            return {**super().as_dict(), **moves_keys(self, ("clearance_ahead", "clearance_behind", "clearance_kerb"),
+                                                      None)}
 
     return MultiMoveOffPlan
 

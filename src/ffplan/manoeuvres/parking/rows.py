@@ -452,7 +452,8 @@ def moveoff_rows(
         "x_min": pick["x_min"],
         "peak_steer_deg": np.degrees(pick["peak_steer"]),
         "max_steer_deg": np.degrees(v["phi"]),
-        "exit_gap_min": pick["exit_gap_min"],
+        # the tie rule (issue 10 class 10) as for park's gap_min: the smallest space any allowed curve needs
+        "exit_gap_min": _smallest_allowed(pair_row, R, lim, "exit_gap_min", pick["exit_gap_min"]),
         "exit_gap_min_corner": X - v["L"] - v["TF"] - corner,
         "space_behind_min": pick["space_behind_min"],
         "gap_min": pick["gap_min"],

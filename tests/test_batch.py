@@ -162,8 +162,21 @@ HEADER = (
     "needed_ahead,needed_behind,spare_ahead,spare_behind,reverse,chord_length,chord_heading_deg,"
     "start_angle_to_chord_deg,goal_angle_to_chord_deg,moves,max_moves,shape,legs,worst_clearance,closest,"
     "final_lateral_error,final_heading_error_deg,multi_move_start_offset,multi_move_driven_distance,"
-    "multi_move_gap_min,in_max_moves"
+    "multi_move_gap_min,road_width,ratio_to_length,vehicle_length,in_max_moves,in_road_width"
 )
+
+TURN_OPTIONS = ['vehicle', 'road_width', 'max_moves', 'clearance', 'max_steer', 'speed', 'accel', 'steer_rate',
+                'vehicles_dir']
+TURN_RESULTS = [
+    'feasible', 'reason', 'vehicle', 'road_width', 'clearance', 'max_moves', 'moves', 'legs', 'min_clearance',
+    'closest', 'final_heading_error_deg', 'driven_distance', 'duration', 'peak_speed', 'peak_accel',
+    'peak_steer_rate_deg_s', 'peak_lateral_accel', 'standstill_time', 'standstill_phases', 'gear_changes',
+    'slowed_for_steer_rate', 'time_added_for_steer_rate', 'steer_jump_in_motion_deg', 'speed_limit',
+    'accel_limit', 'steer_rate_limit_deg_s'
+]
+GAPS_OPTIONS = ['vehicle', 'max_moves', 'clearance', 'kerb', 'parked_vehicle', 'vehicles_dir']
+GAPS_RESULTS = ['vehicle', 'clearance', 'kerb', 'max_moves', 'moves', 'gap_min', 'ratio_to_length',
+                'driven_distance', 'one_move_limit', 'vehicle_length']
 
 FROZEN = {
     "xmin": (XMIN_OPTIONS, XMIN_RESULTS),
@@ -173,6 +186,8 @@ FROZEN = {
     "overtake": (OVERTAKE_OPTIONS, OVERTAKE_RESULTS),
     "shift": (SHIFT_OPTIONS, SHIFT_RESULTS),
     "connect": (CONNECT_OPTIONS, CONNECT_RESULTS),
+    "turn": (TURN_OPTIONS, TURN_RESULTS),
+    "gaps": (GAPS_OPTIONS, GAPS_RESULTS),
 }
 
 
@@ -229,6 +244,10 @@ ISSUE_4_CASES = [
     ("connect", {"from": "0,0,30,5", "to": "12,4,-10,-3"}),
     ("connect", {"from": "0,0,0", "to": "0,0,60", "steer_rate": "inf"}),
     ("connect", {"from": "0,0,0", "to": "10,2,100"}),  # heading 90° or more from the chord: infeasible
+    ("turn", {"road_width": "5.5"}),  # a three-point turn
+    ("turn", {"road_width": "8.6", "speed": "0.5", "max_moves": "1"}),  # a U-turn
+    ("turn", {"road_width": "5.5", "max_moves": "1"}),  # infeasible in one move
+    ("gaps", {"max_moves": "2", "clearance": "0"}),
 ]
 
 
@@ -239,7 +258,9 @@ def test_an_issue_4_row_is_its_commands_json(ffplan, tmp_path, name, options):
     single = ffplan(name, *args, "--json")
     assert single.code in (0, 1), single.err
     expected = json.loads(single.out)
-    assert row["status"] == ("ok" if expected["feasible"] else "infeasible")
+    assert row["status"] == ("ok" if expected.get("feasible", True) else "infeasible")
+    if "legs" in FROZEN[name][1]:
+        expected["legs"] = len(expected["legs"])  # a count in batch
     for key in FROZEN[name][1]:
         assert row[key] == expected[key], key
 
@@ -285,8 +306,8 @@ def test_count_order_status_and_errors_of_a_mixed_csv(ffplan, tmp_path):
     assert [r["command"] for r in rows] == [job["command"] for job in MIXED]
     assert [r["status"] for r in rows] == ["ok", "ok", "infeasible", "ok", "error", "error", "error", "error", "ok"]
     errors = [r["error"] for r in rows]
-    assert errors[4] == ("row 5 (line 6): unknown command 'uturn'; batch runs xmin, park, moveoff, lanechange, "
-                         "overtake, shift, connect")
+    assert errors[4] == ("row 5 (line 6): unknown command 'uturn'; did you mean 'turn'? batch runs xmin, park, "
+                         "moveoff, lanechange, overtake, shift, connect, turn, gaps")
     assert errors[5] == "row 6 (line 7): column 'gap': must be a number of metres, got 'six'"
     assert errors[6] == "row 7 (line 8): column 'vehicle': no such profile file 'missing/van.yaml'"
     assert errors[7].startswith("row 8 (line 9): column 'gap' is not an option of xmin")

@@ -29,7 +29,7 @@ from ffplan.batch.registry import (
 )
 
 __all__ = ["VEHICLE", "OFFSET", "MAX_STEER", "VEHICLES_DIR", "CLEARANCE", "KERB", "LENGTH", "PARKED_VEHICLE",
-           "MOTION", "XMIN", "PARK", "MOVEOFF", "LANECHANGE", "OVERTAKE", "SHIFT", "CONNECT"]
+           "MOTION", "XMIN", "PARK", "MOVEOFF", "LANECHANGE", "OVERTAKE", "SHIFT", "CONNECT", "TURN", "GAPS"]
 
 # Options shared by several commands (the same names and rules as the command line's).
 VEHICLE = Option("vehicle", "vehicle", default=defaults.VEHICLE,
@@ -527,4 +527,74 @@ CONNECT = register(Command(
         "manoeuvre:str vehicle:str curve:str reverse:bool chord_length chord_heading_deg start_angle_to_chord_deg "
         f"goal_angle_to_chord_deg peak_steer_deg steer_limit_deg path_length feasible:bool reason:str {MOTION_RESULTS}"),
     answer=row_by_row(_connect),
+))
+
+
+# --------------------------------------------------------------------------- issue 8: turn and gaps
+# Their options and results are appended after the columns frozen before them.
+
+
+class _Counted:
+    """A plan whose ``legs`` list is a count in batch (the other keys as its --json)."""
+
+    def __init__(self, data: dict) -> None:
+        self.data = data
+
+    def as_dict(self) -> dict:
+        return {k: (len(v) if k == "legs" else v) for k, v in self.data.items()}
+
+
+def _turn(vehicle, road_width, max_moves, clearance, max_steer, speed, accel, steer_rate):
+    from ffplan.manoeuvres.turn import plan_turn
+    from ffplan.motion import DEFAULT_ACCEL, DEFAULT_SPEED, DEFAULT_STEER_RATE_DEG_S
+
+    if max_steer is not None:
+        vehicle = vehicle.with_overrides(max_steer_deg=max_steer)
+    plan = plan_turn(vehicle, road_width, clearance=clearance, max_moves=int(max_moves)).with_motion(
+        DEFAULT_SPEED if speed is None else speed, DEFAULT_ACCEL if accel is None else accel,
+        DEFAULT_STEER_RATE_DEG_S if steer_rate is None else steer_rate)
+    return _Counted(plan.as_dict())
+
+
+def _gaps(vehicle, max_moves, clearance, kerb, parked_vehicle):
+    from ffplan.manoeuvres.tight import gaps_answer
+
+    return _Counted(gaps_answer(vehicle, int(max_moves), clearance=clearance, kerb=kerb, parked=parked_vehicle))
+
+
+TURN = register(Command(
+    name="turn",
+    summary="turning round between two kerbs: a U-turn or three or more moves at full lock",
+    options=(
+        VEHICLE,
+        Option("road_width", "length", required=True, help="kerb to kerb, m (required)", appended=True),
+        Option("max_moves", "moves", default=defaults.MAX_MOVES,
+               help=f"most moves allowed (default {defaults.MAX_MOVES})", appended=True),
+        Option("clearance", "distance", default=0.0, help="clearance kept to both kerbs, m (default 0)"),
+        MAX_STEER,
+        *MOTION,
+        VEHICLES_DIR,
+    ),
+    results=results_of(
+        "feasible:bool reason:str vehicle:str road_width clearance max_moves:int moves:int legs:int min_clearance "
+        "closest:str "
+        "final_heading_error_deg " + MOTION_RESULTS.replace("road_width", "road_width clearance").replace(
+            "duration driven_distance", "driven_distance duration"), appended=True),
+    answer=row_by_row(_turn),
+))
+
+GAPS = register(Command(
+    name="gaps",
+    summary="the smallest parallel-parking gap with at most max_moves moves",
+    options=(
+        VEHICLE,
+        Option("max_moves", "moves", default=11, help="most moves (default 11)", appended=True),
+        CLEARANCE,
+        KERB,
+        PARKED_VEHICLE,
+        VEHICLES_DIR,
+    ),
+    results=results_of("vehicle:str clearance kerb max_moves:int moves:int gap_min ratio_to_length driven_distance "
+                       "one_move_limit vehicle_length", appended=True),
+    answer=row_by_row(_gaps),
 ))

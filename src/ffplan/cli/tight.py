@@ -9,7 +9,27 @@ from typing import Annotated, Any, Optional
 import typer
 
 from ffplan.cli.app import app
-from ffplan.cli.options import JsonOpt, VehicleOpt, VehiclesDirOpt, load_vehicle, non_negative_length
+from ffplan.cli.motion import (
+    DEFAULT_ACCEL,
+    DEFAULT_SPEED,
+    DEFAULT_STEER_RATE_DEG_S,
+    AccelOpt,
+    SpeedOpt,
+    SteerRateOpt,
+    TrajectoryOpt,
+    motion_table,
+)
+from ffplan.cli.options import (
+    JsonOpt,
+    MaxSteerOpt,
+    VehicleOpt,
+    VehiclesDirOpt,
+    load_vehicle,
+    non_negative_length,
+    output_file,
+    picture_file,
+    positive_length,
+)
 
 
 def parse_tolerance(text: Optional[str]) -> tuple[float, float]:
@@ -62,15 +82,15 @@ def gaps(
 
     One move: the fitted curves' gap_min (``park``); more: the multi-move planner, bisected to 1 mm.
     """
-    from ffplan.manoeuvres.tight import gap_table
+    from ffplan.manoeuvres.tight import gaps_answer
 
     car = load_vehicle(vehicle, vehicles_dir)
-    rows, limit = gap_table(car, max_moves, clearance=clearance, kerb=kerb)
+    answer = gaps_answer(car, max_moves, clearance=clearance, kerb=kerb)
+    rows, limit = answer["rows"], answer["one_move_limit"]
     if json:
         from ffplan.output import dumps_json
 
-        typer.echo(dumps_json({"vehicle": car.name, "clearance": clearance, "kerb": kerb, "one_move_limit": limit,
-                               "vehicle_length": car.length, "rows": rows}))
+        typer.echo(dumps_json(answer))
         return
     from ffplan.output import console, fmt, table
 
@@ -90,8 +110,18 @@ def turn(
                                            help="Most moves allowed.")] = 15,
     clearance: Annotated[float, typer.Option("--clearance", metavar="C", callback=non_negative_length,
                                              help="Clearance kept to both kerbs by the whole footprint, m.")] = 0.0,
-    csv: Annotated[Optional[Path], typer.Option("--csv", metavar="FILE", help="Write every move's samples as CSV.")] = None,
-    png: Annotated[Optional[Path], typer.Option("--png", metavar="FILE", help="Draw the moves.")] = None,
+    max_steer: MaxSteerOpt = None,
+    csv: Annotated[Optional[Path], typer.Option(
+        "--csv", metavar="FILE", callback=output_file,
+        help="Write every move's path samples as CSV (leg, gear, s, x, y, heading_deg, ...).")] = None,
+    png: Annotated[Optional[Path], typer.Option("--png", metavar="FILE", callback=picture_file,
+                                                help="Draw the moves (.png, .svg or .pdf).")] = None,
+    step: Annotated[float, typer.Option("--step", metavar="DS", callback=positive_length,
+                                        help="CSV sample spacing along x, m.")] = 0.05,
+    speed: SpeedOpt = DEFAULT_SPEED,
+    accel: AccelOpt = DEFAULT_ACCEL,
+    steer_rate: SteerRateOpt = DEFAULT_STEER_RATE_DEG_S,
+    trajectory: TrajectoryOpt = None,
     vehicles_dir: VehiclesDirOpt = None,
     json: JsonOpt = False,
 ) -> None:
@@ -103,15 +133,19 @@ def turn(
 
     from ffplan.errors import EXIT_INFEASIBLE
     from ffplan.manoeuvres.turn import plan_turn
+    from ffplan.motion import write_trajectory
 
     if not (math.isfinite(road_width) and road_width > 0):
         raise typer.BadParameter(f"must be a positive number of metres, got {road_width!r}", param_hint="'--road-width'")
-    car = load_vehicle(vehicle, vehicles_dir)
-    plan = plan_turn(car, road_width, clearance=clearance, max_moves=max_moves)
+    car = load_vehicle(vehicle, vehicles_dir, max_steer_deg=max_steer)
+    plan = plan_turn(car, road_width, clearance=clearance, max_moves=max_moves).with_motion(speed, accel, steer_rate)
+    path = plan.trajectory
+    if path is not None:
+        write_trajectory(path, trajectory)
     if plan.feasible and csv is not None:
         from ffplan.output import route_columns, write_csv
 
-        write_csv(route_columns(plan.route, car, 0.05), csv)
+        write_csv(route_columns(plan.route, car, step), csv)
     if plan.feasible and png is not None:
         from ffplan import plotting
         from ffplan.plotting.tight import plot_moves
@@ -120,10 +154,11 @@ def turn(
         plot_moves(plan, title=f"{car.name} turns round in a {road_width:.2f} m road: {plan.moves} moves",
                    ax=figure.gca())
         plotting.save_figure(figure, png)
+    data = plan.as_dict()
     if json:
         from ffplan.output import dumps_json
 
-        typer.echo(dumps_json(plan.as_dict()))
+        typer.echo(dumps_json(data))
     else:
         from ffplan.output import console
 
@@ -131,6 +166,7 @@ def turn(
         out.print(("[bold green]feasible[/]" if plan.feasible else "[bold red]infeasible[/]") + f": {plan.reason}")
         if plan.feasible:
             out.print(moves_table_turn(plan))
+            out.print(motion_table(plan.motion, "Trajectory (eq. 7)"))
     if not plan.feasible:
         sys.stderr.write(f"ffplan: infeasible: {plan.reason}\n")
         raise typer.Exit(EXIT_INFEASIBLE)

@@ -797,6 +797,23 @@ def gap_table(vehicle: Vehicle, max_moves: int, *, clearance: float = 0.05, kerb
     return rows, limit
 
 
+def gaps_answer(vehicle: Vehicle, max_moves: int, *, clearance: float = 0.05, kerb: float | None = None,
+                parked: Vehicle | None = None) -> dict[str, object]:
+    """The ``gaps --json`` object: the table of :func:`gap_table` and its last row's figures as scalars.
+
+    Keys: ``vehicle``, ``clearance``, ``kerb``, ``max_moves``; ``moves``, ``gap_min`` (m), ``ratio_to_length``
+    and ``driven_distance`` (m) of the smallest gap with at most ``max_moves`` moves (the last row);
+    ``one_move_limit`` (m, any single reverse move), ``vehicle_length`` (m, the limit as the moves grow);
+    ``rows``: one object per move count 1..max_moves.
+    """
+    rows, limit = gap_table(vehicle, max_moves, clearance=clearance, kerb=kerb, parked=parked)
+    last = rows[-1]
+    return {"vehicle": vehicle.name, "clearance": clearance, "kerb": kerb, "max_moves": max_moves,
+            "moves": last["moves"], "gap_min": last["gap_min"], "ratio_to_length": last["ratio_to_length"],
+            "driven_distance": last["driven_distance"], "one_move_limit": limit, "vehicle_length": vehicle.length,
+            "rows": rows}
+
+
 def plan_moveoff_moves(vehicle: Vehicle, *, space_ahead: float | None = None, space_behind: float | None = None,
                        max_moves: int = DEFAULT_MAX_MOVES, tolerance: tuple[float, float] = defaults.TOLERANCE, **options):
     """``moveoff``: today's one-move answer when it fits (or ``max_moves`` is 1, or no car behind), else

@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ffplan import defaults
 from ffplan.footprint import Rect
 from ffplan.manoeuvres.tight import (
     DEFAULT_MAX_MOVES,
@@ -51,14 +52,54 @@ class TurnPlan:
     legs_info: tuple[dict[str, object], ...]
     final_heading_error_deg: float | None
     driven_distance: float | None
+    max_moves: int = DEFAULT_MAX_MOVES
+    #: Trajectory limits (m/s, m/s², deg/s; None or inf: none), as the other manoeuvres' plans.
+    speed: float = defaults.SPEED
+    accel: float | None = defaults.ACCEL
+    steer_rate_deg_s: float | None = defaults.STEER_RATE_DEG_S
+
+    def with_motion(self, speed: float = defaults.SPEED, accel: float | None = defaults.ACCEL,
+                    steer_rate_deg_s: float | None = defaults.STEER_RATE_DEG_S) -> "TurnPlan":
+        """The same plan with other trajectory limits (m/s, m/s², deg/s; None or inf: none)."""
+        from dataclasses import replace
+
+        return replace(self, speed=speed, accel=accel, steer_rate_deg_s=steer_rate_deg_s)
+
+    @property
+    def trajectory(self):
+        """The trajectory along every move (:func:`ffplan.motion.plan_motion`); None when infeasible."""
+        if self.route is None:
+            return None
+        from ffplan.motion import plan_motion
+
+        return plan_motion(self.route, self.vehicle, self.speed, self.accel, self.steer_rate_deg_s)
+
+    @property
+    def motion(self) -> dict[str, object]:
+        """The trajectory's summary keys (null where infeasible: nothing is driven)."""
+        trajectory = self.trajectory
+        if trajectory is not None:
+            return trajectory.summary()
+        from ffplan.motion import limits
+        from ffplan.trajectory import unavailable_summary
+
+        accel, rate = limits(self.accel, self.steer_rate_deg_s)
+        return unavailable_summary(speed=self.speed, accel=accel, steer_rate=rate)
 
     def as_dict(self) -> dict[str, object]:
-        worst = min((leg["clearance"] for leg in self.legs_info), default=None)
+        """The ``--json`` object: the verdict, the moves and legs, the worst clearance, then the trajectory's keys.
+
+        ``min_clearance`` (m) and ``closest``: the smallest clearance to a kerb over every move;
+        ``driven_distance``: the distance driven (m, the trajectory's).
+        """
+        worst = min(self.legs_info, key=lambda leg: leg["clearance"], default=None)
         return {"feasible": self.feasible, "reason": self.reason, "vehicle": self.vehicle.name,
-                "road_width": self.road_width, "clearance": self.clearance, "moves": self.moves,
-                "legs": list(self.legs_info), "min_clearance": worst,
+                "road_width": self.road_width, "clearance": self.clearance, "max_moves": self.max_moves,
+                "moves": self.moves if self.feasible else None, "legs": list(self.legs_info),
+                "min_clearance": None if worst is None else worst["clearance"],
+                "closest": None if worst is None else worst["closest"],
                 "final_heading_error_deg": self.final_heading_error_deg, "driven_distance": self.driven_distance,
-                "obstacles": [r.as_dict() for r in self.obstacles]}
+                "obstacles": [r.as_dict() for r in self.obstacles], **self.motion}
 
 
 def _turn_escape(vehicle: Vehicle, road_width: float, clearance: float, max_moves: int) -> Escape:
@@ -118,11 +159,11 @@ def plan_turn(vehicle: Vehicle, road_width: float, *, clearance: float = 0.0,
     if road_width < vehicle.width + 2 * clearance:
         return TurnPlan(vehicle, False, f"the road ({road_width:.3f} m) is narrower than the vehicle and its "
                         f"clearances ({vehicle.width + 2 * clearance:.3f} m)", road_width, clearance, 0, None, (),
-                        obstacles, (), None, None)
+                        obstacles, (), None, None, max_moves)
     escape = _turn_escape(vehicle, road_width, clearance, max_moves)
     if not escape.feasible:
         return TurnPlan(vehicle, False, f"{escape.reason} in a {road_width:.3f} m road (tried {max_moves} moves)",
-                        road_width, clearance, escape.moves, None, (), obstacles, (), None, None)
+                        road_width, clearance, escape.moves, None, (), obstacles, (), None, None, max_moves)
     items = escape_legs(vehicle, escape, _Frame(0.0, start_side(vehicle, clearance), half_turn=False),
                         reverse_in_time=False)
     info = []
@@ -139,7 +180,7 @@ def plan_turn(vehicle: Vehicle, road_width: float, *, clearance: float = 0.0,
     kind = "U-turn" if escape.moves == 1 else f"{escape.moves}-point turn" if escape.moves == 3 else f"{escape.moves} moves"
     return TurnPlan(vehicle, True, f"{kind} at full lock in a {road_width:.3f} m road", road_width, clearance,
                     escape.moves, route, tuple(m for m, _ in items), obstacles, tuple(info), heading_error,
-                    route.length)
+                    route.length, max_moves)
 
 
 def smallest_road(vehicle: Vehicle, moves: int, *, clearance: float = 0.0, tol: float = 1e-3) -> float:

@@ -225,3 +225,42 @@ def test_cli_gaps_json_keys():
     assert [r["moves"] for r in answer["rows"]] == [1, 2]
     assert set(answer["rows"][0]) == {"moves", "gap_min", "ratio_to_length", "driven_distance"}
     assert answer["one_move_limit"] == pytest.approx(5.166065757477247)
+
+
+def _integrate_trajectory(rows: list[dict], wheelbase: float) -> np.ndarray:
+    """Integrate ẋ = u1 cos θ, ẏ = u1 sin θ, θ̇ = u1 tan φ / L over the trajectory's rows (trapezoid in t)."""
+    state = np.array([float(rows[0]["x"]), float(rows[0]["y"]), math.radians(float(rows[0]["heading_deg"]))])
+    for a, b in zip(rows, rows[1:]):
+        dt = float(b["t"]) - float(a["t"])
+        if dt <= 0:
+            continue
+        n = 8
+        for j in range(n):  # the inputs linear between rows, substeps of midpoint integration
+            w = (j + 0.5) / n
+            u = (1 - w) * float(a["speed"]) + w * float(b["speed"])
+            phi = math.radians((1 - w) * float(a["steer_deg"]) + w * float(b["steer_deg"]))
+            h = state[2] + 0.5 * dt / n * u * math.tan(phi) / wheelbase
+            state = state + dt / n * np.array([u * math.cos(h), u * math.sin(h), u * math.tan(phi) / wheelbase])
+    return state
+
+
+@pytest.mark.parametrize("argv", [["park", "--gap", "4.5"], ["moveoff", "--space-ahead", "0.5", "--space-behind", "0.5"],
+                                  ["turn", "--road-width", "5.5"]])
+def test_trajectory_holds_every_move_in_order_and_integrates_to_the_final_pose(tmp_path, argv):
+    import csv as csv_module
+
+    car = resolve_vehicle("car")
+    path = tmp_path / "t.csv"
+    result = runner.invoke(app, [*argv, "--trajectory", str(path), "--json"])
+    assert result.exit_code == 0, result.output
+    answer = json.loads(result.stdout)
+    rows = list(csv_module.DictReader(path.open()))
+    assert list(rows[0])[-2:] == ["gear", "leg"]
+    moves = [int(r["leg"].split()[1]) for r in rows]
+    assert moves == sorted(moves) and set(moves) == set(range(1, answer["moves"] + 1))
+    gears = {int(r["leg"].split()[1]): r["leg"].split()[2] for r in rows}
+    assert all(r["gear"] in ("standstill", gears[int(r["leg"].split()[1])]) for r in rows)
+    final = answer["legs"][-1]["end"]
+    x, y, h = _integrate_trajectory(rows, car.wheelbase)
+    assert math.hypot(x - final["x"], y - final["y"]) < 0.01
+    assert abs((math.degrees(h) - final["heading_deg"] + 180.0) % 360.0 - 180.0) < 0.5

@@ -211,8 +211,13 @@ def test_columns_and_csv_contract():
     car = resolve_vehicle("car")
     tr = plan_trajectory(_routes(car)["forward then reverse"], car, speed=1.0, accel=0.5, steer_rate=RATE)
     columns = tr.columns()
-    assert tuple(columns) == COLUMNS == ("t", "s", "x", "y", "heading_deg", "steer_deg", "speed", "steer_rate_deg_s", "gear")
+    assert tuple(columns) == COLUMNS == ("t", "s", "x", "y", "heading_deg", "steer_deg", "speed", "steer_rate_deg_s", "gear",
+                                         "leg")
     assert set(columns["gear"]) == {"forward", "reverse", "standstill"}
+    # the leg of each row: driving rows carry the label of the leg they sample, in the route's order
+    labels = [leg.label or str(i + 1) for i, leg in enumerate(_routes(car)["forward then reverse"].legs)]
+    driven = [label for label, gear in zip(columns["leg"], columns["gear"]) if gear != "standstill"]
+    assert list(dict.fromkeys(driven)) == list(dict.fromkeys(labels))
     header = csv_text(columns).splitlines()[0]
     assert header == ",".join(COLUMNS)
     summary = tr.summary()

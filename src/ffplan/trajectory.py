@@ -88,7 +88,7 @@ FloatArray = NDArray[np.float64]
 #: Gear codes of :attr:`Trajectory.gear` and their names in the CSV.
 GEAR_NAMES = {1: "forward", -1: "reverse", 0: "standstill"}
 #: The CSV columns of :meth:`Trajectory.columns`, in order.
-COLUMNS = ("t", "s", "x", "y", "heading_deg", "steer_deg", "speed", "steer_rate_deg_s", "gear")
+COLUMNS = ("t", "s", "x", "y", "heading_deg", "steer_deg", "speed", "steer_rate_deg_s", "gear", "leg")
 #: Default sample spacing along the path, m.
 DEFAULT_STEP = 0.05
 #: Default largest steering change between two samples, radians (0.25°).
@@ -207,6 +207,8 @@ class Trajectory:
     gear_changes: int
     steer_jumps: tuple[SteerJump, ...] = field(default=())
     warnings: tuple[str, ...] = field(default=())
+    #: The label of each leg of the route (``Leg.label``, e.g. ``move 2 forward arc``), for the ``leg`` column.
+    leg_labels: tuple[str, ...] = field(default=())
 
     @property
     def duration(self) -> float:
@@ -231,6 +233,9 @@ class Trajectory:
             "speed": self.speed,
             "steer_rate_deg_s": np.degrees(self.steer_rate),
             "gear": names[self.gear + 1],
+            # the leg each row belongs to: its label where the route's legs have one, else its number from 1
+            "leg": (np.array([label or str(i + 1) for i, label in enumerate(self.leg_labels)], dtype=object)[self.leg]
+                    if self.leg_labels else self.leg + 1),
         }
 
     def summary(self) -> dict[str, object]:
@@ -757,6 +762,7 @@ def plan_trajectory(
         gear_changes=sum(1 for a, b in zip(directions, directions[1:]) if a != b),
         steer_jumps=tuple(jumps),
         warnings=tuple(warnings),
+        leg_labels=tuple(str(getattr(leg, "label", "") or "") for leg in route.legs),
     )
 
 

@@ -237,11 +237,16 @@ def park(
             ["clearance kerb", "no kerb" if kerb is None else f"{_fmt(cl.get('kerb'))} m (kerb {kerb:g} m beyond the parked line)"],
             ["road sweep / kerb swing", f"{plan.chosen.road_sweep:.3f} / {plan.chosen.kerb_swing:.3f} m"],
         ]
+        multi = getattr(plan, "multi", None)
+        if multi is not None:  # what was driven, not the one-move curve that did not fit
+            from ffplan.cli.tight import multi_rows
+
+            rows = multi_rows(rows, plan, multi, one_move=f"{plan.curve.name}, X = {plan.length:.3f} m")
         out.print(table("Plan", [("", "left"), ("", "left")], rows, show_header=False))
-        if getattr(plan, "multi", None) is not None:
+        if multi is not None:
             from ffplan.cli.tight import moves_table
 
-            out.print(moves_table(plan.multi))
+            out.print(moves_table(multi))
         out.print(_limits_table(plan, f"a {gap:g} m gap"))
         out.print(motion_table(motion, "Trajectory (eq. 7)"))
     _exit_if_infeasible(plan)
@@ -304,6 +309,8 @@ def moveoff(
     verdict = "feasible" if plan.feasible else "INFEASIBLE"
     ahead = f"{space_ahead:.2f} m ahead" if space_ahead is not None else f"needs {plan.chosen.exit_gap_min:.2f} m ahead"
     title = f"{car.name} moves off ({ahead}): {plan.curve.name}, X = {plan.length:.2f} m — {verdict}"
+    if getattr(plan, "multi", None) is not None:
+        title = f"{car.name} moves off ({ahead}, {space_behind:.2f} m behind) in {plan.multi.moves} moves — {verdict}"
     _write_outputs(plan, csv, png, step, title)
     if gif is not None:
         write_animation("moveoff", plan, plan.trajectory, gif, playback, title)
@@ -328,11 +335,16 @@ def moveoff(
             ["clearance kerb", "no kerb" if kerb is None else f"{_fmt(cl.get('kerb'))} m"],
             ["road sweep / kerb swing", f"{plan.chosen.road_sweep:.3f} / {plan.chosen.kerb_swing:.3f} m"],
         ]
+        multi = getattr(plan, "multi", None)
+        if multi is not None:  # what was driven, not the one-move curve that did not fit
+            from ffplan.cli.tight import multi_rows
+
+            rows = multi_rows(rows, plan, multi, one_move=f"{plan.curve.name}, X = {plan.length:.3f} m")
         out.print(table("Plan", [("", "left"), ("", "left")], rows, show_header=False))
-        if getattr(plan, "multi", None) is not None:
+        if multi is not None:
             from ffplan.cli.tight import moves_table
 
-            out.print(moves_table(plan.multi))
+            out.print(moves_table(multi))
         out.print(_limits_table(plan, "moving off"))
         out.print(motion_table(motion, "Trajectory (eq. 7)"))
     _exit_if_infeasible(plan)

@@ -47,6 +47,24 @@ def parse_tolerance(text: Optional[str]) -> tuple[float, float]:
     return lateral, heading
 
 
+def multi_rows(rows: list[list[str]], plan: Any, multi: Any, *, one_move: str) -> list[list[str]]:
+    """The "Plan" rows of a multi-move answer: the rows about the one-move curve say so; what was driven is added."""
+    out = []
+    for label, text in rows:
+        if label.startswith("curve"):
+            out.append(["moves driven", f"{multi.moves} moves, {len(multi.legs_info)} legs of full-lock arcs and "
+                                        f"straights, {multi.driven_distance:.3f} m driven"])
+            out.append(["one move (did not fit)", f"{one_move}: curve, length and gap_min in --json describe it"])
+        elif label.startswith("start"):
+            out.append([label, f"{plan.start_offset:.3f} m (the start of move 1)"])
+        elif label.startswith("road sweep"):
+            out.append([f"{label} (one move)", text])
+        else:
+            out.append([label, text])
+    out.append(["final pose", f"off by {multi.final_lateral_error:.4f} m and {multi.final_heading_error_deg:.3f}°"])
+    return out
+
+
 def moves_table(multi: Any):
     """One row per leg of a multi-move plan: move, gear, shape, length, steering, closest obstacle, clearance."""
     from ffplan.output import fmt, table

@@ -48,7 +48,8 @@ def test_park_trajectory_file_is_driven_in_reverse(ffplan, tmp_path):
     out = tmp_path / "t.csv"
     assert ffplan("park", "--gap", "6.2", "--speed", "0.8", "--steer-rate", "20", "--trajectory", str(out)).code == 0
     rows = list(csv.DictReader(io.StringIO(out.read_text())))
-    assert list(rows[0]) == ["t", "s", "x", "y", "heading_deg", "steer_deg", "speed", "steer_rate_deg_s", "gear"]
+    assert list(rows[0]) == ["t", "s", "x", "y", "heading_deg", "steer_deg", "speed", "steer_rate_deg_s", "gear",
+                            "leg"]  # the leg column appended (issue 8)
     moving = [r for r in rows if r["gear"] != "standstill"]
     assert moving and all(r["gear"] == "reverse" and float(r["speed"]) <= 0 for r in moving)
     assert min(float(r["speed"]) for r in rows) == pytest.approx(-0.8)

@@ -65,6 +65,11 @@ _SAMPLE_MOVE = 0.01
 _FAR = 1.0e4
 #: Step of the heading θa searched for the final move, radians.
 _FINISH_STEP = math.radians(2.0)
+#: Bisections of θa after the scan (2° / 2⁹ ≈ 0.004°).
+_FINISH_BISECTIONS = 9
+#: Cells of each zoom of a local minimum (each zoom narrows it 32-fold), and at most this many zooms.
+_ZOOM = 64
+_ZOOM_ROUNDS = 7
 
 
 @dataclass(frozen=True, slots=True)
@@ -137,10 +142,14 @@ class _Scene:
         return self.vehicle.r_min
 
     def distances(self, x, y, h) -> dict[str, FloatArray]:
+        """Signed distance to each obstacle at the poses (arrays of shape (n,)), one broadcast evaluation, m."""
         v = self.vehicle
-        c, s = np.cos(h), np.sin(h)
-        return {name: rect_box_signed_distance(x, y, c, s, v.wheelbase + v.front_overhang, v.rear_overhang,
-                                               0.5 * v.width, *box) for name, box in self.boxes.items()}
+        names = list(self.boxes)
+        box = np.array([self.boxes[n] for n in names], dtype=float)[:, :, None]  # (K, 4, 1)
+        x, y, h = (np.asarray(a, dtype=float)[None, :] for a in (x, y, h))
+        d = rect_box_signed_distance(x, y, np.cos(h), np.sin(h), v.wheelbase + v.front_overhang, v.rear_overhang,
+                                     0.5 * v.width, box[:, 0], box[:, 1], box[:, 2], box[:, 3])
+        return {name: d[i] for i, name in enumerate(names)}
 
     def distance_to(self, name: str, x, y, h) -> FloatArray:
         v = self.vehicle
@@ -148,8 +157,13 @@ class _Scene:
                                         0.5 * v.width, *self.boxes[name])
 
     def refined_minimum(self, name: str, pose, gear: int, k: float, t: FloatArray, values: FloatArray,
-                        near: float) -> tuple[float, float]:
-        """The true minimum over the samples' local minima below ``near`` (vectorised zoom), (value, at)."""
+                        near: float, decide: float | None = None) -> tuple[float, float]:
+        """The true minimum over the samples' local minima below ``near`` (vectorised zoom), (value, at).
+
+        With ``decide`` (a clearance c), the zoom stops as soon as the answer to "is the minimum below c?"
+        is certain: a value below c − 1e-10 is found, or every zoomed cell's lower bound (its smallest
+        sample less the largest body movement over the cell spacing) is above c.
+        """
         n = t.size
         left = np.r_[True, values[1:] <= values[:-1]]
         right = np.r_[values[:-1] <= values[1:], True]
@@ -161,18 +175,31 @@ class _Scene:
         b = t[np.minimum(cand + 1, n - 1)]
         best, at = float(values[i]), float(t[i])
         rows = np.arange(cand.size)
-        for _ in range(10):
-            grid = a[:, None] + (b - a)[:, None] * np.linspace(0.0, 1.0, 17)
+        lip = self.lipschitz()
+        for _ in range(_ZOOM_ROUNDS):
+            grid = a[:, None] + (b - a)[:, None] * np.linspace(0.0, 1.0, _ZOOM + 1)
             f = self.distance_to(name, *_advance(pose, gear, k, grid))
             j = np.argmin(f, axis=1)
             m = int(np.argmin(f[rows, j]))
             if f[m, j[m]] < best:
                 best, at = float(f[m, j[m]]), float(grid[m, j[m]])
+            if decide is not None:
+                if best < decide - 1e-10:
+                    break
+                # between two grid points the distance falls at most lip·spacing/2 below the lower of them
+                if float((f[rows, j] - lip * (b - a) / (2 * _ZOOM)).min()) > decide + 1e-10:
+                    break
             a = grid[rows, np.maximum(j - 1, 0)]
-            b = grid[rows, np.minimum(j + 1, 16)]
+            b = grid[rows, np.minimum(j + 1, _ZOOM)]
             if float((b - a).max()) < 1e-11:
                 break
         return best, at
+
+    def lipschitz(self) -> float:
+        """Largest movement of a body point per metre driven at full lock (bounds the distance's slope), m/m."""
+        v = self.vehicle
+        reach = math.hypot(v.wheelbase + v.front_overhang, 0.5 * v.width) + v.rear_overhang
+        return 1.0 + reach / self.R
 
     def step(self) -> float:
         v = self.vehicle
@@ -197,7 +224,8 @@ class _Scene:
             # a dip below c between samples: the refined local minima close to c before the first sample below
             lo_i = None
             if end > 1:
-                value, at = self.refined_minimum(name, pose, gear, k, t[:end], values[:end], c + _SAMPLE_MOVE)
+                value, at = self.refined_minimum(name, pose, gear, k, t[:end], values[:end], c + _SAMPLE_MOVE,
+                                                 decide=c)
                 if value < c - 1e-10 and at > 1e-9:
                     lo_i = (float(t[max(int(np.searchsorted(t, at)) - 1, 0)]), at)
             if lo_i is None and not below.size:
@@ -217,24 +245,36 @@ class _Scene:
         return best_t, best_name
 
     def keeps_clearance(self, pose, motions: list[tuple[int, int, float]]) -> bool:
-        """Whether legs (gear, steer, length) from ``pose`` keep the clearance c throughout (exact near c)."""
-        from scipy.optimize import minimize_scalar
+        """Whether legs (gear, steer, length) from ``pose`` keep the clearance c throughout (exact near c).
 
+        All legs are sampled first, in one distance evaluation per obstacle, and any sample below c rejects;
+        only then are the local minima within 1 cm of c refined (:meth:`refined_minimum`).
+        """
         c = self.clearance
+        legs = []
         for gear, steer, length in motions:
             k = steer / self.R
             if length > 0:
                 n = max(2, int(math.ceil(length / self.step())) + 1)
-                t = np.linspace(0.0, length, n)
-                d = self.distances(*_advance(pose, gear, k, t))
-                for name, values in d.items():
-                    if float(values.min()) < c - 1e-10:
-                        return False
-                    value, _ = self.refined_minimum(name, pose, gear, k, t, values, c + _SAMPLE_MOVE)
-                    if value < c - 1e-10:
-                        return False
+                legs.append((pose, gear, k, np.linspace(0.0, length, n)))
             x, y, h = _advance(pose, gear, k, length)
             pose = (float(x), float(y), float(h))
+        if not legs:
+            return True
+        parts = [_advance(p, g, k, t) for p, g, k, t in legs]
+        x, y, h = (np.concatenate([part[i] for part in parts]) for i in range(3))
+        d = self.distances(x, y, h)
+        if any(float(values.min()) < c - 1e-10 for values in d.values()):
+            return False
+        bounds = np.cumsum([0] + [leg[3].size for leg in legs])
+        for name, values in d.items():
+            for (p, g, k, t), lo, hi in zip(legs, bounds[:-1], bounds[1:]):
+                part = values[lo:hi]
+                if float(part.min()) > c + _SAMPLE_MOVE:
+                    continue
+                value, _ = self.refined_minimum(name, p, g, k, t, part, c + _SAMPLE_MOVE, decide=c)
+                if value < c - 1e-10:
+                    return False
         return True
 
     def min_clearance(self, pose, motions: list[tuple[int, int, float]]) -> tuple[float, str]:
@@ -317,7 +357,7 @@ def _finish(scene: _Scene, pose, offset: float, move: int) -> list[Motion] | Non
         if legs is not None:
             if previous is not None:
                 lo, hi = previous, float(theta)
-                for _ in range(12):
+                for _ in range(_FINISH_BISECTIONS):
                     mid = 0.5 * (lo + hi)
                     trial = attempt(mid)
                     if trial:
@@ -331,8 +371,10 @@ def _finish(scene: _Scene, pose, offset: float, move: int) -> list[Motion] | Non
 
 def plan_escape(vehicle: Vehicle, gap: float, *, offset: float, clearance: float = 0.05, kerb: float | None = None,
                 parked: Vehicle | None = None, max_moves: int = DEFAULT_MAX_MOVES,
-                car1_at: float | None = None) -> Escape:
+                car1_at: float | None = None, any_feasible: bool = False) -> Escape:
     """Leave the parked pose forwards into the lane at ``offset`` in the fewest moves (see the module docstring).
+
+    ``any_feasible``: return the first opening that fits (enough to know whether the gap is feasible).
 
     Both openings are tried (reverse first from the front c from car 1; forward first from the rear c from
     car 2); the fewest moves win, then the shortest distance driven.
@@ -350,10 +392,14 @@ def plan_escape(vehicle: Vehicle, gap: float, *, offset: float, clearance: float
         if car1_at < front + clearance - 1e-12 or gap - car1_at < vehicle.rear_overhang + clearance - 1e-12:
             tried.append(Escape(False, 0, car1_at, reason="the vehicle does not fit in the gap"))
             continue
-        escape = _escape_from(vehicle, parked, gap, car1_at, offset, clearance, kerb, max_moves, first)
+        # an opening after a feasible one need not try more moves than that one took
+        cap = max_moves if best is None else best.moves
+        escape = _escape_from(vehicle, parked, gap, car1_at, offset, clearance, kerb, cap, first)
         tried.append(escape)
         if escape.feasible and (best is None or (escape.moves, escape.driven) < (best.moves, best.driven)):
             best = escape
+        if best is not None and any_feasible:
+            return best
     if best is not None:
         return best
     return max(tried, key=lambda e: e.moves)
@@ -572,8 +618,11 @@ def build_plan(vehicle: Vehicle, parked: Vehicle, escape: Escape, *, gap: float,
 
 def smallest_gap(vehicle: Vehicle, moves: int, *, offset: float, clearance: float = 0.05, kerb: float | None = None,
                  parked: Vehicle | None = None, low: float | None = None, high: float | None = None,
-                 tol: float = 1e-3) -> float:
-    """The smallest gap the scheme parks in with at most ``moves`` moves, by bisection to ``tol``, m (inf: none)."""
+                 tol: float = 1e-3, guess: float | None = None) -> float:
+    """The smallest gap the scheme parks in with at most ``moves`` moves, by bisection to ``tol``, m (inf: none).
+
+    ``guess``: a gap likely just below the answer (tried first to narrow the bracket; any value is safe).
+    """
     parked = vehicle if parked is None else parked
     lo = vehicle.length + 2 * clearance if low is None else low
     if high is None:
@@ -582,9 +631,14 @@ def smallest_gap(vehicle: Vehicle, moves: int, *, offset: float, clearance: floa
         high = float(one_move_gap(vehicle.wheelbase, vehicle.front_overhang, vehicle.rear_overhang, vehicle.width,
                                   vehicle.max_steer, parked.width, clearance)) + 1.0
     ok = lambda g: plan_escape(vehicle, g, offset=offset, clearance=clearance, kerb=kerb, parked=parked,  # noqa: E731
-                               max_moves=moves).feasible
+                               max_moves=moves, any_feasible=True).feasible
     if not ok(high):
         return math.inf
+    if guess is not None and guess > lo:  # a lower bound to try first: narrower brackets, fewer bisections
+        if not ok(guess):
+            lo = guess
+        else:
+            high = guess
     if ok(lo):
         return lo
     while high - lo > tol:
@@ -786,10 +840,14 @@ def gap_table(vehicle: Vehicle, max_moves: int, *, clearance: float = 0.05, kerb
     rows = [{"moves": 1, "gap_min": first, "ratio_to_length": first / vehicle.length,
              "driven_distance": float(one.route.length)}]
     high = first
+    step = None
     for n in range(2, max_moves + 1):
+        # each n-move gap bounds the next from above, and the gaps shrink by less each move: the last
+        # decrease below the previous gap is a lower bracket to try first
         g = smallest_gap(vehicle, n, offset=offset, clearance=clearance, kerb=kerb, parked=parked,
-                         high=high + 1e-3, tol=1e-3)
+                         high=high + 1e-3, tol=1e-3, guess=None if step is None else high - step)
         g = min(g, high)
+        step = high - g if math.isfinite(g) else None
         escape = plan_escape(vehicle, g, offset=offset, clearance=clearance, kerb=kerb, parked=parked, max_moves=n)
         rows.append({"moves": n, "gap_min": g, "ratio_to_length": g / vehicle.length,
                      "driven_distance": escape.driven if escape.feasible else float(one.route.length)})

@@ -839,16 +839,50 @@ def gap_table(vehicle: Vehicle, max_moves: int, *, clearance: float = 0.05, kerb
     first = float(one.gap_min)
     rows = [{"moves": 1, "gap_min": first, "ratio_to_length": first / vehicle.length,
              "driven_distance": float(one.route.length)}]
+    # one escape per gap tried, with the most moves: it tells every move count at once (an escape that
+    # needs m moves is the answer for any cap n >= m, see plan_escape), so each evaluation narrows the
+    # brackets of all the rows
+    escapes: dict[float, Escape] = {}
+
+    def needed(g: float) -> float:
+        if g not in escapes:
+            escapes[g] = plan_escape(vehicle, g, offset=offset, clearance=clearance, kerb=kerb, parked=parked,
+                                     max_moves=max_moves)
+        e = escapes[g]
+        return e.moves if e.feasible else math.inf
+
+    tol = 1e-3
+    floor = vehicle.length + 2 * clearance
     high = first
     step = None
     for n in range(2, max_moves + 1):
-        # each n-move gap bounds the next from above, and the gaps shrink by less each move: the last
-        # decrease below the previous gap is a lower bracket to try first
-        g = smallest_gap(vehicle, n, offset=offset, clearance=clearance, kerb=kerb, parked=parked,
-                         high=high + 1e-3, tol=1e-3, guess=None if step is None else high - step)
+        fits = [g for g in escapes if needed(g) <= n and g <= high + tol]
+        hi = min(fits) if fits else high + tol
+        if not fits and needed(hi) > n:
+            g = math.inf
+        else:
+            lo = max([g for g in escapes if needed(g) > n and g < hi] + [floor])
+            # the gaps shrink by less each move: the last decrease below the previous gap is tried first
+            if step is not None and lo < high - step < hi:
+                if needed(high - step) <= n:
+                    hi = high - step
+                else:
+                    lo = high - step
+            if lo == floor and needed(lo) <= n:
+                hi = lo
+            while hi - lo > tol:
+                mid = 0.5 * (lo + hi)
+                if needed(mid) <= n:
+                    hi = mid
+                else:
+                    lo = mid
+            g = hi
         g = min(g, high)
-        step = high - g if math.isfinite(g) else None
-        escape = plan_escape(vehicle, g, offset=offset, clearance=clearance, kerb=kerb, parked=parked, max_moves=n)
+        step = high - g if math.isfinite(g) and g < high else None
+        escape = escapes.get(g)
+        if escape is None or not escape.feasible or escape.moves > n:
+            escape = plan_escape(vehicle, g, offset=offset, clearance=clearance, kerb=kerb, parked=parked,
+                                 max_moves=n)
         rows.append({"moves": n, "gap_min": g, "ratio_to_length": g / vehicle.length,
                      "driven_distance": escape.driven if escape.feasible else float(one.route.length)})
         high = g

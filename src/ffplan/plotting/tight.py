@@ -37,7 +37,7 @@ def plot_moves(plan: Any, *, title: str, ax: Any = None) -> dict[str, Any]:
                           hatch="//" if rect.name == "kerb" else None, zorder=1)
         ax.add_patch(patch)
         if rect.name != "kerb":
-            ax.annotate(rect.name.replace("car", "car "), ((rect.x_min + rect.x_max) / 2, (rect.y_min + rect.y_max) / 2),
+            ax.annotate(rect.name.replace("car", "car ").replace("_", " "), ((rect.x_min + rect.x_max) / 2, (rect.y_min + rect.y_max) / 2),
                         ha="center", va="center", fontsize="small", color="dimgray", zorder=2)
         drawn["obstacles"].append(patch)
     colours = [f"C{i % 10}" for i in range(plan.moves)]

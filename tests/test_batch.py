@@ -850,15 +850,17 @@ def test_repeated_work_is_computed_once(monkeypatch):
 def test_the_row_by_row_adapter_registers_a_one_case_planner(monkeypatch):
     park = COMMANDS["park"]
 
-    def plan(vehicle, gap, curve, offset, start, length, clearance, kerb, parked_vehicle, max_steer, **motion):
+    def plan(vehicle, gap, curve, offset, start, length, clearance, kerb, parked_vehicle, max_steer, max_moves,
+             **motion):
         if gap > 50:
             raise FieldError("gap", "longer than any street here")
-        return plan_park(vehicle.with_overrides(max_steer_deg=max_steer), gap, curve=curve, offset=offset,
-                         start=start, length=length, clearance=clearance, kerb=kerb, parked=parked_vehicle)
+        return plan_park_moves(vehicle.with_overrides(max_steer_deg=max_steer), gap, curve=curve, offset=offset,
+                               start=start, length=length, clearance=clearance, kerb=kerb, parked=parked_vehicle,
+                               max_moves=int(max_moves))
 
     monkeypatch.setitem(COMMANDS, "park1", Command("park1", park.options, park.results, row_by_row(plan)))
     cases = {"gap": ["6.2", "4.9", "7", "60"], "kerb": ["", "0.3", "0.2", ""], "curve": ["", "", "quintic", ""],
-             "max_steer": ["", "", "36", ""]}
+             "max_steer": ["", "", "36", ""], "max_moves": ["", "1", "", ""]}  # 4.9 m: too short for one move
     vectorised = run_jobs({"command": ["park"] * 4, **cases}).columns()
     adapted = run_jobs({"command": ["park1"] * 4, **cases}).columns()
     assert adapted["status"] == ["ok", "infeasible", "ok", "error"]

@@ -4,6 +4,7 @@ atomic files, the same numbers as the single commands, and the batch columns as 
 from __future__ import annotations
 
 import contextlib
+from types import SimpleNamespace
 import csv
 import io
 import json
@@ -854,9 +855,10 @@ def test_the_row_by_row_adapter_registers_a_one_case_planner(monkeypatch):
              **motion):
         if gap > 50:
             raise FieldError("gap", "longer than any street here")
-        return plan_park_moves(vehicle.with_overrides(max_steer_deg=max_steer), gap, curve=curve, offset=offset,
-                               start=start, length=length, clearance=clearance, kerb=kerb, parked=parked_vehicle,
-                               max_moves=int(max_moves))
+        answer = plan_park_moves(vehicle.with_overrides(max_steer_deg=max_steer), gap, curve=curve, offset=offset,
+                                 start=start, length=length, clearance=clearance, kerb=kerb, parked=parked_vehicle,
+                                 max_moves=int(max_moves)).as_dict()
+        return SimpleNamespace(as_dict=lambda: {**answer, "legs": len(answer["legs"])})  # a count in batch
 
     monkeypatch.setitem(COMMANDS, "park1", Command("park1", park.options, park.results, row_by_row(plan)))
     cases = {"gap": ["6.2", "4.9", "7", "60"], "kerb": ["", "0.3", "0.2", ""], "curve": ["", "", "quintic", ""],

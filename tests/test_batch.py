@@ -968,7 +968,8 @@ def test_a_bug_in_one_row_fails_that_row_only(monkeypatch):
     monkeypatch.setitem(COMMANDS, "fragile", Command("fragile", park.options, park.results, fragile))
     monkeypatch.setitem(COMMANDS, "fragile1", Command("fragile1", park.options, park.results, row_by_row(fragile_plan)))
     for name in ("fragile", "fragile1"):
-        answers = run_jobs({"command": [name] * 3, "gap": ["6.2", "60", "4.9"]})
+        answers = run_jobs({"command": [name] * 3, "gap": ["6.2", "60", "4.9"],
+                            "max_moves": ["", "", "1"]})  # 4.9 m: too short for one move
         assert answers.status == ["ok", "error", "infeasible"]
         assert answers.error[1].startswith("row 2: internal error: ")
         assert "please report it" in answers.error[1]

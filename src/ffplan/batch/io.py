@@ -385,9 +385,13 @@ def format_csv(answers: Answers) -> str:
     n = answers.size
     blank = [""] * n
     columns: list[list[str]] = [list(map(str, answers.rows)), _texts(list(answers.commands))]
-    for name in echo_names():
-        column = answers.echo.get(name)
-        columns.append(blank if column is None else _texts(list(column)))
+
+    def echo(names: list[str]) -> None:
+        for name in names:
+            column = answers.echo.get(name)
+            columns.append(blank if column is None else _texts(list(column)))
+
+    echo(echo_names("first"))
     columns.append(answers.status)
     columns.append(_texts(list(answers.error)))
     types = result_types()
@@ -405,6 +409,7 @@ def format_csv(answers: Answers) -> str:
             for i, cell in zip(part.index.tolist(), cells):
                 target[i] = cell
     columns.extend(filled.get(name, blank) for name in types)
+    echo(echo_names("last"))
     return _csv_lines(columns, blank)
 
 

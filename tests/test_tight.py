@@ -264,3 +264,16 @@ def test_trajectory_holds_every_move_in_order_and_integrates_to_the_final_pose(t
     x, y, h = _integrate_trajectory(rows, car.wheelbase)
     assert math.hypot(x - final["x"], y - final["y"]) < 0.01
     assert abs((math.degrees(h) - final["heading_deg"] + 180.0) % 360.0 - 180.0) < 0.5
+
+
+def test_answers_read_as_a_person_writes(ffplan):
+    # one move is "1 move" (a 5.2 m gap takes one move of arcs and a straight), obstacles are named in
+    # words, and a straight's steering is +0.0, never -0.0
+    run = ffplan("park", "--gap", "5.2")
+    assert run.code == 0 and run.out.startswith("feasible: 1 move at full lock ("), run.out[:80]
+    run = ffplan("park", "--gap", "4.6")
+    assert "car 1" in run.out and "car1 " not in run.out and "-0.0 " not in run.out
+    run = ffplan("moveoff", "--space-ahead", "0.4", "--space-behind", "0.3")
+    assert run.code == 0 and "car ahead" in run.out and "car _ahead" not in run.out
+    run = ffplan("turn", "--road-width", "1e308")
+    assert run.code == 2 and "--road-width" in run.err

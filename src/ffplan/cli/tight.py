@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 from typing import Annotated, Any, Optional
 
@@ -31,6 +32,16 @@ from ffplan.cli.options import (
     positive_length,
 )
 
+
+
+def _signed(value: float, digits: int = 1) -> str:
+    """A signed number without a negative zero (a straight's steering prints +0.0, not -0.0)."""
+    return f"{round(float(value), digits) + 0.0:+.{digits}f}"
+
+
+def _obstacle_words(name: str) -> str:
+    """An obstacle's name for people: car1 → car 1, car_ahead → car ahead, near_kerb → near kerb."""
+    return re.sub(r"^car(\d)", r"car \1", name).replace("_", " ")
 
 def parse_tolerance(text: Optional[str]) -> tuple[float, float]:
     """``--tolerance LAT,DEG`` → (m, degrees); the default 0.01 m, 0.5°."""
@@ -72,7 +83,7 @@ def moves_table(multi: Any):
     rows = []
     for leg in multi.legs_info:
         rows.append([str(leg["move"]), leg["gear"], leg["shape"], fmt(leg["length"]),
-                     f"{leg['start']['steer_deg']:+.1f}", str(leg["closest"]).replace("car", "car "),
+                     _signed(leg['start']['steer_deg']), _obstacle_words(str(leg["closest"])),
                      fmt(leg["clearance"])])
     return table(
         f"Moves ({multi.moves}; final pose off by {multi.final_lateral_error:.4f} m, "
@@ -122,7 +133,8 @@ def gaps(
 
 @app.command(epilog="Example: ffplan turn --vehicle car --road-width 6 --png turn.png")
 def turn(
-    road_width: Annotated[float, typer.Option("--road-width", metavar="W", help="Kerb to kerb, m.")],
+    road_width: Annotated[float, typer.Option("--road-width", metavar="W", callback=positive_length,
+                                              help="Kerb to kerb, m.")],
     vehicle: VehicleOpt = "car",
     max_moves: Annotated[int, typer.Option("--max-moves", min=1, max=99, metavar="N",
                                            help="Most moves allowed.")] = 15,
@@ -193,7 +205,7 @@ def turn(
 def moves_table_turn(plan: Any):
     from ffplan.output import fmt, table
 
-    rows = [[str(leg["move"]), leg["gear"], leg["shape"], fmt(leg["length"]), f"{leg['start']['steer_deg']:+.1f}",
+    rows = [[str(leg["move"]), leg["gear"], leg["shape"], fmt(leg["length"]), _signed(leg['start']['steer_deg']),
              str(leg["closest"]).replace("_", " "), fmt(leg["clearance"])] for leg in plan.legs_info]
     return table(f"Moves ({plan.moves}; final heading off by {plan.final_heading_error_deg:.3f}°)",
                  ["move", ("gear", "left"), ("shape", "left"), "length [m]", "steer [°]", ("closest", "left"),

@@ -696,7 +696,10 @@ def plan_park_moves(vehicle: Vehicle, gap: float, *, max_moves: int = DEFAULT_MA
         need = smallest_gap(vehicle, max_moves, offset=offset, clearance=clearance, kerb=kerb, parked=parked,
                             low=gap, high=float(one.gap_min) + 1e-6, tol=1e-3)
         reason = (f"gap {gap:.3f} m is too short for 1 to {max_moves} moves "
-                  f"(tried {max_moves} moves; the smallest gap with {max_moves} moves is {need:.3f} m)")
+                  f"(tried {_count(max_moves, 'move')}; " + (
+                      f"the smallest gap with {_count(max_moves, 'move')} is {need:.3f} m)" if math.isfinite(need) else
+                      f"no gap up to the one-move gap {float(one.gap_min):.3f} m parks in {_count(max_moves, 'move')} "
+                      "here: see the kerb and the clearance)"))
         return _extend(MultiMoveParkPlan, one, dict(reason=reason), multi=None, max_moves=max_moves,
                        multi_move_gap_min=None if math.isinf(need) else need)
     multi = build_plan(vehicle, parked, escape, gap=gap, offset=offset, clearance=clearance, kerb=kerb,
@@ -708,7 +711,8 @@ def plan_park_moves(vehicle: Vehicle, gap: float, *, max_moves: int = DEFAULT_MA
     worst_name = min(by_name, key=by_name.get)
     updates = dict(
         feasible=ok,
-        reason=(f"{multi.moves} moves at full lock ({len(multi.legs_info)} legs, {multi.driven_distance:.2f} m driven)"
+        reason=(f"{_count(multi.moves, 'move')} at full lock ({_count(len(multi.legs_info), 'leg')}, "
+                f"{multi.driven_distance:.2f} m driven)"
                 if ok else f"the final pose misses the parked line by {multi.final_lateral_error:.3f} m / "
                            f"{multi.final_heading_error_deg:.2f}°, more than the tolerance"),
         start_offset=multi.start_offset,
@@ -720,6 +724,11 @@ def plan_park_moves(vehicle: Vehicle, gap: float, *, max_moves: int = DEFAULT_MA
         clearances=Clearances(by_name, worst_name, None),
     )
     return _extend(MultiMoveParkPlan, one, updates, multi=multi, max_moves=max_moves)
+
+
+def _count(n: int, noun: str) -> str:
+    """'1 move', '3 moves'."""
+    return f"{n} {noun}{'' if n == 1 else 's'}"
 
 
 def _extend(cls, one, updates: dict[str, object], **extra: object):
@@ -804,8 +813,8 @@ def _multi_park_class():
         def __repr__(self) -> str:
             if self.multi is None or not self.feasible:
                 return super().__repr__()
-            return (f"ParkPlan({self.vehicle.name}, gap {self.gap:.2f} m: feasible in {self.multi.moves} moves, "
-                    f"{len(self.multi.legs_info)} legs, {self.multi.driven_distance:.2f} m driven)")
+            return (f"ParkPlan({self.vehicle.name}, gap {self.gap:.2f} m: feasible in {_count(self.multi.moves, 'move')}, "
+                    f"{_count(len(self.multi.legs_info), 'leg')}, {self.multi.driven_distance:.2f} m driven)")
 
         @property
         def moves(self) -> int:
@@ -941,7 +950,8 @@ def plan_moveoff_moves(vehicle: Vehicle, *, space_ahead: float | None = None, sp
     by_name = {r.name: _leg_min(vehicle, multi, r) for r in multi.obstacles}
     updates = dict(
         feasible=ok,
-        reason=(f"{multi.moves} moves at full lock ({len(multi.legs_info)} legs, {multi.driven_distance:.2f} m driven)"
+        reason=(f"{_count(multi.moves, 'move')} at full lock ({_count(len(multi.legs_info), 'leg')}, "
+                f"{multi.driven_distance:.2f} m driven)"
                 if ok else "the final pose misses the lane line by more than the tolerance"),
         clearance_ahead=by_name.get("car_ahead"),
         clearance_behind=by_name.get("car_behind"),

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 from typing import Any
 
 import numpy as np
@@ -11,6 +13,11 @@ from ffplan.plotting import axes_or_new
 
 __all__ = ["plot_moves"]
 
+
+
+def _obstacle_words(name: str) -> str:
+    """An obstacle's name for people: car1 → car 1, car_ahead → car ahead, near_kerb → near kerb."""
+    return re.sub(r"^car(\d)", r"car \1", name).replace("_", " ")
 
 def plot_moves(plan: Any, *, title: str, ax: Any = None) -> dict[str, Any]:
     """Draw a multi-move plan: parked cars and kerb, each move's rear-axle path and end outline, arrows.
@@ -37,7 +44,7 @@ def plot_moves(plan: Any, *, title: str, ax: Any = None) -> dict[str, Any]:
                           hatch="//" if rect.name == "kerb" else None, zorder=1)
         ax.add_patch(patch)
         if rect.name != "kerb":
-            ax.annotate(rect.name.replace("car", "car ").replace("_", " "), ((rect.x_min + rect.x_max) / 2, (rect.y_min + rect.y_max) / 2),
+            ax.annotate(_obstacle_words(rect.name), ((rect.x_min + rect.x_max) / 2, (rect.y_min + rect.y_max) / 2),
                         ha="center", va="center", fontsize="small", color="dimgray", zorder=2)
         drawn["obstacles"].append(patch)
     colours = [f"C{i % 10}" for i in range(plan.moves)]

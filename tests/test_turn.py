@@ -59,3 +59,16 @@ def test_cli_turn_exit_codes():
     assert no.exit_code == 1 and "tried 3 moves" in no.stderr
     bad = runner.invoke(app, ["turn", "--road-width", "-1"])
     assert bad.exit_code == 2 and "--road-width" in bad.stderr
+
+
+def test_turn_is_a_manoeuvre_of_the_library_like_the_others():
+    import ffplan
+    from ffplan.manoeuvres.registry import for_plan
+
+    plan = ffplan.turn("car", road_width=8.6)
+    assert repr(plan) == "TurnPlan(car, road 8.60 m: feasible, 1 move, 3 legs, 8.99 m driven)"
+    # a U-turn at full lock drives half a circle of R_min: π·L/tan φmax
+    assert plan.driven_distance == pytest.approx(math.pi * 2.4 / math.tan(math.radians(40.0)), abs=1e-6)
+    assert for_plan(plan).name == "turn" and plan.as_dict()["moves"] == 1
+    narrow = ffplan.turn("car", road_width=3.0)
+    assert not narrow.feasible and "\n" not in repr(narrow) and repr(narrow).startswith("TurnPlan(car, road 3.00 m: infeasible")

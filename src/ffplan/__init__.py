@@ -11,7 +11,7 @@ and defaults (:mod:`ffplan.defaults`):
 * :func:`vehicle`, :class:`Vehicle` (``Vehicle.from_yaml``): the vehicle;
 * :func:`x_min`: the shortest transfer of a curve (scalars or arrays);
 * :func:`park`, :func:`moveoff`, :func:`lanechange`, :func:`overtake`,
-  :func:`shift`, :func:`connect`: the manoeuvres, each returning a plan with
+  :func:`shift`, :func:`connect`, :func:`turn`: the manoeuvres, each returning a plan with
   ``feasible``, ``reason``, ``route``, ``trajectory``, ``as_dict()`` (the
   command's ``--json``) and ``plot(ax=None)``;
 * :func:`trajectory`: a plan's trajectory with other limits;
@@ -46,6 +46,7 @@ _LAZY = {
     "overtake": "ffplan.api",
     "shift": "ffplan.api",
     "connect": "ffplan.api",
+    "turn": "ffplan.api",
     "trajectory": "ffplan.api",
     "Vehicle": "ffplan.vehicle",
     "run_jobs": "ffplan.batch",

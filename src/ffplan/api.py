@@ -29,7 +29,7 @@ from numpy.typing import ArrayLike
 from ffplan import defaults
 from ffplan.vehicle import Vehicle
 
-__all__ = ["vehicle", "x_min", "park", "moveoff", "lanechange", "overtake", "shift", "connect", "trajectory"]
+__all__ = ["vehicle", "x_min", "park", "moveoff", "lanechange", "overtake", "shift", "connect", "turn", "trajectory"]
 
 #: What a vehicle argument may be: a Vehicle, a built-in profile name or a profile file.
 VehicleLike = Union[Vehicle, str, Path]
@@ -224,6 +224,29 @@ def moveoff(vehicle: VehicleLike = defaults.VEHICLE, *, space_ahead: float | Non
                               tolerance=tolerance, curve=curve, offset=offset, length=length, clearance=clearance,
                               kerb=kerb, parked=parked, max_steer_gradient=sigma).with_motion(speed, accel,
                                                                                              steer_rate_deg_s)
+
+
+def turn(vehicle: VehicleLike = defaults.VEHICLE, *, road_width: float, max_moves: int = defaults.MAX_MOVES,
+         clearance: float = 0.0, max_steer_deg: float | None = None, speed: float = defaults.SPEED,
+         accel: float | None = defaults.ACCEL, steer_rate_deg_s: float | None = defaults.STEER_RATE_DEG_S,
+         vehicles_dir: Path | str | None = None):
+    """Turning round (heading +180°) between two kerbs ``road_width`` m apart: ``ffplan turn``.
+
+    A U-turn in one move where it fits, else a three-point turn or more moves at full lock, each
+    ending where the body comes within ``clearance`` (m) of a kerb; at most ``max_moves``.
+
+    Examples
+    --------
+    >>> turn("car", road_width=8.6)
+    TurnPlan(car, road 8.60 m: feasible, 1 move, 3 legs, 8.99 m driven)
+    >>> turn("car", road_width=5.5).moves
+    3
+    """
+    from ffplan.manoeuvres.turn import plan_turn
+
+    car = _vehicle(vehicle, vehicles_dir, max_steer_deg)
+    return plan_turn(car, road_width, clearance=clearance, max_moves=max_moves).with_motion(speed, accel,
+                                                                                           steer_rate_deg_s)
 
 
 def lanechange(vehicle: VehicleLike = defaults.VEHICLE, *, speed: float, lane_width: float = defaults.LANE_WIDTH,

@@ -12,7 +12,7 @@ methods), its facade function in :mod:`ffplan.api`, a figure in
 :mod:`ffplan.plotting`, then add one :func:`register` call below.
 
 >>> sorted(MANOEUVRES)
-['connect', 'lanechange', 'moveoff', 'overtake', 'park', 'shift']
+['connect', 'lanechange', 'moveoff', 'overtake', 'park', 'shift', 'turn']
 >>> MANOEUVRES["park"].batch
 'park'
 """
@@ -124,6 +124,9 @@ register(Manoeuvre("park", "reverse parking between two parked cars (paper §4.3
 register(Manoeuvre("moveoff", "moving off from behind a parked car (paper Fig. 12)",
                    "ffplan.api:moveoff", "ffplan.manoeuvres.parking.plans:MoveOffPlan",
                    "ffplan.plotting.parking:plot_scene", batch="moveoff", scene=True))
+register(Manoeuvre("turn", "turning round between two kerbs: a U-turn, a three-point turn or more moves",
+                   "ffplan.api:turn", "ffplan.manoeuvres.turn:TurnPlan",
+                   "ffplan.plotting.tight:plot_moves", batch="turn", scene=True))
 register(Manoeuvre("lanechange", "a lane change at speed (paper §4.4, Fig. 2)",
                    "ffplan.api:lanechange", "ffplan.manoeuvres.lanechange:LaneChangePlan",
                    "ffplan.plotting.manoeuvres:lanechange_figure", batch="lanechange"))

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 from ffplan import defaults
 from ffplan.footprint import Rect
+from ffplan.results import PlotMixin, verdict
 from ffplan.manoeuvres.tight import (
     DEFAULT_MAX_MOVES,
     Escape,
@@ -36,8 +37,8 @@ __all__ = ["TurnPlan", "plan_turn", "smallest_road"]
 _FAR = 1.0e4
 
 
-@dataclass(frozen=True)
-class TurnPlan:
+@dataclass(frozen=True, repr=False)
+class TurnPlan(PlotMixin):
     """A turn: feasible or why not, the moves and legs (scene frame above), obstacles (the kerbs)."""
 
     vehicle: Vehicle
@@ -57,6 +58,12 @@ class TurnPlan:
     speed: float = defaults.SPEED
     accel: float | None = defaults.ACCEL
     steer_rate_deg_s: float | None = defaults.STEER_RATE_DEG_S
+
+    def __repr__(self) -> str:
+        legs = len(self.legs_info)
+        answer = (f"{self.moves} move{'' if self.moves == 1 else 's'}, {legs} leg{'' if legs == 1 else 's'}, "
+                  f"{self.driven_distance:.2f} m driven" if self.feasible else "")
+        return f"TurnPlan({self.vehicle.name}, road {self.road_width:.2f} m: {verdict(self, answer)})"
 
     def with_motion(self, speed: float = defaults.SPEED, accel: float | None = defaults.ACCEL,
                     steer_rate_deg_s: float | None = defaults.STEER_RATE_DEG_S) -> "TurnPlan":
@@ -118,7 +125,7 @@ def _turn_escape(vehicle: Vehicle, road_width: float, clearance: float, max_move
         room = R * (math.pi - pose[2])
         t, name = scene.contact(pose, gear, gear, room)
         if t < 1e-4:
-            return Escape(False, move, 0.0, motions, contacts, reason=f"stuck after {move - 1} moves")
+            return Escape(False, move, 0.0, motions, contacts, reason=f"stuck after {move - 1} move{'' if move == 2 else 's'}: the body reaches a kerb before it turns")
         motions.append(Motion(gear, gear, t, move))
         contacts.append(name)
         x, y, h = _advance(pose, gear, gear / R, t)
@@ -162,7 +169,7 @@ def plan_turn(vehicle: Vehicle, road_width: float, *, clearance: float = 0.0,
                         obstacles, (), None, None, max_moves)
     escape = _turn_escape(vehicle, road_width, clearance, max_moves)
     if not escape.feasible:
-        return TurnPlan(vehicle, False, f"{escape.reason} in a {road_width:.3f} m road (tried {max_moves} moves)",
+        return TurnPlan(vehicle, False, f"{escape.reason} in a {road_width:.3f} m road (tried {max_moves} move{'' if max_moves == 1 else 's'})",
                         road_width, clearance, escape.moves, None, (), obstacles, (), None, None, max_moves)
     items = escape_legs(vehicle, escape, _Frame(0.0, start_side(vehicle, clearance), half_turn=False),
                         reverse_in_time=False)

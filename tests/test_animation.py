@@ -142,3 +142,14 @@ def test_a_path_that_cannot_be_driven_is_one_still_frame(tmp_path):
     times = animate_plan("connect", plan, None, tmp_path / "c.gif", title="not drivable")
     assert times.t.size == 1
     assert _gif(tmp_path / "c.gif")[0] == 1
+
+
+def test_turn_gif_frames_and_duration_match_the_trajectory(ffplan, tmp_path):
+    run = ffplan("turn", "--road-width", "5.5", "--json", "--gif", "turn.gif", "--playback", "4")
+    assert run.code == 0, run.err
+    duration = json.loads(run.out)["duration"]  # s, the trajectory's: three moves and the stops between
+    n, total_ms, durations, (first, last) = _gif(tmp_path / "turn.gif")
+    assert set(durations) == {100} and n == round(duration / 4 / 0.1)
+    assert abs(total_ms / 1000 - duration / 4) <= 0.05 + 1e-9
+    assert not np.array_equal(first, last)
+    assert sorted(p.name for p in tmp_path.iterdir() if "turn" in p.name) == ["turn.gif"]

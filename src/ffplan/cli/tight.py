@@ -9,6 +9,7 @@ from typing import Annotated, Any, Optional
 
 import typer
 
+from ffplan.cli.animate import DEFAULT_PLAYBACK, GifOpt, PlaybackOpt, write_animation
 from ffplan.cli.app import app
 from ffplan.cli.motion import (
     DEFAULT_ACCEL,
@@ -146,6 +147,8 @@ def turn(
         help="Write every move's path samples as CSV (leg, gear, s, x, y, heading_deg, ...).")] = None,
     png: Annotated[Optional[Path], typer.Option("--png", metavar="FILE", callback=picture_file,
                                                 help="Draw the moves (.png, .svg or .pdf).")] = None,
+    gif: GifOpt = None,
+    playback: PlaybackOpt = DEFAULT_PLAYBACK,
     step: Annotated[float, typer.Option("--step", metavar="DS", callback=positive_length,
                                         help="CSV sample spacing along x, m.")] = 0.05,
     speed: SpeedOpt = DEFAULT_SPEED,
@@ -184,6 +187,9 @@ def turn(
         plot_moves(plan, title=f"{car.name} turns round in a {road_width:.2f} m road: {plan.moves} moves",
                    ax=figure.gca())
         plotting.save_figure(figure, png)
+    if gif is not None and path is not None:
+        write_animation("turn", plan, path, gif, playback,
+                        f"{car.name} turns round in a {road_width:.2f} m road: {plan.moves} moves")
     data = plan.as_dict()
     if json:
         from ffplan.output import dumps_json

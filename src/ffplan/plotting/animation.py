@@ -477,12 +477,12 @@ def scene_of(kind: str, plan: Any) -> dict[str, Any]:
     """Keyword arguments of :func:`animate` for a plan of a manoeuvre command.
 
     ``kind`` is the command: ``park``, ``moveoff`` (the parked cars and kerb of
-    ``plan.obstacles``), ``lanechange`` (lane lines), ``overtake`` (lane lines
+    ``plan.obstacles``), ``turn`` (its two kerbs), ``lanechange`` (lane lines), ``overtake`` (lane lines
     and the obstacle where it is at each moment), ``shift`` (the ends of the
     free space ahead and behind), ``connect`` (the goal configuration).
     """
     vehicle = plan.vehicle
-    if kind in ("park", "moveoff"):
+    if kind in ("park", "moveoff", "turn"):  # the parked cars and kerb; for turn, the two kerbs
         return {"obstacles": tuple(plan.obstacles)}
     if kind == "lanechange":
         w = plan.lane_width

@@ -675,51 +675,66 @@ def plan_trajectory(
                                        start_speed=start_speed, end_speed=end_speed, step=step,
                                        max_steer_step=max_steer_step, max_time_step=max_time_step)
 
-    def ends(index: int, count: int) -> tuple[float, float]:
-        return _end_speeds(index, count, start_speed, end_speed)
-
-    rows: list[dict[str, FloatArray]] = []
-    warnings: list[str] = []
-    jumps: list[SteerJump] = []
-    clock = 0.0
-    distance = 0.0
-    standstill_time = 0.0
-    standstill_phases = 0
-    if segments:
-        last = None  # (x, y, heading, steer, curvature) at the end of the previous phase
-    else:
+    timeline = _Timeline(steer_rate)
+    if not segments:
         pose = route.start_pose
-        last = (pose.x, pose.y, pose.heading, start_steer, 0.0)
-
-    def standstill(state: tuple[float, float, float, float, float], steer_to: float, leg: int) -> None:
-        nonlocal clock, standstill_time, standstill_phases
-        phase, duration = _standstill_rows(state, steer_to, leg, clock, distance, steer_rate)
-        rows.append(phase)
-        clock += duration
-        standstill_time += duration
-        standstill_phases += 1
-
+        timeline.last = (pose.x, pose.y, pose.heading, start_steer, 0.0)
     for index, (seg, drive) in enumerate(zip(segments, drives)):
-        first = index == 0
-        v_begin, v_end = ends(index, len(segments))
-        first_leg, final_leg = driven[seg.parts[0]], driven[seg.parts[-1]]
+        v_begin, v_end = _end_speeds(index, len(segments), start_speed, end_speed)
+        timeline.drive(seg, drive, [driven[i] for i in seg.parts], first=index == 0, v_begin=v_begin, v_end=v_end,
+                       start_steer=start_steer, end_steer=end_steer, accel=accel)
+    if end_speed == 0.0 or not segments:
+        timeline.standstill(timeline.last, end_steer, driven[-1] if driven else len(route.legs) - 1)
+    return timeline.trajectory(route, segments, drives, wheelbase=wheelbase, speed=speed, accel=accel)
+
+
+class _Timeline:
+    """The rows of a trajectory as they are laid end to end: standstill phases and driven segments (eq. 7).
+
+    ``last`` is (x, y, heading, steer, curvature) at the end of the previous phase; ``clock`` and
+    ``distance`` run on from phase to phase.
+    """
+
+    def __init__(self, steer_rate: float | None) -> None:
+        self.steer_rate = steer_rate
+        self.rows: list[dict[str, FloatArray]] = []
+        self.warnings: list[str] = []
+        self.jumps: list[SteerJump] = []
+        self.clock = 0.0
+        self.distance = 0.0
+        self.standstill_time = 0.0
+        self.standstill_phases = 0
+        self.last: tuple[float, float, float, float, float] | None = None
+
+    def standstill(self, state: tuple[float, float, float, float, float] | None, steer_to: float, leg: int) -> None:
+        """Set the steering to ``steer_to`` at rest (eq. 8), at the steering-rate limit."""
+        assert state is not None
+        phase, duration = _standstill_rows(state, steer_to, leg, self.clock, self.distance, self.steer_rate)
+        self.rows.append(phase)
+        self.clock += duration
+        self.standstill_time += duration
+        self.standstill_phases += 1
+
+    def drive(self, seg: "_Segment", drive: "_Drive", legs: list[int], *, first: bool, v_begin: float,
+              v_end: float, start_steer: float, end_steer: float, accel: float | None) -> None:
+        """One driven segment (one gear), with the standstill before it and any steering jump at its ends."""
+        first_leg, final_leg = legs[0], legs[-1]
         # standstill before driving: at the start at rest, or between segments
         if first and v_begin == 0.0:
-            standstill((float(seg.x[0]), float(seg.y[0]), float(seg.heading[0]), start_steer, float(seg.curvature[0])),
-                       float(seg.steer[0]), first_leg)
+            self.standstill((float(seg.x[0]), float(seg.y[0]), float(seg.heading[0]), start_steer,
+                             float(seg.curvature[0])), float(seg.steer[0]), first_leg)
         elif not first:
-            assert last is not None
-            standstill(last, float(seg.steer[0]), first_leg)
-        warnings.extend(_warnings(seg, drive, accel, steer_rate, v_begin, v_end))
+            self.standstill(self.last, float(seg.steer[0]), first_leg)
+        self.warnings.extend(_warnings(seg, drive, accel, self.steer_rate, v_begin, v_end))
         # an instantaneous steering change at an end driven in motion
         if v_begin > 0.0 and abs(float(seg.steer[0]) - start_steer) > _STEER_TOL:
-            jumps.append(SteerJump(clock, distance, start_steer, float(seg.steer[0])))
-            rows.append(_row(clock, distance, seg, 0, start_steer, v_begin, float(seg.steer[0]) - start_steer,
-                             first_leg))
-        rows.append(
+            self.jumps.append(SteerJump(self.clock, self.distance, start_steer, float(seg.steer[0])))
+            self.rows.append(_row(self.clock, self.distance, seg, 0, start_steer, v_begin,
+                                  float(seg.steer[0]) - start_steer, first_leg))
+        self.rows.append(
             {
-                "t": clock + drive.t,
-                "s": distance + seg.s,
+                "t": self.clock + drive.t,
+                "s": self.distance + seg.s,
                 "x": seg.x,
                 "y": seg.y,
                 "heading": seg.heading,
@@ -728,50 +743,50 @@ def plan_trajectory(
                 "steer_rate": seg.dsteer_ds * drive.v,
                 "curvature": seg.curvature,
                 "gear": np.full(seg.s.size, seg.direction, dtype=int),
-                "leg": np.repeat([driven[i] for i in seg.parts], seg.sizes),
+                "leg": np.repeat(legs, seg.sizes),
             }
         )
-        clock += float(drive.t[-1])
-        distance += float(seg.s[-1])
+        self.clock += float(drive.t[-1])
+        self.distance += float(seg.s[-1])
         if v_end > 0.0 and abs(float(seg.steer[-1]) - end_steer) > _STEER_TOL:
-            jumps.append(SteerJump(clock, distance, float(seg.steer[-1]), end_steer))
-            rows.append(_row(clock, distance, seg, -1, end_steer, v_end, end_steer - float(seg.steer[-1]),
-                             final_leg))
-        last = (float(seg.x[-1]), float(seg.y[-1]), float(seg.heading[-1]), float(seg.steer[-1]),
-                float(seg.curvature[-1]))
-    if end_speed == 0.0 or not segments:
-        assert last is not None
-        standstill(last, end_steer, driven[-1] if driven else len(route.legs) - 1)
+            self.jumps.append(SteerJump(self.clock, self.distance, float(seg.steer[-1]), end_steer))
+            self.rows.append(_row(self.clock, self.distance, seg, -1, end_steer, v_end,
+                                  end_steer - float(seg.steer[-1]), final_leg))
+        self.last = (float(seg.x[-1]), float(seg.y[-1]), float(seg.heading[-1]), float(seg.steer[-1]),
+                     float(seg.curvature[-1]))
 
-    cat = {key: np.concatenate([r[key] for r in rows]) for key in rows[0]}
-    heading = np.unwrap(cat["heading"])
-    heading = heading - (heading[0] - float(wrap_angle(heading[0])))
-    directions = [seg.direction for seg in segments]
-    return Trajectory(
-        t=cat["t"],
-        s=cat["s"],
-        x=cat["x"],
-        y=cat["y"],
-        heading=heading,
-        steer=cat["steer"],
-        speed=cat["speed"],
-        steer_rate=cat["steer_rate"],
-        curvature=cat["curvature"],
-        gear=cat["gear"].astype(int),
-        leg=cat["leg"].astype(int),
-        wheelbase=wheelbase,
-        speed_limit=speed,
-        accel_limit=accel,
-        steer_rate_limit=steer_rate,
-        slowed_for_steer_rate=any(d.slowed for d in drives),
-        time_added_for_steer_rate=max(sum(d.time_added for d in drives), 0.0),
-        standstill_time=standstill_time,
-        standstill_phases=standstill_phases,
-        gear_changes=sum(1 for a, b in zip(directions, directions[1:]) if a != b),
-        steer_jumps=tuple(jumps),
-        warnings=tuple(warnings),
-        leg_labels=tuple(str(getattr(leg, "label", "") or "") for leg in route.legs),
-    )
+    def trajectory(self, route: Route, segments: list["_Segment"], drives: list["_Drive"], *, wheelbase: float,
+                   speed: float, accel: float | None) -> Trajectory:
+        """The rows joined into a :class:`Trajectory` (heading unwrapped, continuous)."""
+        cat = {key: np.concatenate([r[key] for r in self.rows]) for key in self.rows[0]}
+        heading = np.unwrap(cat["heading"])
+        heading = heading - (heading[0] - float(wrap_angle(heading[0])))
+        directions = [seg.direction for seg in segments]
+        return Trajectory(
+            t=cat["t"],
+            s=cat["s"],
+            x=cat["x"],
+            y=cat["y"],
+            heading=heading,
+            steer=cat["steer"],
+            speed=cat["speed"],
+            steer_rate=cat["steer_rate"],
+            curvature=cat["curvature"],
+            gear=cat["gear"].astype(int),
+            leg=cat["leg"].astype(int),
+            wheelbase=wheelbase,
+            speed_limit=speed,
+            accel_limit=accel,
+            steer_rate_limit=self.steer_rate,
+            slowed_for_steer_rate=any(d.slowed for d in drives),
+            time_added_for_steer_rate=max(sum(d.time_added for d in drives), 0.0),
+            standstill_time=self.standstill_time,
+            standstill_phases=self.standstill_phases,
+            gear_changes=sum(1 for a, b in zip(directions, directions[1:]) if a != b),
+            steer_jumps=tuple(self.jumps),
+            warnings=tuple(self.warnings),
+            leg_labels=tuple(str(getattr(leg, "label", "") or "") for leg in route.legs),
+        )
 
 
 def _standstill_rows(state: tuple[float, float, float, float, float], steer_to: float, leg: int, clock: float,

@@ -34,6 +34,9 @@ def run_case(argv: list[str], files: list[str], command: list[str]) -> dict[str,
 def main() -> None:
     command = [sys.executable, "-m", "ffplan"]
     recorded = {name: {"argv": argv, **run_case(argv, files, command)} for name, argv, files in CASES}
+    for rec in recorded.values():  # human tables are not compared (see test_golden.py): not kept
+        if rec["argv"][0] in ("park", "moveoff") and "--json" not in rec["argv"]:
+            rec["stdout"] = None
     (HERE / "recorded.json").write_text(json.dumps(recorded, indent=1, sort_keys=True) + "\n")
     print(f"recorded {len(recorded)} cases")
 

@@ -232,6 +232,10 @@ def test_plot_draws_with_matplotlib_on_given_axes_or_a_new_figure():
     figure, ax = plt.subplots()
     assert len(lane.plot(ax=ax)) >= 3  # the path and the start and end bodies
     plt.close(figure)
+    for plan in (park, ffplan.park("car", gap=4.6), ffplan.turn("car", road_width=6.0)):
+        drawn = plan.plot()  # without axes: a new figure, for the parking scenes too
+        assert hasattr(drawn, "savefig") and drawn.axes[0].get_title().startswith(repr(plan)[:8])
+        plt.close(drawn)
 
 
 # --------------------------------------------------------------------------- vehicles and errors

@@ -77,8 +77,10 @@ class Manoeuvre:
         if self.scene:
             from ffplan import plotting
 
+            given = ax is not None
             ax = plotting.axes_or_new(ax)
-            return resolve(self.figure)(plan, title=repr(plan), ax=ax)
+            drawn = resolve(self.figure)(plan, title=repr(plan), ax=ax)
+            return drawn if given else ax.figure  # a new figure, as the other manoeuvres' plot() returns
         if ax is None:
             return resolve(self.figure)(plan)
         if plan.route is None:

@@ -118,7 +118,7 @@ def path(
     """
     import numpy as np
 
-    from ffplan.curves import ParallelTransfer, get_curve
+    from ffplan.curves import ParallelTransfer
     from ffplan.output import write_csv
     from ffplan.steering import peak_steer, sample_path, x_min_for
 

@@ -31,7 +31,6 @@ Use in a command (the defaults go in the signature, as typer wants)::
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import Annotated, Optional
 

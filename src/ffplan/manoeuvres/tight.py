@@ -279,8 +279,6 @@ class _Scene:
 
     def min_clearance(self, pose, motions: list[tuple[int, int, float]]) -> tuple[float, str]:
         """The smallest clearance along legs (gear, steer, length) from ``pose``, refined near its minimum."""
-        from scipy.optimize import minimize_scalar
-
         best, where = math.inf, ""
         for gear, steer, length in motions:
             k = steer / self.R
@@ -411,7 +409,6 @@ def _escape_from(vehicle, parked, gap, car1_at, offset, clearance, kerb, max_mov
     motions: list[Motion] = []
     contacts: list[str | None] = []
     gear = first
-    limit = 2.0 * math.pi * scene.R
     for move in range(1, max_moves + 1):
         if gear > 0:
             done = _finish(scene, pose, offset, move)

@@ -98,7 +98,7 @@ LANECHANGE_RESULTS = [
 
 OVERTAKE_OPTIONS = [
     'vehicle', 'obstacle_length', 'obstacle_width', 'offset', 'speed', 'obstacle_speed', 'max_steer',
-    'max_lat_accel', 'clearance', 'gap_ahead', 'accel', 'steer_rate', 'vehicles_dir'
+    'max_lat_accel', 'clearance', 'gap_ahead', 'accel', 'steer_rate', 'vehicles_dir', 'curve'
 ]
 
 OVERTAKE_RESULTS = [
@@ -240,6 +240,9 @@ ISSUE_4_CASES = [
     ("lanechange", {"speed": "12", "curve": "cubic", "vehicle": "truck"}),  # infeasible in motion
     ("overtake", {"obstacle_length": "4.5", "speed": "25", "obstacle_speed": "20"}),
     ("overtake", {"obstacle_length": "4.5", "offset": "1.6"}),  # too little room beside it: infeasible
+    ("overtake", {"obstacle_length": "4.5", "curve": "fitted"}),  # fitted to the limits in motion: shorter X
+    ("overtake", {"obstacle_length": "4.5", "curve": "cosine"}),  # standstill steering at speed: infeasible
+    ("overtake", {"obstacle_length": "4.5", "curve": "triangular", "speed": "5"}),  # the paper's name of cosine
     ("shift", {"offset": "1.5", "space_ahead": "4"}),
     ("shift", {"offset": "-1.2", "space_ahead": "1", "space_behind": "3", "max_steer": "35", "speed": "0.5"}),
     ("connect", {"from": "0,0,30,5", "to": "12,4,-10,-3"}),
@@ -264,6 +267,21 @@ def test_an_issue_4_row_is_its_commands_json(ffplan, tmp_path, name, options):
         expected["legs"] = len(expected["legs"])  # a count in batch
     for key in FROZEN[name][1]:
         assert row[key] == expected[key], key
+
+
+def test_an_overtake_row_takes_the_curve_of_ffplan_overtake_curve(ffplan, tmp_path):
+    """The batch ``curve`` column of overtake: the CLI's default (quintic), names and rules."""
+    rows = {curve: _batch_row(ffplan, tmp_path, {"command": "overtake", "obstacle_length": "4.5", "curve": curve})
+            for curve in ("", "quintic", "fitted", "cubic")}
+    assert rows[""]["curve"] == "quintic" and rows[""]["transfer_length"] == rows["quintic"]["transfer_length"]
+    assert rows["fitted"]["status"] == "ok" and rows["fitted"]["curve"] == "fitted"
+    # fitted to the same limits, never longer than the quintic (issue 9)
+    assert rows["fitted"]["transfer_length"] <= rows["quintic"]["transfer_length"] + 1e-9
+    assert rows["cubic"]["status"] == "infeasible" and "standstill" in rows["cubic"]["reason"]
+    (tmp_path / "bad.jsonl").write_text(json.dumps({"command": "overtake", "obstacle_length": "4.5",
+                                                    "curve": "spline"}) + "\n")
+    bad = ffplan("batch", "bad.jsonl", "--format", "jsonl")  # an error row: exit 1, the other rows answered
+    assert bad.code == 1 and "column 'curve': unknown curve 'spline'; valid: quintic" in bad.err
 
 
 # --------------------------------------------------------------------------- helpers

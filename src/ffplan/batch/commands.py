@@ -424,13 +424,13 @@ def _lanechange(vehicle, speed, lane_width, max_lat_accel, max_steer, curve, acc
 
 
 def _overtake(vehicle, obstacle_length, obstacle_width, offset, speed, obstacle_speed, max_steer, max_lat_accel,
-              clearance, gap_ahead, accel, steer_rate):
+              clearance, gap_ahead, accel, steer_rate, curve):
     from ffplan.manoeuvres.overtake import plan_overtake
 
     return plan_overtake(vehicle, obstacle_length=obstacle_length, obstacle_width=obstacle_width, offset=offset,
                          speed=speed, obstacle_speed=obstacle_speed, max_steer_deg=max_steer,
                          max_lat_accel=_lat(max_lat_accel), clearance=clearance, gap_ahead=gap_ahead,
-                         **_rate_limits(accel, steer_rate))
+                         curve=curve, **_rate_limits(accel, steer_rate))
 
 
 def _shift(vehicle, offset, space_ahead, space_behind, advance, curve, max_steer, speed, accel, steer_rate):
@@ -504,6 +504,10 @@ OVERTAKE = register(Command(
         ACCEL_IN_MOTION,
         STEER_RATE,
         VEHICLES_DIR,
+        # added after the columns above were frozen: last (its echo column in_curve exists already, from park)
+        Option("curve", "curve", default="quintic",
+               help="curve of both transfers: quintic (default) or fitted; cubic and cosine cannot be driven in "
+                    "motion", appended=True),
     ),
     results=results_of(
         "manoeuvre:str vehicle:str curve:str speed obstacle_speed obstacle_moving:bool obstacle_length obstacle_width "

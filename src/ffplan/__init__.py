@@ -36,17 +36,11 @@ from importlib import import_module as _import_module
 
 __version__ = "0.1.0"
 
-#: Public name → the module that defines it (imported on first use).
+#: Public name → the module that defines it (imported on first use). The manoeuvres (park, moveoff, ...)
+#: are the facade functions of the manoeuvre registry (:mod:`ffplan.manoeuvres.registry`), looked up there.
 _LAZY = {
     "vehicle": "ffplan.api",
     "x_min": "ffplan.api",
-    "park": "ffplan.api",
-    "moveoff": "ffplan.api",
-    "lanechange": "ffplan.api",
-    "overtake": "ffplan.api",
-    "shift": "ffplan.api",
-    "connect": "ffplan.api",
-    "turn": "ffplan.api",
     "trajectory": "ffplan.api",
     "Vehicle": "ffplan.vehicle",
     "run_jobs": "ffplan.batch",
@@ -57,20 +51,36 @@ _LAZY = {
     "OptionError": "ffplan.errors",
 }
 
-__all__ = ["__version__", *_LAZY]
+
+def _manoeuvres() -> dict:
+    """The manoeuvre registry (a light module: it imports no planner)."""
+    return _import_module("ffplan.manoeuvres.registry").MANOEUVRES
+
+
+__all__ = ["__version__", *_LAZY, *_manoeuvres()]
+# Reading the registry bound the subpackage on this one; the namespace stays the facade's (the subpackage is
+# still there: sys.modules, and __getattr__ below).
+globals().pop("manoeuvres", None)
 
 
 def __getattr__(name: str) -> object:
     module = _LAZY.get(name)
     if module is None:
-        raise AttributeError(f"module 'ffplan' has no attribute {name!r}")
+        manoeuvre = _manoeuvres().get(name)
+        if manoeuvre is None:
+            submodule = _sys.modules.get(f"{__name__}.{name}")
+            if submodule is not None:
+                return submodule
+            raise AttributeError(f"module 'ffplan' has no attribute {name!r}")
+        return manoeuvre.plan  # not cached: an entry may be registered or removed later
     value = getattr(_import_module(module), name)
     globals()[name] = value
     return value
 
 
 def __dir__() -> list[str]:
-    return sorted({*(name for name in globals() if not name.startswith("_")), *_LAZY, "__version__"})
+    return sorted({*(name for name in globals() if not name.startswith("_")), *_LAZY, *_manoeuvres(),
+                   "__version__"})
 
 
 class _Facade(_types.ModuleType):
@@ -83,7 +93,7 @@ class _Facade(_types.ModuleType):
     """
 
     def __setattr__(self, name: str, value: object) -> None:
-        if name in _LAZY and isinstance(value, _types.ModuleType):
+        if (name in _LAZY or name in _manoeuvres()) and isinstance(value, _types.ModuleType):
             return
         super().__setattr__(name, value)
 

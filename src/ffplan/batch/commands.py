@@ -1,13 +1,18 @@
-"""The batch entries of ``xmin``, ``park`` and ``moveoff``: vectorised over rows.
+"""The batch commands: ``xmin``, one per manoeuvre of the manoeuvre registry, then ``gaps``.
+
+``xmin`` and ``gaps`` (queries, not manoeuvres) are registered here. The
+manoeuvres' commands are registered from :data:`ffplan.manoeuvres.registry.MANOEUVRES`,
+in its order: the built-in ones name the hand-written, vectorised entries
+below (``PARK``, ``MOVEOFF``, ...), a new manoeuvre gets one generated from
+its declared parameters (:func:`ffplan.batch.registry.command_of`). A
+manoeuvre registered later (or removed) is added to (removed from)
+:data:`~ffplan.batch.registry.COMMANDS` as it happens.
 
 Each answer function maps the options exactly as the command line does
 (the commands of :mod:`ffplan.cli`) and calls the same row
 functions as the one-case planners (``x_min_array``, ``park_rows``,
 ``moveoff_rows``), so a batch row holds the numbers of the single command's
 ``--json`` output.
-
-To add a command, append a :func:`~ffplan.batch.registry.register` call here
-(see :mod:`ffplan.batch.registry` for the row-by-row adapter).
 """
 
 from __future__ import annotations
@@ -299,7 +304,7 @@ def _park(cases: Cases) -> CommandOutput:
 
 _PLAN_RESULTS = "feasible:bool reason:str vehicle:str parked_vehicle:str curve:str offset:float"
 
-PARK = register(Command(
+PARK = Command(
     name="park",
     summary="reverse parking between two parked cars (paper §4.3, Fig. 8)",
     options=(
@@ -323,7 +328,7 @@ PARK = register(Command(
         f"gap_min one_move_limit clearance_car1 clearance_car2 clearance_kerb road_sweep kerb_swing {MOTION_RESULTS}")
     + results_of(MOVES_RESULTS, appended=True),
     answer=_park,
-))
+)
 
 
 def _moveoff(cases: Cases) -> CommandOutput:
@@ -367,7 +372,7 @@ def _curve_names() -> tuple:
     return tuple(CURVES)
 
 
-MOVEOFF = register(Command(
+MOVEOFF = Command(
     name="moveoff",
     summary="moving off from behind a parked car (paper Fig. 12)",
     options=(
@@ -391,7 +396,7 @@ MOVEOFF = register(Command(
         "exit_gap_min exit_gap_min_corner space_behind_min gap_min clearance_ahead clearance_behind clearance_kerb "
         f"road_sweep kerb_swing {MOTION_RESULTS}") + results_of(MOVES_RESULTS, appended=True),
     answer=_moveoff,
-))
+)
 
 
 # --------------------------------------------------------------------------- issue 4: one case at a time
@@ -463,7 +468,7 @@ MAX_LAT_ACCEL = Option("max_lat_accel", "limit", default=defaults.MAX_LAT_ACCEL,
 ACCEL_IN_MOTION = Option("accel", "limit", default=None,
                          help=f"acceleration limit, m/s², inf for none (default {defaults.ACCEL:g})")
 
-LANECHANGE = register(Command(
+LANECHANGE = Command(
     name="lanechange",
     summary="lane change at speed (paper §4.4, Fig. 2)",
     options=(
@@ -482,9 +487,9 @@ LANECHANGE = register(Command(
         "transfer_length governed_by:str x_steer x_lat_accel x_steer_rate peak_steer_deg peak_steer_x peak_curvature "
         f"min_radius peak_lateral_accel_at_speed end_steer_jump_deg path_length feasible:bool reason:str {MOTION_RESULTS}"),
     answer=row_by_row(_lanechange),
-))
+)
 
-OVERTAKE = register(Command(
+OVERTAKE = Command(
     name="overtake",
     summary="passing or overtaking an obstacle: two transfers and a straight (paper §4.4, Fig. 13)",
     options=(
@@ -516,9 +521,9 @@ OVERTAKE = register(Command(
         "straight_relative obstacle_travel_on_straight total_length path_length obstacle_travel return_gap end_gap "
         f"min_clearance min_clearance_leg:str feasible:bool reason:str {MOTION_RESULTS}"),
     answer=row_by_row(_overtake),
-))
+)
 
-SHIFT = register(Command(
+SHIFT = Command(
     name="shift",
     summary="a sideways move in a parking lot by two transfers (paper §4.4, Fig. 14)",
     options=(
@@ -537,9 +542,9 @@ SHIFT = register(Command(
         "strategy:str needed_ahead needed_behind spare_ahead spare_behind path_length feasible:bool reason:str "
         f"{MOTION_RESULTS}"),
     answer=row_by_row(_shift),
-))
+)
 
-CONNECT = register(Command(
+CONNECT = Command(
     name="connect",
     summary="a path between two configurations (paper §3.1-3.2)",
     options=(
@@ -557,7 +562,7 @@ CONNECT = register(Command(
         "manoeuvre:str vehicle:str curve:str reverse:bool chord_length chord_heading_deg start_angle_to_chord_deg "
         f"goal_angle_to_chord_deg peak_steer_deg steer_limit_deg path_length feasible:bool reason:str {MOTION_RESULTS}"),
     answer=row_by_row(_connect),
-))
+)
 
 
 # --------------------------------------------------------------------------- issue 8: turn and gaps
@@ -592,7 +597,7 @@ def _gaps(vehicle, max_moves, clearance, kerb, parked_vehicle):
     return _Counted(gaps_answer(vehicle, int(max_moves), clearance=clearance, kerb=kerb, parked=parked_vehicle))
 
 
-TURN = register(Command(
+TURN = Command(
     name="turn",
     summary="turning round between two kerbs: a U-turn or three or more moves at full lock",
     options=(
@@ -611,9 +616,9 @@ TURN = register(Command(
         "final_heading_error_deg " + MOTION_RESULTS.replace("road_width", "road_width clearance").replace(
             "duration driven_distance", "driven_distance duration"), appended=True),
     answer=row_by_row(_turn),
-))
+)
 
-GAPS = register(Command(
+GAPS = Command(
     name="gaps",
     summary="the smallest parallel-parking gap with at most max_moves moves",
     options=(
@@ -627,4 +632,33 @@ GAPS = register(Command(
     results=results_of("vehicle:str clearance kerb max_moves:int moves:int gap_min ratio_to_length driven_distance "
                        "one_move_limit vehicle_length", appended=True),
     answer=row_by_row(_gaps),
-))
+)
+
+
+# --------------------------------------------------------------------------- the registration, in output order
+# xmin (above), the manoeuvres in the registry's order, then gaps: the order of the frozen output columns.
+
+
+def _follow(event: str, manoeuvre) -> None:
+    """Keep COMMANDS in step with the manoeuvre registry (an entry registered or removed after this import)."""
+    from ffplan.batch.registry import COMMANDS
+
+    if manoeuvre.batch is None:
+        return
+    if event == "register":
+        register(manoeuvre.batch_entry())
+    elif COMMANDS.get(manoeuvre.batch) is manoeuvre.batch_entry():
+        del COMMANDS[manoeuvre.batch]
+
+
+def _register_manoeuvres() -> None:
+    from ffplan.manoeuvres.registry import MANOEUVRES, subscribe
+
+    for manoeuvre in MANOEUVRES.values():
+        if manoeuvre.batch is not None:
+            register(manoeuvre.batch_entry())
+    register(GAPS)
+    subscribe(_follow)
+
+
+_register_manoeuvres()

@@ -17,7 +17,10 @@ data, so that the runner itself knows no command:
 
 Extension point
 ---------------
-A command with a vectorised core (``park_rows``, ``x_min_array``) gets an
+A manoeuvre needs no entry here: its batch command is built from its
+declaration in :mod:`ffplan.manoeuvres.registry` (:func:`command_of`, one
+column per declared parameter, answered row by row by its facade planner)
+and registered by :mod:`ffplan.batch.commands`. A command with a vectorised core (``park_rows``, ``x_min_array``) gets an
 answer function written against arrays (see :mod:`ffplan.batch.commands`). A
 command whose planner answers one case at a time, ``plan_x(vehicle, **options)
 -> result with .as_dict()``, is registered through the generic adapter
@@ -62,6 +65,7 @@ __all__ = [
     "register",
     "results_of",
     "row_by_row",
+    "command_of",
     "vehicle_fields",
     "CellError",
     "parse_cell",
@@ -495,3 +499,24 @@ def row_by_row(plan: Callable[..., Any]) -> Callable[[Cases], CommandOutput]:
 
     return answer
 
+
+def command_of(manoeuvre: Any) -> Command:
+    """The batch command of a manoeuvre declared in :mod:`ffplan.manoeuvres.registry`, built from its params.
+
+    One option column per :class:`~ffplan.manoeuvres.registry.Param` (same name, kind, default,
+    required, help), then ``vehicles_dir`` when it takes a vehicle; its ``results`` as the result
+    columns; the answer calls the facade planner once per row (:func:`row_by_row`) with the params
+    as keywords (the vehicle resolved, ``vehicles_dir`` consumed).
+    """
+    options = [Option(p.name, p.kind, default=p.default, required=p.required, auto=p.auto,
+                      help=p.column_help or p.help, appended=p.appended) for p in manoeuvre.params]
+    if any(p.kind == "vehicle" for p in manoeuvre.params):
+        from ffplan.batch.commands import VEHICLES_DIR
+
+        options.append(VEHICLES_DIR)
+
+    def plan(**row: Any) -> Any:
+        return manoeuvre.plan(**row)
+
+    return Command(name=manoeuvre.batch, summary=manoeuvre.summary, options=tuple(options),
+                   results=results_of(manoeuvre.results), answer=row_by_row(plan))

@@ -10,7 +10,9 @@ one Typer ``app``; none of them plans anything itself. Exit codes:
 =====  ==========================================================
 """
 
-from ffplan.cli.app import app, main
-from ffplan.cli import batch, core, curves, manoeuvres, parking, tight  # noqa: F401  (registers the commands)
+from ffplan.cli.app import add_manoeuvres, app, main
+from ffplan.cli import batch, core, curves, manoeuvres, parking, tight  # noqa: F401  (registers the other commands)
+
+add_manoeuvres()  # then one command per entry of ffplan.manoeuvres.registry, in its order
 
 __all__ = ["app", "main"]

@@ -15,7 +15,7 @@ import typer
 from ffplan import __version__
 from ffplan.errors import EXIT_INPUT, EXIT_INTERNAL, FfplanError
 
-__all__ = ["app", "main", "fail"]
+__all__ = ["app", "main", "fail", "add_manoeuvres"]
 
 app = typer.Typer(
     name="ffplan",
@@ -47,6 +47,33 @@ def _root(
     ),
 ) -> None:
     """Manoeuvre planner for car-like vehicles by function fitting."""
+
+
+def add_manoeuvres() -> None:
+    """Register one command per entry of the manoeuvre registry (:mod:`ffplan.manoeuvres.registry`), in its order.
+
+    A hand-written command (``Manoeuvre.command``) is registered as it is, else one generated from
+    the declared parameters; an entry registered or removed later is added to (removed from) the
+    application as it happens.
+    """
+    from ffplan.manoeuvres.registry import MANOEUVRES, subscribe
+
+    for manoeuvre in MANOEUVRES.values():
+        _add(manoeuvre)
+    subscribe(_follow)
+
+
+def _add(manoeuvre) -> None:
+    if any(info.name == manoeuvre.name for info in app.registered_commands):
+        return
+    app.command(manoeuvre.name, epilog=manoeuvre.example or None)(manoeuvre.cli_command())
+
+
+def _follow(event: str, manoeuvre) -> None:
+    if event == "register":
+        _add(manoeuvre)
+    else:
+        app.registered_commands[:] = [info for info in app.registered_commands if info.name != manoeuvre.name]
 
 
 def fail(message: str, code: int = EXIT_INPUT) -> "typer.Exit":

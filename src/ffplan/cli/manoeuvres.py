@@ -19,7 +19,6 @@ import typer
 
 from ffplan import defaults
 from ffplan.cli.animate import DEFAULT_PLAYBACK, GifOpt, PlaybackOpt, write_animation
-from ffplan.cli.app import app
 from ffplan.cli.motion import (
     DEFAULT_ACCEL,
     DEFAULT_SPEED,
@@ -153,7 +152,6 @@ def _fmt(value: Any, digits: int = 3) -> str:
 # --------------------------------------------------------------------------- lanechange
 
 
-@app.command(epilog="Example: ffplan lanechange --vehicle car --speed 25 --json")
 def lanechange(
     speed: Annotated[
         float, typer.Option("--speed", metavar="V", callback=speed_value,
@@ -224,7 +222,6 @@ def lanechange(
 # --------------------------------------------------------------------------- overtake
 
 
-@app.command(epilog="Example: ffplan overtake --obstacle-length 4.5 --speed 25 --obstacle-speed 20 --png overtake.png")
 def overtake(
     obstacle_length: Annotated[
         float, typer.Option("--obstacle-length", metavar="LEN", callback=positive_length,
@@ -340,7 +337,6 @@ def _overtake_columns(plan: Any, vehicle: Any) -> dict[str, Any]:
 # --------------------------------------------------------------------------- shift
 
 
-@app.command(epilog="Example: ffplan shift --vehicle car --offset 1.5 --space-ahead 4 --png shift.png")
 def shift(
     offset: Annotated[
         float, typer.Option("--offset", "-y", metavar="Y", callback=signed_length,
@@ -434,7 +430,6 @@ def _configuration(value: Optional[str]):
         raise typer.BadParameter(exc.message) from None
 
 
-@app.command(epilog="Example: ffplan connect --from 0,0,0 --to 12,3,20 --png connect.png")
 def connect(
     start: Annotated[
         str, typer.Option("--from", metavar="X,Y,HEADING_DEG[,STEER_DEG]", callback=_configuration,

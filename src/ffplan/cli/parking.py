@@ -161,7 +161,6 @@ def _park_title(plan: Any) -> str:
             f"start Δx1 = {plan.start_offset:.2f} m — {verdict}")
 
 
-@app.command(epilog="Example: ffplan park --vehicle car --gap 6.2 --kerb 0.3 --png park.png")
 def park(
     gap: Annotated[float, typer.Option("--gap", "-g", metavar="G", callback=positive_length,
                                        help="Length of the space Δx2, from car 1's rear to car 2's front, m.")],
@@ -256,7 +255,6 @@ def park(
 MoveOffCurve = curve_enum("MoveOffCurve", last=("auto",))
 
 
-@app.command(epilog="Example: ffplan moveoff --vehicle car --space-ahead 1.8 --png moveoff.png")
 def moveoff(
     vehicle: VehicleOpt = defaults.VEHICLE,
     space_ahead: Annotated[Optional[float], typer.Option("--space-ahead", metavar="D", callback=positive_length,

@@ -132,7 +132,6 @@ def gaps(
                 f"the moves grow, not attained)."))
 
 
-@app.command(epilog="Example: ffplan turn --vehicle car --road-width 6 --png turn.png")
 def turn(
     road_width: Annotated[float, typer.Option("--road-width", metavar="W", callback=positive_length,
                                               help="Kerb to kerb, m.")],

@@ -53,24 +53,17 @@ _LAZY = {
 
 
 def _manoeuvres() -> dict:
-    """The manoeuvre registry (a light module: it imports no planner)."""
+    """The manoeuvre registry (read on first use: ``import ffplan`` itself imports nothing more)."""
     return _import_module("ffplan.manoeuvres.registry").MANOEUVRES
 
 
-__all__ = ["__version__", *_LAZY, *_manoeuvres()]
-# Reading the registry bound the subpackage on this one; the namespace stays the facade's (the subpackage is
-# still there: sys.modules, and __getattr__ below).
-globals().pop("manoeuvres", None)
-
-
 def __getattr__(name: str) -> object:
+    if name == "__all__":  # the facade's names: the ones above, then the registered manoeuvres
+        return ["__version__", *_LAZY, *_manoeuvres()]
     module = _LAZY.get(name)
     if module is None:
         manoeuvre = _manoeuvres().get(name)
         if manoeuvre is None:
-            submodule = _sys.modules.get(f"{__name__}.{name}")
-            if submodule is not None:
-                return submodule
             raise AttributeError(f"module 'ffplan' has no attribute {name!r}")
         return manoeuvre.plan  # not cached: an entry may be registered or removed later
     value = getattr(_import_module(module), name)
@@ -93,7 +86,7 @@ class _Facade(_types.ModuleType):
     """
 
     def __setattr__(self, name: str, value: object) -> None:
-        if (name in _LAZY or name in _manoeuvres()) and isinstance(value, _types.ModuleType):
+        if name in _LAZY and isinstance(value, _types.ModuleType):
             return
         super().__setattr__(name, value)
 

@@ -178,3 +178,58 @@ def test_a_declaration_is_checked():
         Manoeuvre("x", "x", plan_drive, DrivePlan, batch="x", params=(Param("a", "length"),))
     with pytest.raises(ValueError, match="registered twice"):
         registry.register(registry.MANOEUVRES["park"])
+
+
+# --------------------------------------------------------------------------- the built-in manoeuvres
+
+#: Batch columns whose empty cell is "not given" while the command line shows the default it applies
+#: (a park row computes its trajectory figures only when one of them is given).
+_APPLIED_LATER = {"speed", "accel", "steer_rate"}
+
+
+def _click_options(name: str) -> dict[str, object]:
+    import typer
+
+    from ffplan.cli.app import app
+
+    info = next(i for i in app.registered_commands if i.name == name)
+    commands, groups = app.registered_commands, app.registered_groups
+    try:
+        app.registered_commands, app.registered_groups = [info], []
+        group = typer.main.get_command(app)
+    finally:
+        app.registered_commands, app.registered_groups = commands, groups
+    command = group.commands[name]
+    return {next(o for o in p.opts if o.startswith("--")): p for p in command.params
+            if any(o.startswith("--") for o in p.opts)}
+
+
+@pytest.mark.parametrize("name", list(registry.MANOEUVRES))
+def test_every_batch_column_of_a_manoeuvre_is_its_commands_option_with_the_same_default(name):
+    """The CLI command and the batch command of each registry entry take the same options, alike."""
+    import ffplan.cli  # noqa: F401
+    from ffplan.batch import COMMANDS
+
+    manoeuvre = registry.MANOEUVRES[name]
+    assert COMMANDS[manoeuvre.batch] is manoeuvre.batch_entry()
+    options = _click_options(name)
+    for column in manoeuvre.batch_entry().options:
+        option = options.get("--" + column.name.replace("_", "-"))
+        assert option is not None, f"{name}: batch column {column.name} is no option of ffplan {name}"
+        assert column.required == option.required, column.name
+        default = getattr(option.default, "value", option.default)
+        if column.default is not None:
+            assert default == column.default, column.name
+        elif column.name not in _APPLIED_LATER:
+            assert default is None or column.required, column.name
+
+
+def test_the_commands_and_batch_follow_the_registry_order():
+    import ffplan.cli  # noqa: F401
+    from ffplan.batch import COMMANDS
+    from ffplan.cli.app import app
+
+    names = list(registry.MANOEUVRES)
+    assert [n for n in COMMANDS if n in names] == names
+    assert list(COMMANDS)[0] == "xmin" and list(COMMANDS)[-1] == "gaps"
+    assert [i.name for i in app.registered_commands if i.name in names] == names

@@ -24,18 +24,23 @@ planner, no plotting, no batch and no command line. Registering or
 unregistering an entry after the command line or batch were loaded updates
 them too (:func:`subscribe`).
 
-Adding a manoeuvre: write its module under :mod:`ffplan.manoeuvres` (a
-planner taking the vehicle and keyword arguments in the command line's
-names, units and defaults, returning a plan with ``feasible``, ``reason``,
-``route``, ``trajectory``, ``vehicle``, ``as_dict()`` and the
-:class:`~ffplan.results.PlotMixin`), and a :func:`register` call of its
-:class:`Manoeuvre` with its ``params`` and ``results`` (the scalar keys of
-its ``as_dict()`` with their types). That is all: ``ffplan NAME`` (options
-from the params, ``--json``, ``--png``, ``--vehicles-dir``), the batch
-command ``NAME`` (one column per param, row by row), ``ffplan.NAME`` and
-``plan.plot()`` follow. A figure of its own (``figure=``) or a hand-written
-command (``command=``) are optional. Its tests go beside it (see
-``tests/test_registry.py`` for one registered in a test).
+Adding a manoeuvre touches its own module and its tests, and adds one
+entry here. Write its module under :mod:`ffplan.manoeuvres`: a planner
+``plan_x(vehicle, **params)`` in the command line's names, units and
+defaults (:mod:`ffplan.defaults`), returning a plan with ``feasible``,
+``reason``, ``route``, ``trajectory``, ``vehicle``, ``as_dict()`` and the
+:class:`~ffplan.results.PlotMixin`; then add one :func:`register` call at
+the end of this module with its ``params`` (:class:`Param`) and ``results``
+(the scalar keys of its ``as_dict()`` with their types). From that entry
+come ``ffplan NAME`` (options from the params, then ``--vehicles-dir``,
+``--csv``, ``--png``, ``--json``; :mod:`ffplan.cli.generated`), the batch
+command ``NAME`` (one column per param, answered row by row;
+:func:`ffplan.batch.registry.command_of`), ``ffplan.NAME`` and
+``plan.plot()``. A figure of its own (``figure=``), a hand-written command
+(``command=``) or a vectorised batch entry (``batch_command=``) are
+optional. An entry registered at run time from outside the package works
+in that process (the command line, :func:`ffplan.run_jobs`); the worker
+processes of ``ffplan batch --workers N`` know the package's entries only.
 
 >>> list(MANOEUVRES)
 ['park', 'moveoff', 'lanechange', 'overtake', 'shift', 'connect', 'turn']

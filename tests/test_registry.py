@@ -180,6 +180,22 @@ def test_a_declaration_is_checked():
         registry.register(registry.MANOEUVRES["park"])
 
 
+@pytest.mark.parametrize("name,batch,clash", [("gaps", None, "already a command"), ("vehicle", None, "facade"),
+                                              ("drive", "xmin", "batch command 'xmin' exists")])
+def test_a_name_taken_elsewhere_is_refused_and_nothing_is_left_registered(ffplan, name, batch, clash):
+    from ffplan import cli  # noqa: F401  (the command line loaded: it must refuse the name too)
+    from ffplan.batch import COMMANDS, output_columns
+    from ffplan.cli.app import app
+
+    before = (list(registry.MANOEUVRES), list(COMMANDS), [i.name for i in app.registered_commands], output_columns())
+    toy = Manoeuvre(name, "a toy", plan_drive, DrivePlan, batch=batch, params=DRIVE.params, results=DRIVE.results)
+    with pytest.raises(ValueError, match=clash):
+        registry.register(toy)
+    assert before == (list(registry.MANOEUVRES), list(COMMANDS), [i.name for i in app.registered_commands],
+                      output_columns())
+    assert ffplan("gaps", "--max-moves", "1", "--json").code == 0
+
+
 # --------------------------------------------------------------------------- the built-in manoeuvres
 
 #: Batch columns whose empty cell is "not given" while the command line shows the default it applies

@@ -646,6 +646,8 @@ def _follow(event: str, manoeuvre) -> None:
     if manoeuvre.batch is None:
         return
     if event == "register":
+        if manoeuvre.batch in COMMANDS:
+            raise ValueError(f"manoeuvre {manoeuvre.name!r}: the batch command {manoeuvre.batch!r} exists already")
         register(manoeuvre.batch_entry())
     elif COMMANDS.get(manoeuvre.batch) is manoeuvre.batch_entry():
         del COMMANDS[manoeuvre.batch]

@@ -63,17 +63,26 @@ def add_manoeuvres() -> None:
     subscribe(_follow)
 
 
+def _name(info) -> str:
+    """The name of a registered command (the callback's, where it was registered without one)."""
+    return info.name or typer.main.get_command_name(info.callback.__name__)
+
+
 def _add(manoeuvre) -> None:
-    if any(info.name == manoeuvre.name for info in app.registered_commands):
-        return
-    app.command(manoeuvre.name, epilog=manoeuvre.example or None)(manoeuvre.cli_command())
+    callback = manoeuvre.cli_command()
+    for info in app.registered_commands:
+        if _name(info) == manoeuvre.name:
+            if info.callback is callback:
+                return
+            raise ValueError(f"manoeuvre {manoeuvre.name!r}: ffplan {manoeuvre.name} is already a command")
+    app.command(manoeuvre.name, epilog=manoeuvre.example or None)(callback)
 
 
 def _follow(event: str, manoeuvre) -> None:
     if event == "register":
         _add(manoeuvre)
     else:
-        app.registered_commands[:] = [info for info in app.registered_commands if info.name != manoeuvre.name]
+        app.registered_commands[:] = [info for info in app.registered_commands if _name(info) != manoeuvre.name]
 
 
 def fail(message: str, code: int = EXIT_INPUT) -> "typer.Exit":

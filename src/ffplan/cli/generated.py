@@ -79,6 +79,8 @@ def _parameter(param: Any) -> tuple[Any, Any]:
     if kind == "curve" and default is not None:
         default = kind_type(default)
     optional = default is None and not param.required and kind != "flag"
+    if kind == "flag" and default:  # on unless turned off
+        names = (f"{param.option}/--no-{param.option[2:]}", *param.flags)
     annotation = Annotated[Optional[kind_type] if optional else kind_type,  # type: ignore[valid-type]
                            typer.Option(*names, metavar=metavar, help=param.help, **extra)]
     if param.required:

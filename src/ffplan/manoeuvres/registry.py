@@ -270,9 +270,21 @@ def register(manoeuvre: Manoeuvre) -> Manoeuvre:
     """Add ``manoeuvre`` (its name must be new); the command line and batch, if loaded, get it too."""
     if manoeuvre.name in MANOEUVRES:
         raise ValueError(f"manoeuvre {manoeuvre.name!r} is registered twice")
+    from ffplan import _LAZY
+
+    if manoeuvre.name in _LAZY:
+        raise ValueError(f"manoeuvre {manoeuvre.name!r}: ffplan.{manoeuvre.name} is already a facade name")
     MANOEUVRES[manoeuvre.name] = manoeuvre
-    for listener in list(_LISTENERS):
-        listener("register", manoeuvre)
+    told: list[Callable[[str, Manoeuvre], None]] = []
+    try:
+        for listener in list(_LISTENERS):
+            listener("register", manoeuvre)
+            told.append(listener)
+    except Exception:  # a name the command line or batch already has: nothing is left registered
+        for listener in reversed(told):
+            listener("unregister", manoeuvre)
+        del MANOEUVRES[manoeuvre.name]
+        raise
     return manoeuvre
 
 

@@ -36,17 +36,11 @@ from importlib import import_module as _import_module
 
 __version__ = "0.1.0"
 
-#: Public name → the module that defines it (imported on first use).
+#: Public name → the module that defines it (imported on first use). The manoeuvres (park, moveoff, ...)
+#: are the facade functions of the manoeuvre registry (:mod:`ffplan.manoeuvres.registry`), looked up there.
 _LAZY = {
     "vehicle": "ffplan.api",
     "x_min": "ffplan.api",
-    "park": "ffplan.api",
-    "moveoff": "ffplan.api",
-    "lanechange": "ffplan.api",
-    "overtake": "ffplan.api",
-    "shift": "ffplan.api",
-    "connect": "ffplan.api",
-    "turn": "ffplan.api",
     "trajectory": "ffplan.api",
     "Vehicle": "ffplan.vehicle",
     "run_jobs": "ffplan.batch",
@@ -57,20 +51,29 @@ _LAZY = {
     "OptionError": "ffplan.errors",
 }
 
-__all__ = ["__version__", *_LAZY]
+
+def _manoeuvres() -> dict:
+    """The manoeuvre registry (read on first use: ``import ffplan`` itself imports nothing more)."""
+    return _import_module("ffplan.manoeuvres.registry").MANOEUVRES
 
 
 def __getattr__(name: str) -> object:
+    if name == "__all__":  # the facade's names: the ones above, then the registered manoeuvres
+        return ["__version__", *_LAZY, *_manoeuvres()]
     module = _LAZY.get(name)
     if module is None:
-        raise AttributeError(f"module 'ffplan' has no attribute {name!r}")
+        manoeuvre = _manoeuvres().get(name)
+        if manoeuvre is None:
+            raise AttributeError(f"module 'ffplan' has no attribute {name!r}")
+        return manoeuvre.plan  # not cached: an entry may be registered or removed later
     value = getattr(_import_module(module), name)
     globals()[name] = value
     return value
 
 
 def __dir__() -> list[str]:
-    return sorted({*(name for name in globals() if not name.startswith("_")), *_LAZY, "__version__"})
+    return sorted({*(name for name in globals() if not name.startswith("_")), *_LAZY, *_manoeuvres(),
+                   "__version__"})
 
 
 class _Facade(_types.ModuleType):

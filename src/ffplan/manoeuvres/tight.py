@@ -70,6 +70,8 @@ _FINISH_BISECTIONS = 9
 #: Cells of each zoom of a local minimum (each zoom narrows it 32-fold), and at most this many zooms.
 _ZOOM = 64
 _ZOOM_ROUNDS = 7
+#: Fine samples per cell of the first, coarse pass of a contact search (see :meth:`_Scene.screened_distances`).
+_SCREEN = 16
 
 
 @dataclass(frozen=True, slots=True)
@@ -129,6 +131,39 @@ def _advance(pose: tuple[float, float, float], gear: int, k: float, t: ArrayLike
     return x0 + (np.sin(h) - math.sin(h0)) / k, y0 - (np.cos(h) - math.cos(h0)) / k, h
 
 
+def _rect_box_distance(x: float, y: float, h: float, front: float, rear: float, half: float,
+                       box: tuple[float, float, float, float]) -> float:
+    """:func:`ffplan.footprint.rect_box_signed_distance` for one pose, in plain floats (for root finding), m.
+
+    The body −rear ≤ a ≤ front, |l| ≤ half about (x, y) at heading h (rad); the box (x_min, x_max, y_min, y_max).
+    Apart: the smallest vertex-to-polygon distance either way; overlapping: minus the smallest overlap on the
+    four separating axes.
+    """
+    x0, x1, y0, y1 = box
+    c, s = math.cos(h), math.sin(h)
+    apart = math.inf
+    bx, by = [], []
+    for a, l in ((front, -half), (front, half), (-rear, half), (-rear, -half)):
+        px, py = x + a * c - l * s, y + a * s + l * c
+        bx.append(px)
+        by.append(py)
+        dx = max(x0 - px, px - x1, 0.0)
+        dy = max(y0 - py, py - y1, 0.0)
+        apart = min(apart, math.hypot(dx, dy))
+    along, across = [], []
+    for qx, qy in ((x0, y0), (x1, y0), (x1, y1), (x0, y1)):
+        a = (qx - x) * c + (qy - y) * s
+        l = -(qx - x) * s + (qy - y) * c
+        along.append(a)
+        across.append(l)
+        da = max(-rear - a, a - front, 0.0)
+        dl = max(-half - l, l - half, 0.0)
+        apart = min(apart, math.hypot(da, dl))
+    overlap = min(max(bx) - x0, x1 - min(bx), max(by) - y0, y1 - min(by),
+                  front - min(along), max(along) + rear, half - min(across), max(across) + half)
+    return -overlap if overlap > 0.0 else apart
+
+
 @dataclass
 class _Scene:
     """The obstacles of the parked frame and the body, for distances."""
@@ -136,10 +171,26 @@ class _Scene:
     vehicle: Vehicle
     boxes: dict[str, tuple[float, float, float, float]]
     clearance: float
+    #: Contacts already found, by (pose, gear, steer, limit): the final move and the next forward move of an
+    #: escape start with the same left-lock search.
+    _contacts: dict = field(default_factory=dict, repr=False)
 
     @property
     def R(self) -> float:
         return self.vehicle.r_min
+
+    def distance_at(self, name: str, pose, gear: int, k: float, s: float) -> float:
+        """Signed distance to obstacle ``name`` after driving s m from ``pose`` (plain floats), m."""
+        x0, y0, h0 = pose
+        u = gear * s
+        if k == 0.0:
+            x, y, h = x0 + u * math.cos(h0), y0 + u * math.sin(h0), h0
+        else:
+            h = h0 + k * u
+            x, y = x0 + (math.sin(h) - math.sin(h0)) / k, y0 - (math.cos(h) - math.cos(h0)) / k
+        v = self.vehicle
+        return _rect_box_distance(x, y, h, v.wheelbase + v.front_overhang, v.rear_overhang, 0.5 * v.width,
+                                  self.boxes[name])
 
     def distances(self, x, y, h) -> dict[str, FloatArray]:
         """Signed distance to each obstacle at the poses (arrays of shape (n,)), one broadcast evaluation, m."""
@@ -150,6 +201,56 @@ class _Scene:
         d = rect_box_signed_distance(x, y, np.cos(h), np.sin(h), v.wheelbase + v.front_overhang, v.rear_overhang,
                                      0.5 * v.width, box[:, 0], box[:, 1], box[:, 2], box[:, 3])
         return {name: d[i] for i, name in enumerate(names)}
+
+    def screened_distances(self, x, y, h, legs: list[tuple[int, float]],
+                           reject_below: float | None = None) -> dict[str, FloatArray] | None:
+        """:meth:`distances` at the fine samples that can matter, ``inf`` at those that provably cannot, m.
+
+        ``legs``: (number of samples, sample spacing in metres driven) of each leg, whose samples lie end to end
+        in ``x``, ``y``, ``h`` (arrays of shape (n,)). Every ``_SCREEN``-th sample of each leg (and its last) is
+        evaluated first. Between two of them, t apart, the distance can fall at most lip·t/2 below their mean
+        (a body point moves at most ``lip`` m per metre driven, :meth:`lipschitz`), so a cell whose lower bound
+        (g_i + g_j − lip·t) / 2 exceeds c + ``_SAMPLE_MOVE`` holds no sample below c and no local minimum the
+        contact searches would refine: its inner samples are not evaluated. Exact where it matters, and an
+        order of magnitude fewer evaluations away from the obstacles. With ``reject_below``: None as soon as
+        a coarse sample is below it (the caller only asks whether every sample stays above).
+        """
+        n = int(np.size(x))
+        if n <= 2 * _SCREEN:
+            return self.distances(x, y, h)
+        starts = np.cumsum([0] + [m for m, _ in legs])
+        coarse = np.unique(np.concatenate([np.r_[np.arange(o, o + m, _SCREEN), o + m - 1]
+                                           for o, (m, _) in zip(starts[:-1], legs) if m > 0]))
+        spacing = np.concatenate([np.full(m, ds) for m, ds in legs])
+        leg_of = np.repeat(np.arange(len(legs)), [m for m, _ in legs])
+        xc, yc, hc = (np.asarray(a, dtype=float)[coarse] for a in (x, y, h))
+        dc = self.distances(xc, yc, hc)
+        if reject_below is not None and any(float(v.min()) < reject_below for v in dc.values()):
+            return None
+        i, j = coarse[:-1], coarse[1:]
+        same = leg_of[i] == leg_of[j]
+        width = (j - i) * spacing[i]
+        bound = self.clearance + _SAMPLE_MOVE
+        lip = self.lipschitz()
+        far = np.ones(i.size, dtype=bool)
+        for values in dc.values():
+            far &= 0.5 * (values[:-1] + values[1:] - lip * width) > bound
+        far |= ~same
+        # the inner samples of the cells that are not far: +1 after each such cell's start, −1 at its end
+        mark = np.zeros(n + 1, dtype=int)
+        np.add.at(mark, i[~far] + 1, 1)
+        np.add.at(mark, j[~far], -1)
+        need = np.cumsum(mark)[:n] > 0
+        need[coarse] = False
+        out = {name: np.full(n, np.inf) for name in dc}
+        for name, values in dc.items():
+            out[name][coarse] = values
+        if need.any():
+            fine = np.flatnonzero(need)
+            df = self.distances(*(np.asarray(a, dtype=float)[fine] for a in (x, y, h)))
+            for name, values in df.items():
+                out[name][fine] = values
+        return out
 
     def distance_to(self, name: str, x, y, h) -> FloatArray:
         v = self.vehicle
@@ -171,6 +272,11 @@ class _Scene:
         i = int(np.argmin(values))
         if cand.size == 0:
             return float(values[i]), float(t[i])
+        if k == 0.0:
+            # a straight translates the body: its signed distance to a box is convex in t (the distance of a point
+            # moving on a line to the convex Minkowski difference), so the true minimum lies beside the sampled
+            # one; the other "minima" are rounding noise on a plateau (an edge sliding past a corner)
+            cand = np.array([i])
         a = t[np.maximum(cand - 1, 0)]
         b = t[np.minimum(cand + 1, n - 1)]
         best, at = float(values[i]), float(t[i])
@@ -208,12 +314,18 @@ class _Scene:
 
     def contact(self, pose, gear: int, steer: int, limit: float) -> tuple[float, str | None]:
         """The distance driven to the first contact (clearance c) within ``limit``, and the obstacle; (limit, None)."""
+        key = (tuple(pose), gear, steer, limit)
+        if key not in self._contacts:
+            self._contacts[key] = self._contact(pose, gear, steer, limit)
+        return self._contacts[key]
+
+    def _contact(self, pose, gear: int, steer: int, limit: float) -> tuple[float, str | None]:
         from scipy.optimize import brentq
 
         k = steer / self.R
         n = max(2, int(math.ceil(limit / self.step())) + 1)
         t = np.linspace(0.0, limit, n)
-        d = self.distances(*_advance(pose, gear, k, t))
+        d = self.screened_distances(*_advance(pose, gear, k, t), [(n, t[1] - t[0])])
         c = self.clearance
         best_t, best_name = limit, None
         dt = t[1] - t[0]
@@ -230,7 +342,7 @@ class _Scene:
                     lo_i = (float(t[max(int(np.searchsorted(t, at)) - 1, 0)]), at)
             if lo_i is None and not below.size:
                 continue
-            g = lambda s, name=name: float(self.distance_to(name, *_advance(pose, gear, k, s))) - c  # noqa: E731
+            g = lambda s, name=name: self.distance_at(name, pose, gear, k, s) - c  # noqa: E731
             a, b = lo_i if lo_i is not None else (t[end - 1], t[end])
             if g(a) < 0.0:  # already in contact, moving in
                 hit = a
@@ -263,8 +375,8 @@ class _Scene:
             return True
         parts = [_advance(p, g, k, t) for p, g, k, t in legs]
         x, y, h = (np.concatenate([part[i] for part in parts]) for i in range(3))
-        d = self.distances(x, y, h)
-        if any(float(values.min()) < c - 1e-10 for values in d.values()):
+        d = self.screened_distances(x, y, h, [(t.size, t[1] - t[0]) for _, _, _, t in legs], reject_below=c - 1e-10)
+        if d is None or any(float(values.min()) < c - 1e-10 for values in d.values()):
             return False
         bounds = np.cumsum([0] + [leg[3].size for leg in legs])
         for name, values in d.items():
@@ -341,7 +453,9 @@ def _finish(scene: _Scene, pose, offset: float, move: int) -> list[Motion] | Non
         if straight > 4.0 * scene.vehicle.length:  # so shallow it runs along car 1: steeper first
             return None
         legs = [(1, 1, R * (theta - h)), (1, 0, straight), (1, -1, R * theta)]
-        return legs if scene.keeps_clearance(pose, legs) else None
+        # the left arc stops before its first contact (theta <= top): only the straight and the right arc are checked
+        ax, ay, ah = _advance(pose, 1, 1.0 / R, legs[0][2])
+        return legs if scene.keeps_clearance((float(ax), float(ay), float(ah)), legs[1:]) else None
 
     # a coarse scan of θa from the current heading up to the contact, then bisection back to the smallest that fits
     grid = np.arange(max(h, 1e-6), top + 1e-12, _FINISH_STEP)

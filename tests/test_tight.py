@@ -209,13 +209,34 @@ def test_gaps_agree_with_park():
     rows, limit = gap_table(car, 3)
     gaps = [r["gap_min"] for r in rows]
     assert gaps == sorted(gaps, reverse=True)  # monotone: more moves never need a longer gap
-    assert rows[0]["gap_min"] == pytest.approx(plan_park_moves(car, 10.0).gap_min)
-    assert car.length < rows[-1]["gap_min"] < limit < rows[0]["gap_min"]
+    # one move: park's default planner (full-lock arcs and a straight) reaches the one-move limit, which no
+    # single reverse move can beat, and so parks in gaps the fitted curves cannot
+    assert limit <= rows[0]["gap_min"] <= limit + 1e-3
+    assert rows[0]["gap_min"] < plan_park_moves(car, 10.0).gap_min
+    assert car.length < rows[-1]["gap_min"] < rows[0]["gap_min"]
+    one = plan_park_moves(car, rows[0]["gap_min"] + 0.01)
+    assert one.feasible and one.as_dict()["moves"] == 1 and one.as_dict()["shape"] == "multi-move"
+    check_plan(one.as_dict(), car, 0.05)
+    assert plan_park_moves(car, rows[0]["gap_min"] - 0.01).as_dict()["moves"] == 2
+    assert not plan_park_moves(car, rows[0]["gap_min"] + 0.01, max_moves=1).feasible  # the fitted curves: no
     for row in rows[1:]:
         n, g = row["moves"], row["gap_min"]
         above = plan_park_moves(car, g + 0.01, max_moves=n)
         assert above.feasible and above.as_dict()["moves"] <= n
         assert not plan_park_moves(car, g - 0.01, max_moves=n - 1).feasible
+
+
+@pytest.mark.parametrize("name, clearance", [("truck", 0.05), ("robot", 0.0)])
+def test_one_move_row_is_the_one_move_limit_for_the_built_in_vehicles(name, clearance):
+    from ffplan.manoeuvres.tight import gap_table
+
+    v = resolve_vehicle(name)
+    rows, limit = gap_table(v, 1, clearance=clearance)
+    assert limit <= rows[0]["gap_min"] <= limit + 1e-3
+    at = plan_park_moves(v, rows[0]["gap_min"] + 0.01, clearance=clearance)
+    assert at.feasible and at.as_dict()["moves"] == 1
+    check_plan(at.as_dict(), v, clearance)
+    assert plan_park_moves(v, rows[0]["gap_min"] - 0.01, clearance=clearance).as_dict()["moves"] >= 2
 
 
 def test_cli_gaps_json_keys():
@@ -225,6 +246,11 @@ def test_cli_gaps_json_keys():
     assert [r["moves"] for r in answer["rows"]] == [1, 2]
     assert set(answer["rows"][0]) == {"moves", "gap_min", "ratio_to_length", "driven_distance"}
     assert answer["one_move_limit"] == pytest.approx(5.166065757477247)
+    assert answer["rows"][0]["gap_min"] == pytest.approx(answer["one_move_limit"], abs=1e-3)
+    # the fitted curves' one-move gap is kept: the cosine's, as park --max-moves 1 reports it
+    assert answer["paper_curve"] == "cosine"
+    assert answer["paper_curve_gap_min"] == pytest.approx(json.loads(runner.invoke(
+        app, ["park", "--gap", "4.5", "--max-moves", "1", "--json"]).stdout)["gap_min"])
 
 
 def _integrate_trajectory(rows: list[dict], wheelbase: float) -> np.ndarray:

@@ -189,7 +189,7 @@ def park(
     vehicles_dir: VehiclesDirOpt = None,
     json: JsonOpt = False,
     max_moves: Annotated[int, typer.Option("--max-moves", min=1, max=99, metavar="N",
-                                           help="Most moves (changes of gear + 1) allowed; 1: the one-move park only.")] = defaults.MAX_MOVES,
+                                           help="Most moves (changes of gear + 1) allowed; 1: the one-move park with the fitted curves only (--curve).")] = defaults.MAX_MOVES,
     tolerance: Annotated[Optional[str], typer.Option("--tolerance", metavar="LAT,DEG",
                                                      help="Largest final lateral error (m) and heading error (°) of a multi-move park (default 0.01,0.5).")] = None,
 ) -> None:

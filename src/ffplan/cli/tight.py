@@ -110,8 +110,10 @@ def gaps(
 ) -> None:
     """The smallest parallel-parking gap for 1, 2, ..., N moves, beside the one-move limit and the length.
 
-    One move: the fitted curves' gap_min (``park``); more: the multi-move planner, bisected to 1 mm.
-    """
+    Row n: the smallest gap that park (default --max-moves) parks in with at most n moves, bisected to 1 mm.
+
+    One move: full-lock arcs and a straight, at the one-move limit; the fitted curves' own one-move gap (park --max-moves 1) is in the caption and in --json as paper_curve_gap_min.
+    """  # noqa: E501
     from ffplan.manoeuvres.tight import gaps_answer
 
     car = load_vehicle(vehicle, vehicles_dir)
@@ -128,8 +130,9 @@ def gaps(
     console().print(table(
         f"Smallest gaps for {car.name} (clearance {clearance:g} m)", ["moves", "gap_min [m]", "gap / length",
                                                                       "driven [m]"], body,
-        caption=f"One-move limit (arcs of R_min) {limit:.3f} m; vehicle length {car.length:.3f} m (the limit as "
-                f"the moves grow, not attained)."))
+        caption=f"One-move limit (arcs of R_min) {limit:.3f} m; fitted curves in one move "
+                f"({answer['paper_curve'] or 'none'}, --max-moves 1) {answer['paper_curve_gap_min']:.3f} m; "
+                f"vehicle length {car.length:.3f} m (the limit as the moves grow, not attained)."))
 
 
 @app.command(epilog="Example: ffplan turn --vehicle car --road-width 6 --png turn.png")

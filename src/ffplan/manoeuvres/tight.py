@@ -945,9 +945,19 @@ def gap_table(vehicle: Vehicle, max_moves: int, *, clearance: float = 0.05, kerb
               parked: Vehicle | None = None, offset: float | None = None) -> tuple[list[dict[str, object]], float]:
     """Rows (``moves``, ``gap_min``, ``ratio_to_length``, ``driven_distance``) for 1..max_moves, and the one-move limit.
 
-    One move: the smallest gap_min of the fitted curves (the ``park`` answer); n moves: the smallest gap the
-    multi-move planner parks in with at most n moves (bisection to 1 mm), never above the row before.
+    n moves: the smallest gap that ``park`` (default moves) parks in with at most n moves, by bisection to
+    1 mm, never above the row before. One move: that is the full-lock escape's one move (arcs of R_min and a
+    straight), which reaches the one-move limit (:func:`ffplan.manoeuvres.one_move.one_move_gap`) to 1 µm for
+    the built-in vehicles, or the fitted curves' ``gap_min`` where that is smaller. See :func:`gaps_answer`
+    for the fitted curves' own one-move gap.
     """
+    rows, limit, _ = _gap_table(vehicle, max_moves, clearance=clearance, kerb=kerb, parked=parked, offset=offset)
+    return rows, limit
+
+
+def _gap_table(vehicle: Vehicle, max_moves: int, *, clearance: float, kerb: float | None, parked: Vehicle | None,
+               offset: float | None):
+    """:func:`gap_table`'s rows and limit, and the one-move ``park`` answer of the fitted curves (a ParkPlan)."""
     from ffplan.manoeuvres.one_move import one_move_gap
     from ffplan.manoeuvres.parking import plan_park
 
@@ -956,9 +966,6 @@ def gap_table(vehicle: Vehicle, max_moves: int, *, clearance: float = 0.05, kerb
     one = plan_park(vehicle, 100.0, offset=offset, clearance=clearance, kerb=kerb, parked=parked)
     limit = float(one_move_gap(vehicle.wheelbase, vehicle.front_overhang, vehicle.rear_overhang, vehicle.width,
                                vehicle.max_steer, parked.width, clearance))
-    first = float(one.gap_min)
-    rows = [{"moves": 1, "gap_min": first, "ratio_to_length": first / vehicle.length,
-             "driven_distance": float(one.route.length)}]
     # one escape per gap tried, with the most moves: it tells every move count at once (an escape that
     # needs m moves is the answer for any cap n >= m, see plan_escape), so each evaluation narrows the
     # brackets of all the rows
@@ -973,6 +980,30 @@ def gap_table(vehicle: Vehicle, max_moves: int, *, clearance: float = 0.05, kerb
 
     tol = 1e-3
     floor = vehicle.length + 2 * clearance
+    # one move: the smaller of the fitted curves' gap_min and the full-lock escape's one-move gap, which
+    # cannot beat the limit and for the usual vehicles reaches it (a probe 1 µm above it settles that)
+    paper = float(one.gap_min)
+    first = paper
+    first_driven = float(one.route.length) if one.route is not None else math.nan
+    top = paper if math.isfinite(paper) else limit + 1.0
+    probe = limit + 1e-6
+    if probe < top and needed(probe) <= 1:
+        first = probe
+    elif needed(top) <= 1 and top <= paper:
+        lo, hi = max(limit - tol, floor), top
+        if needed(lo) <= 1:
+            hi = lo
+        while hi - lo > tol:
+            mid = 0.5 * (lo + hi)
+            if needed(mid) <= 1:
+                hi = mid
+            else:
+                lo = mid
+        first = hi
+    if first < paper:
+        first_driven = escapes[first].driven
+    rows = [{"moves": 1, "gap_min": first, "ratio_to_length": first / vehicle.length,
+             "driven_distance": first_driven}]
     high = first
     step = None
     for n in range(2, max_moves + 1):
@@ -1006,7 +1037,7 @@ def gap_table(vehicle: Vehicle, max_moves: int, *, clearance: float = 0.05, kerb
         rows.append({"moves": n, "gap_min": g, "ratio_to_length": g / vehicle.length,
                      "driven_distance": escape.driven if escape.feasible else float(one.route.length)})
         high = g
-    return rows, limit
+    return rows, limit, one
 
 
 def gaps_answer(vehicle: Vehicle, max_moves: int, *, clearance: float = 0.05, kerb: float | None = None,
@@ -1016,14 +1047,17 @@ def gaps_answer(vehicle: Vehicle, max_moves: int, *, clearance: float = 0.05, ke
     Keys: ``vehicle``, ``clearance``, ``kerb``, ``max_moves``; ``moves``, ``gap_min`` (m), ``ratio_to_length``
     and ``driven_distance`` (m) of the smallest gap with at most ``max_moves`` moves (the last row);
     ``one_move_limit`` (m, any single reverse move), ``vehicle_length`` (m, the limit as the moves grow);
-    ``rows``: one object per move count 1..max_moves.
+    ``rows``: one object per move count 1..max_moves (row 1: the smallest one-move gap of ``park`` with its
+    default moves, full-lock arcs and a straight); ``paper_curve`` and ``paper_curve_gap_min`` (m): the fitted
+    curve (eq. 14, 16, 17) that parks in the shortest gap in one move, and that gap (``park --max-moves 1``).
     """
-    rows, limit = gap_table(vehicle, max_moves, clearance=clearance, kerb=kerb, parked=parked)
+    rows, limit, one = _gap_table(vehicle, max_moves, clearance=clearance, kerb=kerb, parked=parked, offset=None)
     last = rows[-1]
     return {"vehicle": vehicle.name, "clearance": clearance, "kerb": kerb, "max_moves": max_moves,
             "moves": last["moves"], "gap_min": last["gap_min"], "ratio_to_length": last["ratio_to_length"],
             "driven_distance": last["driven_distance"], "one_move_limit": limit, "vehicle_length": vehicle.length,
-            "rows": rows}
+            "rows": rows, "paper_curve": one.curve.name if one.curve is not None else None,
+            "paper_curve_gap_min": float(one.gap_min)}
 
 
 def plan_moveoff_moves(vehicle: Vehicle, *, space_ahead: float | None = None, space_behind: float | None = None,

@@ -203,7 +203,8 @@ class _Scene:
         return {name: d[i] for i, name in enumerate(names)}
 
     def screened_distances(self, x, y, h, legs: list[tuple[int, float]],
-                           reject_below: float | None = None) -> dict[str, FloatArray] | None:
+                           reject_below: float | None = None,
+                           stop_below: float | None = None) -> dict[str, FloatArray] | None:
         """:meth:`distances` at the fine samples that can matter, ``inf`` at those that provably cannot, m.
 
         ``legs``: (number of samples, sample spacing in metres driven) of each leg, whose samples lie end to end
@@ -213,7 +214,9 @@ class _Scene:
         (g_i + g_j − lip·t) / 2 exceeds c + ``_SAMPLE_MOVE`` holds no sample below c and no local minimum the
         contact searches would refine: its inner samples are not evaluated. Exact where it matters, and an
         order of magnitude fewer evaluations away from the obstacles. With ``reject_below``: None as soon as
-        a coarse sample is below it (the caller only asks whether every sample stays above).
+        a coarse sample is below it (the caller only asks whether every sample stays above). With
+        ``stop_below`` (a first-contact search): nothing after the first coarse sample below it, for any
+        obstacle, is evaluated (``inf`` there): the first contact lies before it.
         """
         n = int(np.size(x))
         if n <= 2 * _SCREEN:
@@ -236,6 +239,14 @@ class _Scene:
         for values in dc.values():
             far &= 0.5 * (values[:-1] + values[1:] - lip * width) > bound
         far |= ~same
+        if stop_below is not None:
+            hits = [np.flatnonzero(v[1:] < stop_below) for v in dc.values()]  # the start may touch
+            hits = [int(h[0]) + 1 for h in hits if h.size]
+            if hits:
+                cut = min(hits)
+                far[cut:] = True
+                for values in dc.values():
+                    values[cut + 1:] = np.inf
         # the inner samples of the cells that are not far: +1 after each such cell's start, −1 at its end
         mark = np.zeros(n + 1, dtype=int)
         np.add.at(mark, i[~far] + 1, 1)
@@ -277,6 +288,11 @@ class _Scene:
             # moving on a line to the convex Minkowski difference), so the true minimum lies beside the sampled
             # one; the other "minima" are rounding noise on a plateau (an edge sliding past a corner)
             cand = np.array([i])
+        if decide is not None and cand[0] == 0 and n > 1 and self.start_clear(name, pose, gear, k, float(t[1]),
+                                                                              decide):
+            cand = cand[1:]
+            if cand.size == 0:
+                return float(values[i]), float(t[i])
         a = t[np.maximum(cand - 1, 0)]
         b = t[np.minimum(cand + 1, n - 1)]
         best, at = float(values[i]), float(t[i])
@@ -302,10 +318,28 @@ class _Scene:
         return best, at
 
     def lipschitz(self) -> float:
-        """Largest movement of a body point per metre driven at full lock (bounds the distance's slope), m/m."""
+        """Largest movement of a body point per metre driven at full lock (bounds the distance's slope), m/m.
+
+        At full lock the body turns about the centre C = (0, ±R) of the body frame, each point at |p − C| / R
+        per metre (≥ 1, the rear axle's, so straights are covered too); the largest is a corner's, the one of
+        the front or rear edge on the side away from C: √((R + W/2)² + max(L + TF, TB)²) / R. The distance from
+        the body to a fixed box changes no faster than the body's fastest point.
+        """
         v = self.vehicle
-        reach = math.hypot(v.wheelbase + v.front_overhang, 0.5 * v.width) + v.rear_overhang
-        return 1.0 + reach / self.R
+        return math.hypot(self.R + 0.5 * v.width, max(v.wheelbase + v.front_overhang, v.rear_overhang)) / self.R
+
+    def start_clear(self, name: str, pose, gear: int, k: float, first: float, decide: float) -> bool:
+        """Whether the distance to ``name`` provably stays at or above ``decide`` − 1e-10 on (0, first] (m driven).
+
+        A leg that starts where the last one touched begins at the clearance: the zoom of
+        :meth:`refined_minimum` cannot settle that start. Samples at first·2⁻⁴⁰, ..., first/2, first and the
+        Lipschitz bound on each cell [a, 2a] ((g(a) + g(2a) − lip·a) / 2) settle it when the distance grows
+        fast enough from the start (False: undecided, the zoom decides).
+        """
+        a = first * 2.0 ** -np.arange(40, -1, -1)
+        g = self.distance_to(name, *_advance(pose, gear, k, a))
+        lower = 0.5 * (g[:-1] + g[1:] - self.lipschitz() * np.diff(a))
+        return bool(g.min() >= decide - 1e-10 and lower.min() > decide - 1e-10)
 
     def step(self) -> float:
         v = self.vehicle
@@ -325,7 +359,7 @@ class _Scene:
         k = steer / self.R
         n = max(2, int(math.ceil(limit / self.step())) + 1)
         t = np.linspace(0.0, limit, n)
-        d = self.screened_distances(*_advance(pose, gear, k, t), [(n, t[1] - t[0])])
+        d = self.screened_distances(*_advance(pose, gear, k, t), [(n, t[1] - t[0])], stop_below=self.clearance)
         c = self.clearance
         best_t, best_name = limit, None
         dt = t[1] - t[0]
@@ -389,6 +423,33 @@ class _Scene:
                     return False
         return True
 
+    def coarse_fails(self, attempts: list[tuple[tuple[float, float, float], list[tuple[int, int, float]]]]) -> list[bool]:
+        """For each (pose, legs) of ``attempts``: whether a sample :meth:`keeps_clearance` evaluates first (every
+        ``_SCREEN``-th of each leg's, and its last) is already below c (then it would reject), in one evaluation."""
+        if not attempts:
+            return []
+        c = self.clearance
+        parts, sizes = [], []
+        for pose, motions in attempts:
+            size = 0
+            for gear, steer, length in motions:
+                k = steer / self.R
+                if length > 0:
+                    n = max(2, int(math.ceil(length / self.step())) + 1)
+                    t = np.linspace(0.0, length, n)
+                    t = t[np.unique(np.r_[np.arange(0, n, _SCREEN), n - 1])]
+                    parts.append(_advance(pose, gear, k, t))
+                    size += t.size
+                x, y, h = _advance(pose, gear, k, length)
+                pose = (float(x), float(y), float(h))
+            sizes.append(size)
+        if not parts:
+            return [False] * len(attempts)
+        x, y, h = (np.concatenate([part[i] for part in parts]) for i in range(3))
+        low = np.minimum.reduce(list(self.distances(x, y, h).values()))
+        bounds = np.cumsum([0] + sizes)
+        return [bool(hi > lo and float(low[lo:hi].min()) < c - 1e-10) for lo, hi in zip(bounds[:-1], bounds[1:])]
+
     def min_clearance(self, pose, motions: list[tuple[int, int, float]]) -> tuple[float, str]:
         """The smallest clearance along legs (gear, steer, length) from ``pose``, refined near its minimum."""
         best, where = math.inf, ""
@@ -443,7 +504,8 @@ def _finish(scene: _Scene, pose, offset: float, move: int) -> list[Motion] | Non
     # the left arc may not go past its first contact
     reach, _ = scene.contact(pose, 1, 1, max(R * (_MAX_HEADING - h), 0.0))
     top = h + reach / R
-    def attempt(theta: float) -> list[tuple[int, int, float]] | None | bool:
+    def shape(theta: float) -> list[tuple[int, int, float]] | None | bool:
+        """The legs for θa (not checked), None when they cannot do, False when steeper θa overshoot too."""
         if theta < 1e-9:
             return None
         rise = R * (math.cos(h) - math.cos(theta)) + R * (1.0 - math.cos(theta))
@@ -452,23 +514,37 @@ def _finish(scene: _Scene, pose, offset: float, move: int) -> list[Motion] | Non
             return False  # too steep: the lane line is overshot
         if straight > 4.0 * scene.vehicle.length:  # so shallow it runs along car 1: steeper first
             return None
-        legs = [(1, 1, R * (theta - h)), (1, 0, straight), (1, -1, R * theta)]
-        # the left arc stops before its first contact (theta <= top): only the straight and the right arc are checked
+        return [(1, 1, R * (theta - h)), (1, 0, straight), (1, -1, R * theta)]
+
+    def after_left(legs) -> tuple[float, float, float]:
         ax, ay, ah = _advance(pose, 1, 1.0 / R, legs[0][2])
-        return legs if scene.keeps_clearance((float(ax), float(ay), float(ah)), legs[1:]) else None
+        return float(ax), float(ay), float(ah)
+
+    def attempt(theta: float) -> list[tuple[int, int, float]] | None | bool:
+        legs = shape(theta)
+        if not legs:
+            return legs
+        # the left arc stops before its first contact (theta <= top): only the straight and the right arc are checked
+        return legs if scene.keeps_clearance(after_left(legs), legs[1:]) else None
 
     # a coarse scan of θa from the current heading up to the contact, then bisection back to the smallest that fits
     grid = np.arange(max(h, 1e-6), top + 1e-12, _FINISH_STEP)
     if grid.size == 0 or grid[-1] < top - 1e-9:
         grid = np.append(grid, top)
-    previous = None
+    scan = []
     for theta in grid:
-        legs = attempt(float(theta))
+        legs = shape(float(theta))
         if legs is False:
-            return None
-        if legs is not None:
+            break
+        scan.append((float(theta), legs))
+    # every θa of the scan at once on the samples keeps_clearance looks at first: those below c cannot fit
+    shaped = [i for i, (_, legs) in enumerate(scan) if legs]
+    fails = dict(zip(shaped, scene.coarse_fails([(after_left(scan[i][1]), scan[i][1][1:]) for i in shaped])))
+    previous = None
+    for i, (theta, legs) in enumerate(scan):
+        if legs and not fails[i] and scene.keeps_clearance(after_left(legs), legs[1:]):
             if previous is not None:
-                lo, hi = previous, float(theta)
+                lo, hi = previous, theta
                 for _ in range(_FINISH_BISECTIONS):
                     mid = 0.5 * (lo + hi)
                     trial = attempt(mid)
@@ -477,7 +553,7 @@ def _finish(scene: _Scene, pose, offset: float, move: int) -> list[Motion] | Non
                     else:
                         lo = mid
             return [Motion(g, s, length, move) for g, s, length in legs if length > 1e-12]
-        previous = float(theta)
+        previous = theta
     return None
 
 

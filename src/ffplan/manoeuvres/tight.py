@@ -131,6 +131,121 @@ def _advance(pose: tuple[float, float, float], gear: int, k: float, t: ArrayLike
     return x0 + (np.sin(h) - math.sin(h0)) / k, y0 - (np.cos(h) - math.cos(h0)) / k, h
 
 
+def _brent_root(f, a: float, b: float, xtol: float = 1e-12, maxiter: int = 200) -> float:
+    """A root of f in [a, b] with f(a), f(b) of opposite signs (or one zero), by Brent's method (zeroin).
+
+    Bisection, secant and inverse quadratic steps, the bracket kept; plain floats, so the contact searches
+    need no scipy import (a cold ``ffplan park`` of several moves starts faster).
+    """
+    fa, fb = f(a), f(b)
+    if fa == 0.0:
+        return a
+    if fb == 0.0:
+        return b
+    if fa * fb > 0.0:
+        raise ValueError("f(a) and f(b) must have opposite signs")
+    c, fc = a, fa
+    d = e = b - a
+    for _ in range(maxiter):
+        if fb * fc > 0.0:
+            c, fc = a, fa
+            d = e = b - a
+        if abs(fc) < abs(fb):
+            a, b, c = b, c, b
+            fa, fb, fc = fb, fc, fb
+        tol = 2.0 * 2.2e-16 * abs(b) + 0.5 * xtol
+        m = 0.5 * (c - b)
+        if abs(m) <= tol or fb == 0.0:
+            return b
+        if abs(e) >= tol and abs(fa) > abs(fb):
+            s = fb / fa
+            if a == c:  # secant
+                p, q = 2.0 * m * s, 1.0 - s
+            else:  # inverse quadratic interpolation
+                q, r = fa / fc, fb / fc
+                p = s * (2.0 * m * q * (q - r) - (b - a) * (r - 1.0))
+                q = (q - 1.0) * (r - 1.0) * (s - 1.0)
+            if p > 0.0:
+                q = -q
+            else:
+                p = -p
+            if 2.0 * p < min(3.0 * m * q - abs(tol * q), abs(e * q)):
+                e, d = d, p / q
+            else:
+                d = e = m
+        else:
+            d = e = m
+        a, fa = b, fb
+        b += d if abs(d) > tol else (tol if m > 0 else -tol)
+        fb = f(b)
+    return b
+
+
+def _fminbound(f, lo: float, hi: float, xatol: float = 1e-12, maxfun: int = 500) -> tuple[float, float]:
+    """The minimum of f on [lo, hi] (its abscissa and value) by Brent's bounded method (golden section and
+    parabolic steps, as scipy's ``minimize_scalar(method="bounded")``), in plain floats."""
+    sqrt_eps = math.sqrt(2.2e-16)
+    golden = 0.5 * (3.0 - math.sqrt(5.0))
+    a, b = lo, hi
+    fulc = nfc = xf = a + golden * (b - a)
+    rat = e = 0.0
+    fx = f(xf)
+    num = 1
+    ffulc = fnfc = fx
+    xm = 0.5 * (a + b)
+    tol1 = sqrt_eps * abs(xf) + xatol / 3.0
+    tol2 = 2.0 * tol1
+    while abs(xf - xm) > (tol2 - 0.5 * (b - a)):
+        use_golden = True
+        if abs(e) > tol1:
+            use_golden = False
+            r = (xf - nfc) * (fx - ffulc)
+            q = (xf - fulc) * (fx - fnfc)
+            p = (xf - fulc) * q - (xf - nfc) * r
+            q = 2.0 * (q - r)
+            if q > 0.0:
+                p = -p
+            q = abs(q)
+            r, e = e, rat
+            if abs(p) < abs(0.5 * q * r) and q * (a - xf) < p < q * (b - xf):
+                rat = p / q
+                x = xf + rat
+                if (x - a) < tol2 or (b - x) < tol2:
+                    rat = tol1 if xm >= xf else -tol1
+            else:
+                use_golden = True
+        if use_golden:
+            e = (a - xf) if xf >= xm else (b - xf)
+            rat = golden * e
+        x = xf + (1.0 if rat >= 0 else -1.0) * max(abs(rat), tol1)
+        fu = f(x)
+        num += 1
+        if fu <= fx:
+            if x >= xf:
+                a = xf
+            else:
+                b = xf
+            fulc, ffulc = nfc, fnfc
+            nfc, fnfc = xf, fx
+            xf, fx = x, fu
+        else:
+            if x < xf:
+                a = x
+            else:
+                b = x
+            if fu <= fnfc or nfc == xf:
+                fulc, ffulc = nfc, fnfc
+                nfc, fnfc = x, fu
+            elif fu <= ffulc or fulc == xf or fulc == nfc:
+                fulc, ffulc = x, fu
+        xm = 0.5 * (a + b)
+        tol1 = sqrt_eps * abs(xf) + xatol / 3.0
+        tol2 = 2.0 * tol1
+        if num >= maxfun:
+            break
+    return xf, fx
+
+
 def _rect_box_distance(x: float, y: float, h: float, front: float, rear: float, half: float,
                        box: tuple[float, float, float, float]) -> float:
     """:func:`ffplan.footprint.rect_box_signed_distance` for one pose, in plain floats (for root finding), m.
@@ -354,8 +469,6 @@ class _Scene:
         return self._contacts[key]
 
     def _contact(self, pose, gear: int, steer: int, limit: float) -> tuple[float, str | None]:
-        from scipy.optimize import brentq
-
         k = steer / self.R
         n = max(2, int(math.ceil(limit / self.step())) + 1)
         t = np.linspace(0.0, limit, n)
@@ -381,7 +494,7 @@ class _Scene:
             if g(a) < 0.0:  # already in contact, moving in
                 hit = a
             else:
-                hit = brentq(g, a, b, xtol=1e-12)
+                hit = _brent_root(g, a, b, xtol=1e-12)
             # stay on the safe side of the root
             while g(hit) < -1e-10 and hit > 0:
                 hit = max(0.0, hit - 1e-11)
@@ -731,7 +844,6 @@ def _pose_dict(pose, steer: float) -> dict[str, float]:
 
 def _leg_clearance(vehicle: Vehicle, leg: Leg, obstacles: tuple[Rect, ...], clearance: float) -> tuple[float, str]:
     """Smallest signed distance from the body to each obstacle along a leg (dense, refined), and which."""
-    from scipy.optimize import minimize_scalar
 
     xs = np.linspace(leg.shape.x_start, leg.shape.x_end, 801)
     x, y, h = leg.poses(xs)
@@ -745,9 +857,8 @@ def _leg_clearance(vehicle: Vehicle, leg: Leg, obstacles: tuple[Rect, ...], clea
         i = int(np.argmin(d))
         value = float(d[i])
         lo, hi = xs[max(i - 1, 0)], xs[min(i + 1, xs.size - 1)]
-        r = minimize_scalar(lambda s: float(dist(*leg.poses(s))), bounds=(lo, hi), method="bounded",
-                            options={"xatol": 1e-12})
-        value = min(value, float(r.fun))
+        _, low = _fminbound(lambda s: float(dist(*leg.poses(s))), float(lo), float(hi), xatol=1e-12)
+        value = min(value, float(low))
         if value < best:
             best, name = value, rect.name
     return best, name

@@ -824,6 +824,8 @@ class MultiMovePlan:
     final_heading_error_deg: float
     start_offset: float
     driven_distance: float
+    #: Per leg, the smallest clearance to each obstacle by name, m (what ``legs_info`` reports the least of).
+    leg_clearances: tuple[dict[str, float], ...] = ()
 
     def as_dict(self) -> dict[str, object]:
         return {
@@ -844,10 +846,19 @@ def _pose_dict(pose, steer: float) -> dict[str, float]:
 
 def _leg_clearance(vehicle: Vehicle, leg: Leg, obstacles: tuple[Rect, ...], clearance: float) -> tuple[float, str]:
     """Smallest signed distance from the body to each obstacle along a leg (dense, refined), and which."""
+    best, name = math.inf, ""
+    for rect, value in zip(obstacles, _leg_clearances(vehicle, leg, obstacles)):
+        if value < best:
+            best, name = value, rect.name
+    return best, name
 
+
+def _leg_clearances(vehicle: Vehicle, leg: Leg, obstacles: tuple[Rect, ...]) -> list[float]:
+    """Smallest signed distance from the body to each of ``obstacles`` along a leg (801 samples, then Brent's
+    bounded minimisation about the smallest), m, in the order of ``obstacles``."""
     xs = np.linspace(leg.shape.x_start, leg.shape.x_end, 801)
     x, y, h = leg.poses(xs)
-    best, name = math.inf, ""
+    out = []
     for rect in obstacles:
         def dist(x, y, h, rect=rect):
             return rect_box_signed_distance(x, y, np.cos(h), np.sin(h), vehicle.wheelbase + vehicle.front_overhang,
@@ -858,10 +869,8 @@ def _leg_clearance(vehicle: Vehicle, leg: Leg, obstacles: tuple[Rect, ...], clea
         value = float(d[i])
         lo, hi = xs[max(i - 1, 0)], xs[min(i + 1, xs.size - 1)]
         _, low = _fminbound(lambda s: float(dist(*leg.poses(s))), float(lo), float(hi), xatol=1e-12)
-        value = min(value, float(low))
-        if value < best:
-            best, name = value, rect.name
-    return best, name
+        out.append(min(value, float(low)))
+    return out
 
 
 def build_plan(vehicle: Vehicle, parked: Vehicle, escape: Escape, *, gap: float, offset: float, clearance: float,
@@ -887,9 +896,15 @@ def build_plan(vehicle: Vehicle, parked: Vehicle, escape: Escape, *, gap: float,
         obstacles.append(Rect(names.get(name, name), xs[0], xs[1], ys[0], ys[1]))
     obstacles = tuple(obstacles)
     info = []
+    per_leg: list[dict[str, float]] = []
     for move, leg in items:
         s = leg.sample(vehicle.wheelbase, count=2)
-        value, name = _leg_clearance(vehicle, leg, obstacles, clearance)
+        each = _leg_clearances(vehicle, leg, obstacles)
+        per_leg.append(dict(zip((r.name for r in obstacles), each)))
+        value, name = math.inf, ""
+        for rect, v in zip(obstacles, each):
+            if v < value:
+                value, name = v, rect.name
         start, end = leg.start_pose, leg.end_pose
         info.append({
             "move": move,
@@ -911,7 +926,7 @@ def build_plan(vehicle: Vehicle, parked: Vehicle, escape: Escape, *, gap: float,
     heading = abs((math.degrees(end.heading - target[2]) + 180.0) % 360.0 - 180.0)
     start_offset = frame((escape.car1_at, 0.0, 0.0))[0]
     return MultiMovePlan(vehicle, parked, True, "", escape.moves, route, tuple(m for m, _ in items), obstacles,
-                         clearance, tuple(info), lateral, heading, start_offset, route.length)
+                         clearance, tuple(info), lateral, heading, start_offset, route.length, tuple(per_leg))
 
 
 def smallest_gap(vehicle: Vehicle, moves: int, *, offset: float, clearance: float = 0.05, kerb: float | None = None,
@@ -1037,7 +1052,9 @@ def _extend(cls, one, updates: dict[str, object], **extra: object):
 
 
 def _leg_min(vehicle: Vehicle, multi: MultiMovePlan, rect: Rect) -> float:
-    """Smallest clearance to one obstacle over every leg, m."""
+    """Smallest clearance to one obstacle over every leg, m (from the plan's per-leg figures when it has them)."""
+    if len(multi.leg_clearances) == len(multi.route.legs):
+        return min(each[rect.name] for each in multi.leg_clearances)
     return min(_leg_clearance(vehicle, leg, (rect,), multi.clearance)[0] for leg in multi.route.legs)
 
 

@@ -868,7 +868,13 @@ def _leg_clearances(vehicle: Vehicle, leg: Leg, obstacles: tuple[Rect, ...]) -> 
         i = int(np.argmin(d))
         value = float(d[i])
         lo, hi = xs[max(i - 1, 0)], xs[min(i + 1, xs.size - 1)]
-        _, low = _fminbound(lambda s: float(dist(*leg.poses(s))), float(lo), float(hi), xatol=1e-12)
+        box = (rect.x_min, rect.x_max, rect.y_min, rect.y_max)
+
+        def at(s: float, box=box) -> float:
+            px, py, ph = leg.poses(s)
+            return _rect_box_distance(float(px), float(py), float(ph), vehicle.wheelbase + vehicle.front_overhang,
+                                      vehicle.rear_overhang, 0.5 * vehicle.width, box)
+        _, low = _fminbound(at, float(lo), float(hi), xatol=1e-12)
         out.append(min(value, float(low)))
     return out
 

@@ -303,3 +303,68 @@ def test_answers_read_as_a_person_writes(ffplan):
     assert run.code == 0 and "car ahead" in run.out and "car _ahead" not in run.out
     run = ffplan("turn", "--road-width", "1e308")
     assert run.code == 2 and "--road-width" in run.err
+
+
+def test_root_finder_and_bounded_minimum_agree_with_scipy():
+    # the contact searches use plain-float Brent methods (no scipy import on a multi-move park): the same
+    # roots and minima as scipy's brentq and minimize_scalar(method="bounded")
+    from scipy.optimize import brentq, minimize_scalar
+
+    from ffplan.manoeuvres.tight import _brent_root, _fminbound
+
+    for a in np.linspace(-1.5, 1.5, 7):
+        f = lambda x, a=a: math.cos(3.0 * x + a) - 0.3 * x  # noqa: E731
+        xs = np.linspace(-2.0, 2.0, 401)
+        v = np.array([f(x) for x in xs])
+        j = int(np.flatnonzero(np.sign(v[:-1]) != np.sign(v[1:]))[0])
+        root = _brent_root(f, xs[j], xs[j + 1], xtol=1e-12)
+        assert abs(f(root)) < 1e-11 and root == pytest.approx(brentq(f, xs[j], xs[j + 1], xtol=1e-12), abs=1e-12)
+        g = lambda x, a=a: abs(x - a) + 0.5 * math.sin(4.0 * x)  # noqa: E731  (a kink: distances have them)
+        x, value = _fminbound(g, -2.0, 2.0, xatol=1e-12)
+        ref = minimize_scalar(g, bounds=(-2.0, 2.0), method="bounded", options={"xatol": 1e-12})
+        assert value == pytest.approx(float(ref.fun), abs=1e-12) and value == pytest.approx(g(x))
+
+
+@pytest.mark.parametrize("clearance", [0.05, 0.0])
+def test_contacts_are_exact_first_contacts_also_from_a_touching_start(clearance):
+    # a reverse from the parked pose (front c from car 1), then forwards from where it touched (the leg starts
+    # at the clearance): each stops where the whole body first comes within c, checked against the polygon
+    # oracle on a dense grid; 1 cm further it is closer than c
+    from ffplan.manoeuvres.tight import _advance, _boxes, _Scene
+
+    car = resolve_vehicle("car")
+    front = car.wheelbase + car.front_overhang
+    boxes = _boxes(car, car, 4.5, front + clearance, kerb=0.3)
+    scene = _Scene(car, boxes, clearance)
+    dims = {"L": car.wheelbase, "TF": car.front_overhang, "TB": car.rear_overhang, "W": car.width}
+    polys = [box_corners(*b) for b in boxes.values()]
+
+    def oracle(pose, gear, k, s):
+        x, y, h = _advance(pose, gear, k, np.atleast_1d(s))
+        body = _body(dims, np.stack([x, y, h], axis=-1))
+        return np.min([convex_signed_distance(body, box) for box in polys], axis=0)
+
+    pose = (0.0, 0.0, 0.0)
+    for gear in (-1, 1, -1):
+        k = gear / scene.R
+        t, name = scene.contact(pose, gear, gear, 3.0)
+        assert name is not None and 1e-3 < t < 3.0
+        assert float(oracle(pose, gear, k, t)[0]) == pytest.approx(clearance, abs=1e-9)
+        assert float(oracle(pose, gear, k, np.linspace(0.0, t, 4001)).min()) >= clearance - 1e-9
+        assert float(oracle(pose, gear, k, t + 0.01)[0]) < clearance - 1e-4
+        x, y, h = _advance(pose, gear, k, t)
+        pose = (float(x), float(y), float(h))
+
+
+def test_a_multi_move_park_needs_no_scipy():
+    # scipy.optimize costs a cold start more than the whole plan: park, moveoff and turn in several moves do without
+    import subprocess
+    import sys
+
+    code = ("import sys, ffplan; from ffplan.manoeuvres.tight import plan_park_moves; "
+            "from ffplan.manoeuvres.turn import plan_turn; car = ffplan.vehicle('car'); "
+            "assert plan_park_moves(car, 4.5).as_dict()['moves'] == 4; assert plan_turn(car, 5.5).feasible; "
+            "print('scipy' in sys.modules)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "False"

@@ -28,7 +28,10 @@ distance from the whole body rectangle to car 1, car 2 and the kerb
 (:func:`ffplan.footprint.rect_box_signed_distance`, exact for the rectangle)
 is evaluated on a grid of the distance travelled fine enough that no body point
 moves more than 1 cm between samples, local minima near c are refined, and the
-contact is located by Brent's method to 1e-10 m. The steering is changed at
+contact is located by Brent's method to 1e-10 m. The grid is screened first: a
+body point moves at most lip = √((R + W/2)² + max(L + TF, TB)²) / R metres per
+metre driven at full lock, so every 16th sample and this bound prove most cells
+far from contact, and only the others are evaluated. The steering is changed at
 standstill between legs (eq. 8).
 
 Arcs are placed as :class:`~ffplan.route.Leg` shapes y = f(x) (:class:`Arc`),

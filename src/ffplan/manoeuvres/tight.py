@@ -28,7 +28,10 @@ distance from the whole body rectangle to car 1, car 2 and the kerb
 (:func:`ffplan.footprint.rect_box_signed_distance`, exact for the rectangle)
 is evaluated on a grid of the distance travelled fine enough that no body point
 moves more than 1 cm between samples, local minima near c are refined, and the
-contact is located by Brent's method to 1e-10 m. The steering is changed at
+contact is located by Brent's method to 1e-10 m. The grid is screened first: a
+body point moves at most lip = √((R + W/2)² + max(L + TF, TB)²) / R metres per
+metre driven at full lock, so every 16th sample and this bound prove most cells
+far from contact, and only the others are evaluated. The steering is changed at
 standstill between legs (eq. 8).
 
 Arcs are placed as :class:`~ffplan.route.Leg` shapes y = f(x) (:class:`Arc`),
@@ -70,6 +73,8 @@ _FINISH_BISECTIONS = 9
 #: Cells of each zoom of a local minimum (each zoom narrows it 32-fold), and at most this many zooms.
 _ZOOM = 64
 _ZOOM_ROUNDS = 7
+#: Fine samples per cell of the first, coarse pass of a contact search (see :meth:`_Scene.screened_distances`).
+_SCREEN = 16
 
 
 @dataclass(frozen=True, slots=True)
@@ -129,6 +134,154 @@ def _advance(pose: tuple[float, float, float], gear: int, k: float, t: ArrayLike
     return x0 + (np.sin(h) - math.sin(h0)) / k, y0 - (np.cos(h) - math.cos(h0)) / k, h
 
 
+def _brent_root(f, a: float, b: float, xtol: float = 1e-12, maxiter: int = 200) -> float:
+    """A root of f in [a, b] with f(a), f(b) of opposite signs (or one zero), by Brent's method (zeroin).
+
+    Bisection, secant and inverse quadratic steps, the bracket kept; plain floats, so the contact searches
+    need no scipy import (a cold ``ffplan park`` of several moves starts faster).
+    """
+    fa, fb = f(a), f(b)
+    if fa == 0.0:
+        return a
+    if fb == 0.0:
+        return b
+    if fa * fb > 0.0:
+        raise ValueError("f(a) and f(b) must have opposite signs")
+    c, fc = a, fa
+    d = e = b - a
+    for _ in range(maxiter):
+        if fb * fc > 0.0:
+            c, fc = a, fa
+            d = e = b - a
+        if abs(fc) < abs(fb):
+            a, b, c = b, c, b
+            fa, fb, fc = fb, fc, fb
+        tol = 2.0 * 2.2e-16 * abs(b) + 0.5 * xtol
+        m = 0.5 * (c - b)
+        if abs(m) <= tol or fb == 0.0:
+            return b
+        if abs(e) >= tol and abs(fa) > abs(fb):
+            s = fb / fa
+            if a == c:  # secant
+                p, q = 2.0 * m * s, 1.0 - s
+            else:  # inverse quadratic interpolation
+                q, r = fa / fc, fb / fc
+                p = s * (2.0 * m * q * (q - r) - (b - a) * (r - 1.0))
+                q = (q - 1.0) * (r - 1.0) * (s - 1.0)
+            if p > 0.0:
+                q = -q
+            else:
+                p = -p
+            if 2.0 * p < min(3.0 * m * q - abs(tol * q), abs(e * q)):
+                e, d = d, p / q
+            else:
+                d = e = m
+        else:
+            d = e = m
+        a, fa = b, fb
+        b += d if abs(d) > tol else (tol if m > 0 else -tol)
+        fb = f(b)
+    return b
+
+
+def _fminbound(f, lo: float, hi: float, xatol: float = 1e-12, maxfun: int = 500) -> tuple[float, float]:
+    """The minimum of f on [lo, hi] (its abscissa and value) by Brent's bounded method (golden section and
+    parabolic steps, as scipy's ``minimize_scalar(method="bounded")``), in plain floats."""
+    sqrt_eps = math.sqrt(2.2e-16)
+    golden = 0.5 * (3.0 - math.sqrt(5.0))
+    a, b = lo, hi
+    fulc = nfc = xf = a + golden * (b - a)
+    rat = e = 0.0
+    fx = f(xf)
+    num = 1
+    ffulc = fnfc = fx
+    xm = 0.5 * (a + b)
+    tol1 = sqrt_eps * abs(xf) + xatol / 3.0
+    tol2 = 2.0 * tol1
+    while abs(xf - xm) > (tol2 - 0.5 * (b - a)):
+        use_golden = True
+        if abs(e) > tol1:
+            use_golden = False
+            r = (xf - nfc) * (fx - ffulc)
+            q = (xf - fulc) * (fx - fnfc)
+            p = (xf - fulc) * q - (xf - nfc) * r
+            q = 2.0 * (q - r)
+            if q > 0.0:
+                p = -p
+            q = abs(q)
+            r, e = e, rat
+            if abs(p) < abs(0.5 * q * r) and q * (a - xf) < p < q * (b - xf):
+                rat = p / q
+                x = xf + rat
+                if (x - a) < tol2 or (b - x) < tol2:
+                    rat = tol1 if xm >= xf else -tol1
+            else:
+                use_golden = True
+        if use_golden:
+            e = (a - xf) if xf >= xm else (b - xf)
+            rat = golden * e
+        x = xf + (1.0 if rat >= 0 else -1.0) * max(abs(rat), tol1)
+        fu = f(x)
+        num += 1
+        if fu <= fx:
+            if x >= xf:
+                a = xf
+            else:
+                b = xf
+            fulc, ffulc = nfc, fnfc
+            nfc, fnfc = xf, fx
+            xf, fx = x, fu
+        else:
+            if x < xf:
+                a = x
+            else:
+                b = x
+            if fu <= fnfc or nfc == xf:
+                fulc, ffulc = nfc, fnfc
+                nfc, fnfc = x, fu
+            elif fu <= ffulc or fulc == xf or fulc == nfc:
+                fulc, ffulc = x, fu
+        xm = 0.5 * (a + b)
+        tol1 = sqrt_eps * abs(xf) + xatol / 3.0
+        tol2 = 2.0 * tol1
+        if num >= maxfun:
+            break
+    return xf, fx
+
+
+def _rect_box_distance(x: float, y: float, h: float, front: float, rear: float, half: float,
+                       box: tuple[float, float, float, float]) -> float:
+    """:func:`ffplan.footprint.rect_box_signed_distance` for one pose, in plain floats (for root finding), m.
+
+    The body −rear ≤ a ≤ front, |l| ≤ half about (x, y) at heading h (rad); the box (x_min, x_max, y_min, y_max).
+    Apart: the smallest vertex-to-polygon distance either way; overlapping: minus the smallest overlap on the
+    four separating axes.
+    """
+    x0, x1, y0, y1 = box
+    c, s = math.cos(h), math.sin(h)
+    apart = math.inf
+    bx, by = [], []
+    for a, l in ((front, -half), (front, half), (-rear, half), (-rear, -half)):
+        px, py = x + a * c - l * s, y + a * s + l * c
+        bx.append(px)
+        by.append(py)
+        dx = max(x0 - px, px - x1, 0.0)
+        dy = max(y0 - py, py - y1, 0.0)
+        apart = min(apart, math.hypot(dx, dy))
+    along, across = [], []
+    for qx, qy in ((x0, y0), (x1, y0), (x1, y1), (x0, y1)):
+        a = (qx - x) * c + (qy - y) * s
+        l = -(qx - x) * s + (qy - y) * c
+        along.append(a)
+        across.append(l)
+        da = max(-rear - a, a - front, 0.0)
+        dl = max(-half - l, l - half, 0.0)
+        apart = min(apart, math.hypot(da, dl))
+    overlap = min(max(bx) - x0, x1 - min(bx), max(by) - y0, y1 - min(by),
+                  front - min(along), max(along) + rear, half - min(across), max(across) + half)
+    return -overlap if overlap > 0.0 else apart
+
+
 @dataclass
 class _Scene:
     """The obstacles of the parked frame and the body, for distances."""
@@ -136,10 +289,26 @@ class _Scene:
     vehicle: Vehicle
     boxes: dict[str, tuple[float, float, float, float]]
     clearance: float
+    #: Contacts already found, by (pose, gear, steer, limit): the final move and the next forward move of an
+    #: escape start with the same left-lock search.
+    _contacts: dict = field(default_factory=dict, repr=False)
 
     @property
     def R(self) -> float:
         return self.vehicle.r_min
+
+    def distance_at(self, name: str, pose, gear: int, k: float, s: float) -> float:
+        """Signed distance to obstacle ``name`` after driving s m from ``pose`` (plain floats), m."""
+        x0, y0, h0 = pose
+        u = gear * s
+        if k == 0.0:
+            x, y, h = x0 + u * math.cos(h0), y0 + u * math.sin(h0), h0
+        else:
+            h = h0 + k * u
+            x, y = x0 + (math.sin(h) - math.sin(h0)) / k, y0 - (math.cos(h) - math.cos(h0)) / k
+        v = self.vehicle
+        return _rect_box_distance(x, y, h, v.wheelbase + v.front_overhang, v.rear_overhang, 0.5 * v.width,
+                                  self.boxes[name])
 
     def distances(self, x, y, h) -> dict[str, FloatArray]:
         """Signed distance to each obstacle at the poses (arrays of shape (n,)), one broadcast evaluation, m."""
@@ -150,6 +319,67 @@ class _Scene:
         d = rect_box_signed_distance(x, y, np.cos(h), np.sin(h), v.wheelbase + v.front_overhang, v.rear_overhang,
                                      0.5 * v.width, box[:, 0], box[:, 1], box[:, 2], box[:, 3])
         return {name: d[i] for i, name in enumerate(names)}
+
+    def screened_distances(self, x, y, h, legs: list[tuple[int, float]],
+                           reject_below: float | None = None,
+                           stop_below: float | None = None) -> dict[str, FloatArray] | None:
+        """:meth:`distances` at the fine samples that can matter, ``inf`` at those that provably cannot, m.
+
+        ``legs``: (number of samples, sample spacing in metres driven) of each leg, whose samples lie end to end
+        in ``x``, ``y``, ``h`` (arrays of shape (n,)). Every ``_SCREEN``-th sample of each leg (and its last) is
+        evaluated first. Between two of them, t apart, the distance can fall at most lip·t/2 below their mean
+        (a body point moves at most ``lip`` m per metre driven, :meth:`lipschitz`), so a cell whose lower bound
+        (g_i + g_j − lip·t) / 2 exceeds c + ``_SAMPLE_MOVE`` holds no sample below c and no local minimum the
+        contact searches would refine: its inner samples are not evaluated. Exact where it matters, and an
+        order of magnitude fewer evaluations away from the obstacles. With ``reject_below``: None as soon as
+        a coarse sample is below it (the caller only asks whether every sample stays above). With
+        ``stop_below`` (a first-contact search): nothing after the first coarse sample below it, for any
+        obstacle, is evaluated (``inf`` there): the first contact lies before it.
+        """
+        n = int(np.size(x))
+        if n <= 2 * _SCREEN:
+            return self.distances(x, y, h)
+        starts = np.cumsum([0] + [m for m, _ in legs])
+        coarse = np.unique(np.concatenate([np.r_[np.arange(o, o + m, _SCREEN), o + m - 1]
+                                           for o, (m, _) in zip(starts[:-1], legs) if m > 0]))
+        spacing = np.concatenate([np.full(m, ds) for m, ds in legs])
+        leg_of = np.repeat(np.arange(len(legs)), [m for m, _ in legs])
+        xc, yc, hc = (np.asarray(a, dtype=float)[coarse] for a in (x, y, h))
+        dc = self.distances(xc, yc, hc)
+        if reject_below is not None and any(float(v.min()) < reject_below for v in dc.values()):
+            return None
+        i, j = coarse[:-1], coarse[1:]
+        same = leg_of[i] == leg_of[j]
+        width = (j - i) * spacing[i]
+        bound = self.clearance + _SAMPLE_MOVE
+        lip = self.lipschitz()
+        far = np.ones(i.size, dtype=bool)
+        for values in dc.values():
+            far &= 0.5 * (values[:-1] + values[1:] - lip * width) > bound
+        far |= ~same
+        if stop_below is not None:
+            hits = [np.flatnonzero(v[1:] < stop_below) for v in dc.values()]  # the start may touch
+            hits = [int(h[0]) + 1 for h in hits if h.size]
+            if hits:
+                cut = min(hits)
+                far[cut:] = True
+                for values in dc.values():
+                    values[cut + 1:] = np.inf
+        # the inner samples of the cells that are not far: +1 after each such cell's start, −1 at its end
+        mark = np.zeros(n + 1, dtype=int)
+        np.add.at(mark, i[~far] + 1, 1)
+        np.add.at(mark, j[~far], -1)
+        need = np.cumsum(mark)[:n] > 0
+        need[coarse] = False
+        out = {name: np.full(n, np.inf) for name in dc}
+        for name, values in dc.items():
+            out[name][coarse] = values
+        if need.any():
+            fine = np.flatnonzero(need)
+            df = self.distances(*(np.asarray(a, dtype=float)[fine] for a in (x, y, h)))
+            for name, values in df.items():
+                out[name][fine] = values
+        return out
 
     def distance_to(self, name: str, x, y, h) -> FloatArray:
         v = self.vehicle
@@ -171,6 +401,16 @@ class _Scene:
         i = int(np.argmin(values))
         if cand.size == 0:
             return float(values[i]), float(t[i])
+        if k == 0.0:
+            # a straight translates the body: its signed distance to a box is convex in t (the distance of a point
+            # moving on a line to the convex Minkowski difference), so the true minimum lies beside the sampled
+            # one; the other "minima" are rounding noise on a plateau (an edge sliding past a corner)
+            cand = np.array([i])
+        if decide is not None and cand[0] == 0 and n > 1 and self.start_clear(name, pose, gear, k, float(t[1]),
+                                                                              decide):
+            cand = cand[1:]
+            if cand.size == 0:
+                return float(values[i]), float(t[i])
         a = t[np.maximum(cand - 1, 0)]
         b = t[np.minimum(cand + 1, n - 1)]
         best, at = float(values[i]), float(t[i])
@@ -196,10 +436,28 @@ class _Scene:
         return best, at
 
     def lipschitz(self) -> float:
-        """Largest movement of a body point per metre driven at full lock (bounds the distance's slope), m/m."""
+        """Largest movement of a body point per metre driven at full lock (bounds the distance's slope), m/m.
+
+        At full lock the body turns about the centre C = (0, ±R) of the body frame, each point at |p − C| / R
+        per metre (≥ 1, the rear axle's, so straights are covered too); the largest is a corner's, the one of
+        the front or rear edge on the side away from C: √((R + W/2)² + max(L + TF, TB)²) / R. The distance from
+        the body to a fixed box changes no faster than the body's fastest point.
+        """
         v = self.vehicle
-        reach = math.hypot(v.wheelbase + v.front_overhang, 0.5 * v.width) + v.rear_overhang
-        return 1.0 + reach / self.R
+        return math.hypot(self.R + 0.5 * v.width, max(v.wheelbase + v.front_overhang, v.rear_overhang)) / self.R
+
+    def start_clear(self, name: str, pose, gear: int, k: float, first: float, decide: float) -> bool:
+        """Whether the distance to ``name`` provably stays at or above ``decide`` − 1e-10 on (0, first] (m driven).
+
+        A leg that starts where the last one touched begins at the clearance: the zoom of
+        :meth:`refined_minimum` cannot settle that start. Samples at first·2⁻⁴⁰, ..., first/2, first and the
+        Lipschitz bound on each cell [a, 2a] ((g(a) + g(2a) − lip·a) / 2) settle it when the distance grows
+        fast enough from the start (False: undecided, the zoom decides).
+        """
+        a = first * 2.0 ** -np.arange(40, -1, -1)
+        g = self.distance_to(name, *_advance(pose, gear, k, a))
+        lower = 0.5 * (g[:-1] + g[1:] - self.lipschitz() * np.diff(a))
+        return bool(g.min() >= decide - 1e-10 and lower.min() > decide - 1e-10)
 
     def step(self) -> float:
         v = self.vehicle
@@ -208,12 +466,16 @@ class _Scene:
 
     def contact(self, pose, gear: int, steer: int, limit: float) -> tuple[float, str | None]:
         """The distance driven to the first contact (clearance c) within ``limit``, and the obstacle; (limit, None)."""
-        from scipy.optimize import brentq
+        key = (tuple(pose), gear, steer, limit)
+        if key not in self._contacts:
+            self._contacts[key] = self._contact(pose, gear, steer, limit)
+        return self._contacts[key]
 
+    def _contact(self, pose, gear: int, steer: int, limit: float) -> tuple[float, str | None]:
         k = steer / self.R
         n = max(2, int(math.ceil(limit / self.step())) + 1)
         t = np.linspace(0.0, limit, n)
-        d = self.distances(*_advance(pose, gear, k, t))
+        d = self.screened_distances(*_advance(pose, gear, k, t), [(n, t[1] - t[0])], stop_below=self.clearance)
         c = self.clearance
         best_t, best_name = limit, None
         dt = t[1] - t[0]
@@ -230,12 +492,12 @@ class _Scene:
                     lo_i = (float(t[max(int(np.searchsorted(t, at)) - 1, 0)]), at)
             if lo_i is None and not below.size:
                 continue
-            g = lambda s, name=name: float(self.distance_to(name, *_advance(pose, gear, k, s))) - c  # noqa: E731
+            g = lambda s, name=name: self.distance_at(name, pose, gear, k, s) - c  # noqa: E731
             a, b = lo_i if lo_i is not None else (t[end - 1], t[end])
             if g(a) < 0.0:  # already in contact, moving in
                 hit = a
             else:
-                hit = brentq(g, a, b, xtol=1e-12)
+                hit = _brent_root(g, a, b, xtol=1e-12)
             # stay on the safe side of the root
             while g(hit) < -1e-10 and hit > 0:
                 hit = max(0.0, hit - 1e-11)
@@ -263,8 +525,8 @@ class _Scene:
             return True
         parts = [_advance(p, g, k, t) for p, g, k, t in legs]
         x, y, h = (np.concatenate([part[i] for part in parts]) for i in range(3))
-        d = self.distances(x, y, h)
-        if any(float(values.min()) < c - 1e-10 for values in d.values()):
+        d = self.screened_distances(x, y, h, [(t.size, t[1] - t[0]) for _, _, _, t in legs], reject_below=c - 1e-10)
+        if d is None or any(float(values.min()) < c - 1e-10 for values in d.values()):
             return False
         bounds = np.cumsum([0] + [leg[3].size for leg in legs])
         for name, values in d.items():
@@ -276,6 +538,33 @@ class _Scene:
                 if value < c - 1e-10:
                     return False
         return True
+
+    def coarse_fails(self, attempts: list[tuple[tuple[float, float, float], list[tuple[int, int, float]]]]) -> list[bool]:
+        """For each (pose, legs) of ``attempts``: whether a sample :meth:`keeps_clearance` evaluates first (every
+        ``_SCREEN``-th of each leg's, and its last) is already below c (then it would reject), in one evaluation."""
+        if not attempts:
+            return []
+        c = self.clearance
+        parts, sizes = [], []
+        for pose, motions in attempts:
+            size = 0
+            for gear, steer, length in motions:
+                k = steer / self.R
+                if length > 0:
+                    n = max(2, int(math.ceil(length / self.step())) + 1)
+                    t = np.linspace(0.0, length, n)
+                    t = t[np.unique(np.r_[np.arange(0, n, _SCREEN), n - 1])]
+                    parts.append(_advance(pose, gear, k, t))
+                    size += t.size
+                x, y, h = _advance(pose, gear, k, length)
+                pose = (float(x), float(y), float(h))
+            sizes.append(size)
+        if not parts:
+            return [False] * len(attempts)
+        x, y, h = (np.concatenate([part[i] for part in parts]) for i in range(3))
+        low = np.minimum.reduce(list(self.distances(x, y, h).values()))
+        bounds = np.cumsum([0] + sizes)
+        return [bool(hi > lo and float(low[lo:hi].min()) < c - 1e-10) for lo, hi in zip(bounds[:-1], bounds[1:])]
 
     def min_clearance(self, pose, motions: list[tuple[int, int, float]]) -> tuple[float, str]:
         """The smallest clearance along legs (gear, steer, length) from ``pose``, refined near its minimum."""
@@ -331,7 +620,8 @@ def _finish(scene: _Scene, pose, offset: float, move: int) -> list[Motion] | Non
     # the left arc may not go past its first contact
     reach, _ = scene.contact(pose, 1, 1, max(R * (_MAX_HEADING - h), 0.0))
     top = h + reach / R
-    def attempt(theta: float) -> list[tuple[int, int, float]] | None | bool:
+    def shape(theta: float) -> list[tuple[int, int, float]] | None | bool:
+        """The legs for θa (not checked), None when they cannot do, False when steeper θa overshoot too."""
         if theta < 1e-9:
             return None
         rise = R * (math.cos(h) - math.cos(theta)) + R * (1.0 - math.cos(theta))
@@ -340,21 +630,37 @@ def _finish(scene: _Scene, pose, offset: float, move: int) -> list[Motion] | Non
             return False  # too steep: the lane line is overshot
         if straight > 4.0 * scene.vehicle.length:  # so shallow it runs along car 1: steeper first
             return None
-        legs = [(1, 1, R * (theta - h)), (1, 0, straight), (1, -1, R * theta)]
-        return legs if scene.keeps_clearance(pose, legs) else None
+        return [(1, 1, R * (theta - h)), (1, 0, straight), (1, -1, R * theta)]
+
+    def after_left(legs) -> tuple[float, float, float]:
+        ax, ay, ah = _advance(pose, 1, 1.0 / R, legs[0][2])
+        return float(ax), float(ay), float(ah)
+
+    def attempt(theta: float) -> list[tuple[int, int, float]] | None | bool:
+        legs = shape(theta)
+        if not legs:
+            return legs
+        # the left arc stops before its first contact (theta <= top): only the straight and the right arc are checked
+        return legs if scene.keeps_clearance(after_left(legs), legs[1:]) else None
 
     # a coarse scan of θa from the current heading up to the contact, then bisection back to the smallest that fits
     grid = np.arange(max(h, 1e-6), top + 1e-12, _FINISH_STEP)
     if grid.size == 0 or grid[-1] < top - 1e-9:
         grid = np.append(grid, top)
-    previous = None
+    scan = []
     for theta in grid:
-        legs = attempt(float(theta))
+        legs = shape(float(theta))
         if legs is False:
-            return None
-        if legs is not None:
+            break
+        scan.append((float(theta), legs))
+    # every θa of the scan at once on the samples keeps_clearance looks at first: those below c cannot fit
+    shaped = [i for i, (_, legs) in enumerate(scan) if legs]
+    fails = dict(zip(shaped, scene.coarse_fails([(after_left(scan[i][1]), scan[i][1][1:]) for i in shaped])))
+    previous = None
+    for i, (theta, legs) in enumerate(scan):
+        if legs and not fails[i] and scene.keeps_clearance(after_left(legs), legs[1:]):
             if previous is not None:
-                lo, hi = previous, float(theta)
+                lo, hi = previous, theta
                 for _ in range(_FINISH_BISECTIONS):
                     mid = 0.5 * (lo + hi)
                     trial = attempt(mid)
@@ -363,7 +669,7 @@ def _finish(scene: _Scene, pose, offset: float, move: int) -> list[Motion] | Non
                     else:
                         lo = mid
             return [Motion(g, s, length, move) for g, s, length in legs if length > 1e-12]
-        previous = float(theta)
+        previous = theta
     return None
 
 
@@ -521,6 +827,8 @@ class MultiMovePlan:
     final_heading_error_deg: float
     start_offset: float
     driven_distance: float
+    #: Per leg, the smallest clearance to each obstacle by name, m (what ``legs_info`` reports the least of).
+    leg_clearances: tuple[dict[str, float], ...] = ()
 
     def as_dict(self) -> dict[str, object]:
         return {
@@ -541,11 +849,19 @@ def _pose_dict(pose, steer: float) -> dict[str, float]:
 
 def _leg_clearance(vehicle: Vehicle, leg: Leg, obstacles: tuple[Rect, ...], clearance: float) -> tuple[float, str]:
     """Smallest signed distance from the body to each obstacle along a leg (dense, refined), and which."""
-    from scipy.optimize import minimize_scalar
+    best, name = math.inf, ""
+    for rect, value in zip(obstacles, _leg_clearances(vehicle, leg, obstacles)):
+        if value < best:
+            best, name = value, rect.name
+    return best, name
 
+
+def _leg_clearances(vehicle: Vehicle, leg: Leg, obstacles: tuple[Rect, ...]) -> list[float]:
+    """Smallest signed distance from the body to each of ``obstacles`` along a leg (801 samples, then Brent's
+    bounded minimisation about the smallest), m, in the order of ``obstacles``."""
     xs = np.linspace(leg.shape.x_start, leg.shape.x_end, 801)
     x, y, h = leg.poses(xs)
-    best, name = math.inf, ""
+    out = []
     for rect in obstacles:
         def dist(x, y, h, rect=rect):
             return rect_box_signed_distance(x, y, np.cos(h), np.sin(h), vehicle.wheelbase + vehicle.front_overhang,
@@ -555,12 +871,15 @@ def _leg_clearance(vehicle: Vehicle, leg: Leg, obstacles: tuple[Rect, ...], clea
         i = int(np.argmin(d))
         value = float(d[i])
         lo, hi = xs[max(i - 1, 0)], xs[min(i + 1, xs.size - 1)]
-        r = minimize_scalar(lambda s: float(dist(*leg.poses(s))), bounds=(lo, hi), method="bounded",
-                            options={"xatol": 1e-12})
-        value = min(value, float(r.fun))
-        if value < best:
-            best, name = value, rect.name
-    return best, name
+        box = (rect.x_min, rect.x_max, rect.y_min, rect.y_max)
+
+        def at(s: float, box=box) -> float:
+            px, py, ph = leg.poses(s)
+            return _rect_box_distance(float(px), float(py), float(ph), vehicle.wheelbase + vehicle.front_overhang,
+                                      vehicle.rear_overhang, 0.5 * vehicle.width, box)
+        _, low = _fminbound(at, float(lo), float(hi), xatol=1e-12)
+        out.append(min(value, float(low)))
+    return out
 
 
 def build_plan(vehicle: Vehicle, parked: Vehicle, escape: Escape, *, gap: float, offset: float, clearance: float,
@@ -586,9 +905,15 @@ def build_plan(vehicle: Vehicle, parked: Vehicle, escape: Escape, *, gap: float,
         obstacles.append(Rect(names.get(name, name), xs[0], xs[1], ys[0], ys[1]))
     obstacles = tuple(obstacles)
     info = []
+    per_leg: list[dict[str, float]] = []
     for move, leg in items:
         s = leg.sample(vehicle.wheelbase, count=2)
-        value, name = _leg_clearance(vehicle, leg, obstacles, clearance)
+        each = _leg_clearances(vehicle, leg, obstacles)
+        per_leg.append(dict(zip((r.name for r in obstacles), each)))
+        value, name = math.inf, ""
+        for rect, v in zip(obstacles, each):
+            if v < value:
+                value, name = v, rect.name
         start, end = leg.start_pose, leg.end_pose
         info.append({
             "move": move,
@@ -610,7 +935,7 @@ def build_plan(vehicle: Vehicle, parked: Vehicle, escape: Escape, *, gap: float,
     heading = abs((math.degrees(end.heading - target[2]) + 180.0) % 360.0 - 180.0)
     start_offset = frame((escape.car1_at, 0.0, 0.0))[0]
     return MultiMovePlan(vehicle, parked, True, "", escape.moves, route, tuple(m for m, _ in items), obstacles,
-                         clearance, tuple(info), lateral, heading, start_offset, route.length)
+                         clearance, tuple(info), lateral, heading, start_offset, route.length, tuple(per_leg))
 
 
 def smallest_gap(vehicle: Vehicle, moves: int, *, offset: float, clearance: float = 0.05, kerb: float | None = None,
@@ -736,7 +1061,9 @@ def _extend(cls, one, updates: dict[str, object], **extra: object):
 
 
 def _leg_min(vehicle: Vehicle, multi: MultiMovePlan, rect: Rect) -> float:
-    """Smallest clearance to one obstacle over every leg, m."""
+    """Smallest clearance to one obstacle over every leg, m (from the plan's per-leg figures when it has them)."""
+    if len(multi.leg_clearances) == len(multi.route.legs):
+        return min(each[rect.name] for each in multi.leg_clearances)
     return min(_leg_clearance(vehicle, leg, (rect,), multi.clearance)[0] for leg in multi.route.legs)
 
 
@@ -831,9 +1158,19 @@ def gap_table(vehicle: Vehicle, max_moves: int, *, clearance: float = 0.05, kerb
               parked: Vehicle | None = None, offset: float | None = None) -> tuple[list[dict[str, object]], float]:
     """Rows (``moves``, ``gap_min``, ``ratio_to_length``, ``driven_distance``) for 1..max_moves, and the one-move limit.
 
-    One move: the smallest gap_min of the fitted curves (the ``park`` answer); n moves: the smallest gap the
-    multi-move planner parks in with at most n moves (bisection to 1 mm), never above the row before.
+    n moves: the smallest gap that ``park`` (default moves) parks in with at most n moves, by bisection to
+    1 mm, never above the row before. One move: that is the full-lock escape's one move (arcs of R_min and a
+    straight), which reaches the one-move limit (:func:`ffplan.manoeuvres.one_move.one_move_gap`) to 1 µm for
+    the built-in vehicles, or the fitted curves' ``gap_min`` where that is smaller. See :func:`gaps_answer`
+    for the fitted curves' own one-move gap.
     """
+    rows, limit, _ = _gap_table(vehicle, max_moves, clearance=clearance, kerb=kerb, parked=parked, offset=offset)
+    return rows, limit
+
+
+def _gap_table(vehicle: Vehicle, max_moves: int, *, clearance: float, kerb: float | None, parked: Vehicle | None,
+               offset: float | None):
+    """:func:`gap_table`'s rows and limit, and the one-move ``park`` answer of the fitted curves (a ParkPlan)."""
     from ffplan.manoeuvres.one_move import one_move_gap
     from ffplan.manoeuvres.parking import plan_park
 
@@ -842,9 +1179,6 @@ def gap_table(vehicle: Vehicle, max_moves: int, *, clearance: float = 0.05, kerb
     one = plan_park(vehicle, 100.0, offset=offset, clearance=clearance, kerb=kerb, parked=parked)
     limit = float(one_move_gap(vehicle.wheelbase, vehicle.front_overhang, vehicle.rear_overhang, vehicle.width,
                                vehicle.max_steer, parked.width, clearance))
-    first = float(one.gap_min)
-    rows = [{"moves": 1, "gap_min": first, "ratio_to_length": first / vehicle.length,
-             "driven_distance": float(one.route.length)}]
     # one escape per gap tried, with the most moves: it tells every move count at once (an escape that
     # needs m moves is the answer for any cap n >= m, see plan_escape), so each evaluation narrows the
     # brackets of all the rows
@@ -859,6 +1193,30 @@ def gap_table(vehicle: Vehicle, max_moves: int, *, clearance: float = 0.05, kerb
 
     tol = 1e-3
     floor = vehicle.length + 2 * clearance
+    # one move: the smaller of the fitted curves' gap_min and the full-lock escape's one-move gap, which
+    # cannot beat the limit and for the usual vehicles reaches it (a probe 1 µm above it settles that)
+    paper = float(one.gap_min)
+    first = paper
+    first_driven = float(one.route.length) if one.route is not None else math.nan
+    top = paper if math.isfinite(paper) else limit + 1.0
+    probe = limit + 1e-6
+    if probe < top and needed(probe) <= 1:
+        first = probe
+    elif needed(top) <= 1 and top <= paper:
+        lo, hi = max(limit - tol, floor), top
+        if needed(lo) <= 1:
+            hi = lo
+        while hi - lo > tol:
+            mid = 0.5 * (lo + hi)
+            if needed(mid) <= 1:
+                hi = mid
+            else:
+                lo = mid
+        first = hi
+    if first < paper:
+        first_driven = escapes[first].driven
+    rows = [{"moves": 1, "gap_min": first, "ratio_to_length": first / vehicle.length,
+             "driven_distance": first_driven}]
     high = first
     step = None
     for n in range(2, max_moves + 1):
@@ -892,7 +1250,7 @@ def gap_table(vehicle: Vehicle, max_moves: int, *, clearance: float = 0.05, kerb
         rows.append({"moves": n, "gap_min": g, "ratio_to_length": g / vehicle.length,
                      "driven_distance": escape.driven if escape.feasible else float(one.route.length)})
         high = g
-    return rows, limit
+    return rows, limit, one
 
 
 def gaps_answer(vehicle: Vehicle, max_moves: int, *, clearance: float = 0.05, kerb: float | None = None,
@@ -902,14 +1260,17 @@ def gaps_answer(vehicle: Vehicle, max_moves: int, *, clearance: float = 0.05, ke
     Keys: ``vehicle``, ``clearance``, ``kerb``, ``max_moves``; ``moves``, ``gap_min`` (m), ``ratio_to_length``
     and ``driven_distance`` (m) of the smallest gap with at most ``max_moves`` moves (the last row);
     ``one_move_limit`` (m, any single reverse move), ``vehicle_length`` (m, the limit as the moves grow);
-    ``rows``: one object per move count 1..max_moves.
+    ``rows``: one object per move count 1..max_moves (row 1: the smallest one-move gap of ``park`` with its
+    default moves, full-lock arcs and a straight); ``paper_curve`` and ``paper_curve_gap_min`` (m): the fitted
+    curve (eq. 14, 16, 17) that parks in the shortest gap in one move, and that gap (``park --max-moves 1``).
     """
-    rows, limit = gap_table(vehicle, max_moves, clearance=clearance, kerb=kerb, parked=parked)
+    rows, limit, one = _gap_table(vehicle, max_moves, clearance=clearance, kerb=kerb, parked=parked, offset=None)
     last = rows[-1]
     return {"vehicle": vehicle.name, "clearance": clearance, "kerb": kerb, "max_moves": max_moves,
             "moves": last["moves"], "gap_min": last["gap_min"], "ratio_to_length": last["ratio_to_length"],
             "driven_distance": last["driven_distance"], "one_move_limit": limit, "vehicle_length": vehicle.length,
-            "rows": rows}
+            "rows": rows, "paper_curve": one.curve.name if one.curve is not None else None,
+            "paper_curve_gap_min": float(one.gap_min)}
 
 
 def plan_moveoff_moves(vehicle: Vehicle, *, space_ahead: float | None = None, space_behind: float | None = None,

@@ -158,6 +158,13 @@ def signed_distance_to_box(
     return np.where(penetration > 0.0, -penetration, np.minimum(d_q, d_b))
 
 
+#: Which of the four corners (along a leading axis) take the first of two values: the body's corners
+#: front_right, front_left, rear_left, rear_right take a = front, front, −rear, −rear and l = −half, half,
+#: half, −half; the box's corners (x0, y0), (x1, y0), (x1, y1), (x0, y1).
+_FIRST_TWO = np.array([True, True, False, False])
+_FIRST_LAST = np.array([True, False, False, True])
+
+
 def rect_box_signed_distance(
     x: ArrayLike, y: ArrayLike, cos: ArrayLike, sin: ArrayLike,
     front: ArrayLike, rear: ArrayLike, half: ArrayLike,
@@ -170,38 +177,33 @@ def rect_box_signed_distance(
     All arguments broadcast. Exact: when apart, the distance of two convex
     polygons is that of a vertex of one to the other (each a point-to-box
     distance in the box's own frame); when they overlap, minus the smallest
-    overlap over the four separating axes.
+    overlap over the four separating axes. The four corners of each polygon
+    are evaluated together along a leading axis (few numpy calls for few poses).
     """
-    x, y, c, s = (np.asarray(v, dtype=float) for v in (x, y, cos, sin))
-    front, rear, half = (np.asarray(v, dtype=float) for v in (front, rear, half))
-    x0, x1, y0, y1 = (np.asarray(v, dtype=float) for v in (x_min, x_max, y_min, y_max))
-    apart = None
-    body_x, body_y = [], []
-    for a, l in ((front, -half), (front, half), (-rear, half), (-rear, -half)):
-        px, py = x + a * c - l * s, y + a * s + l * c
-        body_x.append(px)
-        body_y.append(py)
-        dx = np.maximum(np.maximum(x0 - px, px - x1), 0.0)
-        dy = np.maximum(np.maximum(y0 - py, py - y1), 0.0)
-        d = np.hypot(dx, dy)
-        apart = d if apart is None else np.minimum(apart, d)
-    along_lo = along_hi = across_lo = across_hi = None
-    for bx, by in ((x0, y0), (x1, y0), (x1, y1), (x0, y1)):
-        a = (bx - x) * c + (by - y) * s  # the box corner in the body frame
-        l = -(bx - x) * s + (by - y) * c
-        da = np.maximum(np.maximum(-rear - a, a - front), 0.0)
-        dl = np.maximum(np.maximum(-half - l, l - half), 0.0)
-        apart = np.minimum(apart, np.hypot(da, dl))
-        along_lo = a if along_lo is None else np.minimum(along_lo, a)
-        along_hi = a if along_hi is None else np.maximum(along_hi, a)
-        across_lo = l if across_lo is None else np.minimum(across_lo, l)
-        across_hi = l if across_hi is None else np.maximum(across_hi, l)
-    bx_lo = np.minimum(np.minimum(body_x[0], body_x[1]), np.minimum(body_x[2], body_x[3]))
-    bx_hi = np.maximum(np.maximum(body_x[0], body_x[1]), np.maximum(body_x[2], body_x[3]))
-    by_lo = np.minimum(np.minimum(body_y[0], body_y[1]), np.minimum(body_y[2], body_y[3]))
-    by_hi = np.maximum(np.maximum(body_y[0], body_y[1]), np.maximum(body_y[2], body_y[3]))
+    args = [np.asarray(v, dtype=float) for v in (x, y, cos, sin, front, rear, half, x_min, x_max, y_min, y_max)]
+    shape = (4,) + (1,) * max(v.ndim for v in args)
+    first_two, first_last = _FIRST_TWO.reshape(shape), _FIRST_LAST.reshape(shape)
+    x, y, c, s, front, rear, half, x0, x1, y0, y1 = (v[None] for v in args)
+    # the body's corners in the scene, and their distances to the box
+    a = np.where(first_two, front, -rear)
+    l = np.where(first_last, -half, half)
+    px, py = x + a * c - l * s, y + a * s + l * c
+    dx = np.maximum(np.maximum(x0 - px, px - x1), 0.0)
+    dy = np.maximum(np.maximum(y0 - py, py - y1), 0.0)
+    apart = np.hypot(dx, dy).min(axis=0)
+    # the box's corners in the body frame, and their distances to the body
+    bx = np.where(first_last, x0, x1)
+    by = np.where(first_two, y0, y1)
+    along = (bx - x) * c + (by - y) * s
+    across = -(bx - x) * s + (by - y) * c
+    da = np.maximum(np.maximum(-rear - along, along - front), 0.0)
+    dl = np.maximum(np.maximum(-half - across, across - half), 0.0)
+    apart = np.minimum(apart, np.hypot(da, dl).min(axis=0))
+    front, rear, half, x0, x1, y0, y1 = (v[0] for v in (front, rear, half, x0, x1, y0, y1))
     overlap = np.minimum(
-        np.minimum(np.minimum(bx_hi - x0, x1 - bx_lo), np.minimum(by_hi - y0, y1 - by_lo)),
-        np.minimum(np.minimum(front - along_lo, along_hi + rear), np.minimum(half - across_lo, across_hi + half)),
+        np.minimum(np.minimum(px.max(axis=0) - x0, x1 - px.min(axis=0)),
+                   np.minimum(py.max(axis=0) - y0, y1 - py.min(axis=0))),
+        np.minimum(np.minimum(front - along.min(axis=0), along.max(axis=0) + rear),
+                   np.minimum(half - across.min(axis=0), across.max(axis=0) + half)),
     )
     return np.where(overlap > 0.0, -overlap, apart)

@@ -36,7 +36,8 @@ def golden_minimise(func, lo: FloatArray, hi: FloatArray, iterations: int) -> tu
         a = np.where(left, a, c)
         keep = np.where(left, c, d)  # the surviving interior point
         fkeep = np.where(left, fc, fd)
-        new = np.where(left, b - _GOLDEN * (b - a), a + _GOLDEN * (b - a))
+        step = _GOLDEN * (b - a)
+        new = np.where(left, b - step, a + step)
         fnew = func(new)
         c = np.where(left, new, keep)
         fc = np.where(left, fnew, fkeep)

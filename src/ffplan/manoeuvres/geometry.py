@@ -88,26 +88,25 @@ class _Shapes:
         self.single = CURVE_CODES[int(present[0])] if present.size == 1 else None
         self.present = [int(k) for k in present]
         self._curves = [CURVE_CODES[k] for k in self.present]
-        self._by_ndim: dict[int, tuple[FloatArray, list[NDArray[np.bool_]]]] = {}
+        self._by_ndim: dict[int, tuple[FloatArray, NDArray[np.int_] | None]] = {}
 
-    def _column(self, ndim: int) -> tuple[FloatArray, list[NDArray[np.bool_]]]:
-        """The ratio and each present curve's row mask, shaped (R, 1, ...) to broadcast against u of ``ndim``."""
+    def _column(self, ndim: int) -> tuple[FloatArray, NDArray[np.int_] | None]:
+        """The ratio and each row's position in ``present`` (None for one curve), shaped (R, 1, ...) to
+        broadcast against u of ``ndim``."""
         cached = self._by_ndim.get(ndim)
         if cached is None:
             shape = (-1,) + (1,) * (ndim - 1)
-            codes = self.codes.reshape(shape)
-            cached = (self.ratio.reshape(shape), [codes == k for k in self.present] if self.single is None else [])
+            which = None if self.single is not None else np.searchsorted(self.present, self.codes).reshape(shape)
+            cached = (self.ratio.reshape(shape), which)
             self._by_ndim[ndim] = cached
         return cached
 
     def _pick(self, method: str, u: FloatArray) -> FloatArray:
-        ratio, masks = self._column(u.ndim)
-        if self.single is not None:
+        ratio, which = self._column(u.ndim)
+        if which is None:
             return getattr(self.single, method)(u, ratio)
-        out = np.zeros(np.broadcast_shapes(u.shape, masks[0].shape))
-        for mask, curve in zip(masks, self._curves):
-            out = np.where(mask, getattr(curve, method)(u, ratio), out)
-        return out
+        # every present curve over all of u, each row taking its own curve's value
+        return np.choose(which, [getattr(curve, method)(u, ratio) for curve in self._curves])
 
     def g(self, u: FloatArray) -> FloatArray:
         return self._pick("g", u)
@@ -123,6 +122,31 @@ SAMPLES = 32
 ITERATIONS = 30
 #: Below this many rows a vectorised step costs its numpy call overhead, not its arithmetic.
 _FEW_ROWS = 64
+#: The corners (of front_right, front_left, rear_left, rear_right) that car 1's two candidate edges start
+#: from, each against the car's two corners (the front edge from FR, the kerb-side edge from RR), and car 2's
+#: (the rear edge from RR, the road-side edge from RL); see :meth:`TransferGeometry._profiles`.
+_CAR1_EDGES = np.array([0, 0, 3, 3])
+_CAR2_EDGES = np.array([3, 3, 2, 2])
+
+
+@dataclass(frozen=True)
+class _Frame:
+    """Per-row constants of :meth:`TransferGeometry._profiles`, shaped (4, R, 1, ...) or (1, R, 1, ...).
+
+    ``a``, ``b``: corner k is at (x + a_k·cos + b_k·sin, y + a_k·sin − b_k·cos), a = (−F, −F, B, B),
+    b = (−h, h, h, −h) (F = L + TF, B = TB, h = W/2). ``ya``, ``yb``: the parked strip's edges; ``yq``:
+    (ya, yb, ya, yb), the car corner each edge slot is tested against; ``length``: the edge in that slot
+    (2h, 2h, F + B, F + B); ``pairs``: True in the first two slots; ``col``: rows as (R, 1, ...).
+    """
+
+    col: tuple
+    a: FloatArray
+    b: FloatArray
+    ya: FloatArray
+    yb: FloatArray
+    yq: FloatArray
+    length: FloatArray
+    pairs: NDArray[np.bool_]
 
 
 def _vertex_reach(vx: FloatArray, vy: FloatArray, ya: FloatArray, yb: FloatArray, c: FloatArray, side: float) -> FloatArray:
@@ -202,6 +226,8 @@ class TransferGeometry:
         self.curve = _Shapes(self.codes, self.Y / self.X)
         self.strip_low = self.Y + 0.5 * self.W - self.Wp  # y of the parked cars' road-side edge
         self.strip_high = self.Y + 0.5 * self.W  # y of the parked line (kerb-side edge)
+        self._frames: dict[int, _Frame] = {}
+        self._pose_columns: dict[int, tuple[FloatArray, FloatArray, FloatArray]] = {}
 
     @property
     def rows(self) -> int:
@@ -212,11 +238,19 @@ class TransferGeometry:
 
         θ = atan f' lies in [0, π/2) for every transfer here (Y > 0, f monotone).
         """
-        col = (slice(None),) + (None,) * (u.ndim - 1)
-        X, Y = self.X[col], self.Y[col]
-        slope = Y / X * self.curve.g1(u)
+        X, Y, ratio = self._columns(u.ndim)
+        slope = ratio * self.curve.g1(u)
         cos = 1.0 / np.sqrt(1.0 + slope * slope)
         return X * u, Y * self.curve.g(u), cos, slope * cos
+
+    def _columns(self, ndim: int) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """X, Y and Y/X shaped (R, 1, ...) to broadcast against u of ``ndim`` (kept)."""
+        cached = self._pose_columns.get(ndim)
+        if cached is None:
+            col = (slice(None),) + (None,) * (ndim - 1)
+            X, Y = self.X[col], self.Y[col]
+            cached = self._pose_columns[ndim] = (X, Y, Y / X)
+        return cached
 
     def corners(self, u: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Body corners at path parameters u, shape (R, k) → x, y of shape (R, k, 4).
@@ -256,34 +290,70 @@ class TransferGeometry:
         in this pose (only the body's −x-facing features can be touched first:
         the front edge, the kerb-side edge and their three vertices; θ ∈ [0, π/2)).
         car2: the same for the front edge of car 2 from +x (rear edge, road-side edge).
+
+        The candidates — a vertex against the car's rounded end (:func:`_vertex_reach`), an edge
+        tangent to the disc around one of the car's corners (:func:`_edge_reach`) — are evaluated
+        together along a leading axis: the same arithmetic, in few numpy calls.
         """
-        col = (slice(None),) + (None,) * (u.ndim - 1)
         x, y, cos, sin = self.pose(u)
-        F, B, h = (self.L + self.TF)[col], self.TB[col], 0.5 * self.W[col]
-        ya, yb, c = self.strip_low[col], self.strip_high[col], clearance[col]
-        corners = self.vertices(u)
-        (fr_x, fr_y), (fl_x, fl_y) = corners["front_right"], corners["front_left"]
-        (rl_x, rl_y), (rr_x, rr_y) = corners["rear_left"], corners["rear_right"]
+        frame = self._frame(u.ndim)
+        # the corners front_right, front_left, rear_left, rear_right: (x + a·cos + b·sin, y + a·sin − b·cos)
+        vx = x + frame.a * cos + frame.b * sin
+        vy = y + frame.a * sin - frame.b * cos
         car1 = car2 = None
+        if which[0] or which[1]:
+            c = clearance[frame.col]
+            delta = np.maximum(np.maximum(frame.ya - vy, vy - frame.yb), 0.0)
+            touch = delta <= c
+            root = np.sqrt(np.maximum(c * c - delta * delta, 0.0))
+            neg_cos, neg_sin = -cos, -sin
+            # the edges' directions (one edge in the first two slots, the other in the last two)
+            ex, ey = np.where(frame.pairs, sin, neg_cos), np.where(frame.pairs, neg_cos, neg_sin)
         if which[0]:
-            car1 = np.minimum(
-                np.minimum(_vertex_reach(fr_x, fr_y, ya, yb, c, -1.0), _vertex_reach(fl_x, fl_y, ya, yb, c, -1.0)),
-                _vertex_reach(rr_x, rr_y, ya, yb, c, -1.0),
-            )
-            for yq in (ya, yb):
-                # front edge: from FR along +l, normal (−cos, −sin); kerb-side edge: from RR along +a, normal (−sin, cos)
-                car1 = np.minimum(car1, _edge_reach(fr_x, fr_y, -cos, -sin, sin, -cos, 0.0, 2.0 * h, yq, c, -1.0))
-                car1 = np.minimum(car1, _edge_reach(rr_x, rr_y, -sin, cos, -cos, -sin, 0.0, F + B, yq, c, -1.0))
+            # vertices FR, FL, RR against car 1's rounded rear end; the front edge (from FR, normal −cos, −sin)
+            # and the kerb-side edge (from RR, normal −sin, cos) against the discs around its corners
+            vertex = np.where(touch, vx - root, _INF)
+            vertex = np.minimum(np.minimum(vertex[0], vertex[1]), vertex[3])
+            px, py = vx[_CAR1_EDGES], vy[_CAR1_EDGES]
+            nx, ny = np.where(frame.pairs, neg_cos, neg_sin), np.where(frame.pairs, neg_sin, cos)
+            usable = -nx > 1e-12
+            safe = np.where(usable, nx, 1.0)
+            at = px + (c - (frame.yq - py) * ny) / safe
+            t = (at - c * nx - px) * ex + (frame.yq - c * ny - py) * ey
+            ok = usable & (t >= 0.0) & (t <= frame.length)
+            car1 = np.minimum(vertex, np.where(ok, at, _INF).min(axis=0))
         if which[1]:
-            car2 = np.maximum(
-                np.maximum(_vertex_reach(rl_x, rl_y, ya, yb, c, 1.0), _vertex_reach(rr_x, rr_y, ya, yb, c, 1.0)),
-                _vertex_reach(fl_x, fl_y, ya, yb, c, 1.0),
-            )
-            for yq in (ya, yb):
-                # rear edge: from RR along +l, normal (cos, sin); road-side edge: from RL along +a, normal (sin, −cos)
-                car2 = np.maximum(car2, _edge_reach(rr_x, rr_y, cos, sin, sin, -cos, 0.0, 2.0 * h, yq, c, 1.0))
-                car2 = np.maximum(car2, _edge_reach(rl_x, rl_y, sin, -cos, -cos, -sin, 0.0, F + B, yq, c, 1.0))
-        return car1, car2, rr_y, fl_y
+            # vertices RL, RR, FL against car 2's rounded front end; the rear edge (from RR, normal cos, sin)
+            # and the road-side edge (from RL, normal sin, −cos)
+            vertex = np.where(touch, vx + root, -_INF)
+            vertex = np.maximum(np.maximum(vertex[2], vertex[3]), vertex[1])
+            px, py = vx[_CAR2_EDGES], vy[_CAR2_EDGES]
+            nx, ny = np.where(frame.pairs, cos, sin), np.where(frame.pairs, sin, neg_cos)
+            usable = nx > 1e-12
+            safe = np.where(usable, nx, -1.0)
+            at = px + (c - (frame.yq - py) * ny) / safe
+            t = (at - c * nx - px) * ex + (frame.yq - c * ny - py) * ey
+            ok = usable & (t >= 0.0) & (t <= frame.length)
+            car2 = np.maximum(vertex, np.where(ok, at, -_INF).max(axis=0))
+        return car1, car2, vy[3], vy[1]
+
+    def _frame(self, ndim: int) -> "_Frame":
+        """The per-row constants of :meth:`_profiles`, shaped to broadcast against u of ``ndim`` (kept)."""
+        frame = self._frames.get(ndim)
+        if frame is None:
+            F, B, h = self.L + self.TF, self.TB, 0.5 * self.W
+            col = (slice(None),) + (None,) * (ndim - 1)
+            four = (None,) + col  # (1, R, 1, ...)
+
+            def stacked(*values: FloatArray) -> FloatArray:
+                return np.stack(values)[(slice(None),) + col]
+
+            ya, yb = self.strip_low, self.strip_high
+            frame = self._frames[ndim] = _Frame(
+                col=col, a=stacked(-F, -F, B, B), b=stacked(-h, h, h, -h), ya=ya[four], yb=yb[four],
+                yq=stacked(ya, yb, ya, yb), length=stacked(2.0 * h, 2.0 * h, F + B, F + B),
+                pairs=np.array([True, True, False, False]).reshape((4,) + (1,) * ndim))
+        return frame
 
     def start_offset_max(self, clearance: ArrayLike = 0.0, *, samples: int = SAMPLES,
                          iterations: int = ITERATIONS) -> tuple[FloatArray, FloatArray]:

@@ -28,6 +28,11 @@ CORNER_TOLERANCE = 1e-3
 _GROUP_ROWS = 64
 #: A longer X is searched for up to this multiple of the shortest allowed one.
 _LONGEST = 2.0
+#: Up to this many rows (one answer and its curves), :func:`limits_arrays` keeps its answers for the
+#: last _CACHE_SIZE distinct inputs.
+_CACHED_ROWS = 32
+_CACHE_SIZE = 256
+_CACHE: dict[tuple, dict[str, FloatArray]] = {}
 
 
 def one_move_limit(vehicle: Vehicle, parked_width: ArrayLike | None = None, clearance: ArrayLike = 0.0) -> FloatArray:
@@ -86,6 +91,27 @@ def limits_arrays(
     shape = np.broadcast_shapes(curve_rows, *(v.shape for v in values))
     L, TF, TB, W, phi, Wp, Y, c, kerb, length = (np.array(np.broadcast_to(v, shape)) for v in values)
     codes = curve_codes(curve, shape[0])
+    if shape[0] > _CACHED_ROWS:
+        return _limits_rows(codes, L, TF, TB, W, phi, Wp, Y, c, kerb, length, contact)
+    # a few rows (one answer): the limits do not depend on the gap, so a script asking about many gaps for
+    # one vehicle computes them once; the key is every input bit and the curve objects themselves
+    key = (tuple(CURVE_CODES[int(k)] for k in codes), contact,
+           *(a.tobytes() for a in (L, TF, TB, W, phi, Wp, Y, c, kerb, length)))
+    found = _CACHE.get(key)
+    if found is None:
+        found = _limits_rows(codes, L, TF, TB, W, phi, Wp, Y, c, kerb, length, contact)
+        if len(_CACHE) >= _CACHE_SIZE:
+            try:
+                _CACHE.pop(next(iter(_CACHE)), None)  # the oldest entry
+            except (RuntimeError, StopIteration):  # another thread changed it meanwhile: it stays bounded anyway
+                pass
+        _CACHE[key] = found
+    return {k: v.copy() for k, v in found.items()}  # callers may write into theirs
+
+
+def _limits_rows(codes, L, TF, TB, W, phi, Wp, Y, c, kerb, length, contact: bool) -> dict[str, FloatArray]:
+    """:func:`limits_arrays` on rows already broadcast to one shape (R,), curve codes given."""
+    shape = L.shape
     present = distinct(codes)
     if present.size > 1 and shape[0] > _GROUP_ROWS:
         # many rows of several curves: one pass per curve is cheaper than evaluating every curve everywhere

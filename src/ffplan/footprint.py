@@ -163,6 +163,9 @@ def signed_distance_to_box(
 #: half, −half; the box's corners (x0, y0), (x1, y0), (x1, y1), (x0, y1).
 _FIRST_TWO = np.array([True, True, False, False])
 _FIRST_LAST = np.array([True, False, False, True])
+#: Up to this many poses the corners are evaluated together (few numpy calls); beyond, one at a time (fewer
+#: operations on large arrays). Both give the same bits.
+_FUSED_POSES = 512
 
 
 def rect_box_signed_distance(
@@ -181,6 +184,8 @@ def rect_box_signed_distance(
     are evaluated together along a leading axis (few numpy calls for few poses).
     """
     args = [np.asarray(v, dtype=float) for v in (x, y, cos, sin, front, rear, half, x_min, x_max, y_min, y_max)]
+    if max(v.size for v in args) > _FUSED_POSES:
+        return _rect_box_by_corner(*args)
     shape = (4,) + (1,) * max(v.ndim for v in args)
     first_two, first_last = _FIRST_TWO.reshape(shape), _FIRST_LAST.reshape(shape)
     x, y, c, s, front, rear, half, x0, x1, y0, y1 = (v[None] for v in args)
@@ -205,5 +210,46 @@ def rect_box_signed_distance(
                    np.minimum(py.max(axis=0) - y0, y1 - py.min(axis=0))),
         np.minimum(np.minimum(front - along.min(axis=0), along.max(axis=0) + rear),
                    np.minimum(half - across.min(axis=0), across.max(axis=0) + half)),
+    )
+    return np.where(overlap > 0.0, -overlap, apart)
+
+
+def _rect_box_by_corner(
+    x: ArrayLike, y: ArrayLike, cos: ArrayLike, sin: ArrayLike,
+    front: ArrayLike, rear: ArrayLike, half: ArrayLike,
+    x_min: ArrayLike, x_max: ArrayLike, y_min: ArrayLike, y_max: ArrayLike,
+) -> FloatArray:
+    """:func:`rect_box_signed_distance` one corner at a time: fewer operations, for many poses (the same bits)."""
+    x, y, c, s = (np.asarray(v, dtype=float) for v in (x, y, cos, sin))
+    front, rear, half = (np.asarray(v, dtype=float) for v in (front, rear, half))
+    x0, x1, y0, y1 = (np.asarray(v, dtype=float) for v in (x_min, x_max, y_min, y_max))
+    apart = None
+    body_x, body_y = [], []
+    for a, l in ((front, -half), (front, half), (-rear, half), (-rear, -half)):
+        px, py = x + a * c - l * s, y + a * s + l * c
+        body_x.append(px)
+        body_y.append(py)
+        dx = np.maximum(np.maximum(x0 - px, px - x1), 0.0)
+        dy = np.maximum(np.maximum(y0 - py, py - y1), 0.0)
+        d = np.hypot(dx, dy)
+        apart = d if apart is None else np.minimum(apart, d)
+    along_lo = along_hi = across_lo = across_hi = None
+    for bx, by in ((x0, y0), (x1, y0), (x1, y1), (x0, y1)):
+        a = (bx - x) * c + (by - y) * s  # the box corner in the body frame
+        l = -(bx - x) * s + (by - y) * c
+        da = np.maximum(np.maximum(-rear - a, a - front), 0.0)
+        dl = np.maximum(np.maximum(-half - l, l - half), 0.0)
+        apart = np.minimum(apart, np.hypot(da, dl))
+        along_lo = a if along_lo is None else np.minimum(along_lo, a)
+        along_hi = a if along_hi is None else np.maximum(along_hi, a)
+        across_lo = l if across_lo is None else np.minimum(across_lo, l)
+        across_hi = l if across_hi is None else np.maximum(across_hi, l)
+    bx_lo = np.minimum(np.minimum(body_x[0], body_x[1]), np.minimum(body_x[2], body_x[3]))
+    bx_hi = np.maximum(np.maximum(body_x[0], body_x[1]), np.maximum(body_x[2], body_x[3]))
+    by_lo = np.minimum(np.minimum(body_y[0], body_y[1]), np.minimum(body_y[2], body_y[3]))
+    by_hi = np.maximum(np.maximum(body_y[0], body_y[1]), np.maximum(body_y[2], body_y[3]))
+    overlap = np.minimum(
+        np.minimum(np.minimum(bx_hi - x0, x1 - bx_lo), np.minimum(by_hi - y0, y1 - by_lo)),
+        np.minimum(np.minimum(front - along_lo, along_hi + rear), np.minimum(half - across_lo, across_hi + half)),
     )
     return np.where(overlap > 0.0, -overlap, apart)

@@ -122,6 +122,9 @@ SAMPLES = 32
 ITERATIONS = 30
 #: Below this many rows a vectorised step costs its numpy call overhead, not its arithmetic.
 _FEW_ROWS = 64
+#: Up to this many poses, the contact candidates are evaluated together (few numpy calls); beyond, one at a
+#: time (fewer operations on large arrays). Both give the same bits.
+_FUSED_POSES = 512
 #: The corners (of front_right, front_left, rear_left, rear_right) that car 1's two candidate edges start
 #: from, each against the car's two corners (the front edge from FR, the kerb-side edge from RR), and car 2's
 #: (the rear edge from RR, the road-side edge from RL); see :meth:`TransferGeometry._profiles`.
@@ -295,6 +298,8 @@ class TransferGeometry:
         tangent to the disc around one of the car's corners (:func:`_edge_reach`) — are evaluated
         together along a leading axis: the same arithmetic, in few numpy calls.
         """
+        if self.rows * (u.size // max(u.shape[0], 1)) > _FUSED_POSES:
+            return self._profiles_by_candidate(u, clearance, which)
         x, y, cos, sin = self.pose(u)
         frame = self._frame(u.ndim)
         # the corners front_right, front_left, rear_left, rear_right: (x + a·cos + b·sin, y + a·sin − b·cos)
@@ -336,6 +341,36 @@ class TransferGeometry:
             ok = usable & (t >= 0.0) & (t <= frame.length)
             car2 = np.maximum(vertex, np.where(ok, at, -_INF).max(axis=0))
         return car1, car2, vy[3], vy[1]
+
+    def _profiles_by_candidate(self, u: FloatArray, clearance: FloatArray, which: tuple[bool, bool] = (True, True)):
+        """:meth:`_profiles` one candidate at a time: fewer operations, for many poses (the same bits)."""
+        col = (slice(None),) + (None,) * (u.ndim - 1)
+        x, y, cos, sin = self.pose(u)
+        F, B, h = (self.L + self.TF)[col], self.TB[col], 0.5 * self.W[col]
+        ya, yb, c = self.strip_low[col], self.strip_high[col], clearance[col]
+        corners = self.vertices(u)
+        (fr_x, fr_y), (fl_x, fl_y) = corners["front_right"], corners["front_left"]
+        (rl_x, rl_y), (rr_x, rr_y) = corners["rear_left"], corners["rear_right"]
+        car1 = car2 = None
+        if which[0]:
+            car1 = np.minimum(
+                np.minimum(_vertex_reach(fr_x, fr_y, ya, yb, c, -1.0), _vertex_reach(fl_x, fl_y, ya, yb, c, -1.0)),
+                _vertex_reach(rr_x, rr_y, ya, yb, c, -1.0),
+            )
+            for yq in (ya, yb):
+                # front edge: from FR along +l, normal (−cos, −sin); kerb-side edge: from RR along +a, normal (−sin, cos)
+                car1 = np.minimum(car1, _edge_reach(fr_x, fr_y, -cos, -sin, sin, -cos, 0.0, 2.0 * h, yq, c, -1.0))
+                car1 = np.minimum(car1, _edge_reach(rr_x, rr_y, -sin, cos, -cos, -sin, 0.0, F + B, yq, c, -1.0))
+        if which[1]:
+            car2 = np.maximum(
+                np.maximum(_vertex_reach(rl_x, rl_y, ya, yb, c, 1.0), _vertex_reach(rr_x, rr_y, ya, yb, c, 1.0)),
+                _vertex_reach(fl_x, fl_y, ya, yb, c, 1.0),
+            )
+            for yq in (ya, yb):
+                # rear edge: from RR along +l, normal (cos, sin); road-side edge: from RL along +a, normal (sin, −cos)
+                car2 = np.maximum(car2, _edge_reach(rr_x, rr_y, cos, sin, sin, -cos, 0.0, 2.0 * h, yq, c, 1.0))
+                car2 = np.maximum(car2, _edge_reach(rl_x, rl_y, sin, -cos, -cos, -sin, 0.0, F + B, yq, c, 1.0))
+        return car1, car2, rr_y, fl_y
 
     def _frame(self, ndim: int) -> "_Frame":
         """The per-row constants of :meth:`_profiles`, shaped to broadcast against u of ``ndim`` (kept)."""

@@ -60,6 +60,7 @@ continuous (unwrapped) and starting in (−180°, 180°].
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -526,13 +527,29 @@ def _times(s: FloatArray, v: FloatArray) -> FloatArray:
 
 @dataclass
 class _Drive:
-    """The speed profile of one segment."""
+    """The speed profile of one segment.
+
+    ``slowed`` and ``time_added`` compare it with the profile free of the steering-rate limit, computed
+    only when asked (the refinement passes of :func:`_sampled_drives` need ``t`` alone).
+    """
 
     v: FloatArray
     t: FloatArray
     rate_cap: FloatArray
-    slowed: bool
-    time_added: float
+    free: tuple[FloatArray, float, float | None, float, float]  # s, speed, accel, v_begin, v_end
+
+    @functools.cached_property
+    def _v_free(self) -> FloatArray:
+        s, speed, accel, v_begin, v_end = self.free
+        return _profile(s, np.full(s.size, speed), accel, v_begin, v_end)
+
+    @functools.cached_property
+    def slowed(self) -> bool:
+        return bool(np.any(self.v < self._v_free * (1.0 - _SLOW_TOL) - 1e-12))
+
+    @functools.cached_property
+    def time_added(self) -> float:
+        return float(self.t[-1] - _times(self.free[0], self._v_free)[-1])
 
 
 def _drive(seg: _Segment, speed: float, accel: float | None, steer_rate: float | None,
@@ -545,10 +562,7 @@ def _drive(seg: _Segment, speed: float, accel: float | None, steer_rate: float |
             rate_cap = steer_rate / np.abs(seg.dsteer_ds)
         rate_cap = np.where(np.isnan(rate_cap), _CREEP, np.maximum(rate_cap, _CREEP))
     v = _profile(seg.s, np.minimum(cruise, rate_cap), accel, v_begin, v_end)
-    v_free = _profile(seg.s, cruise, accel, v_begin, v_end)
-    t = _times(seg.s, v)
-    slowed = bool(np.any(v < v_free * (1.0 - _SLOW_TOL) - 1e-12))
-    return _Drive(v, t, rate_cap, slowed, float(t[-1] - _times(seg.s, v_free)[-1]))
+    return _Drive(v, _times(seg.s, v), rate_cap, (seg.s, speed, accel, v_begin, v_end))
 
 
 # --------------------------------------------------------------------------- planning

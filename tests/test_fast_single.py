@@ -118,3 +118,14 @@ def test_the_kept_limits_stay_bounded():
                                     rear_overhang=car.rear_overhang, width=car.width, max_steer=car.max_steer,
                                     parked_width=car.width, offset=1.8 + 0.001 * k, clearance=0.05)
     assert len(limits_module._CACHE) == limits_module._CACHE_SIZE
+
+
+def test_gentle_quintic_transfers_take_the_newton_route_with_the_bisections_bits():
+    """Y·tan φ / L well below the table's old end (a lane change at speed: k1 near u0 = (3 − √3)/6)."""
+    from ffplan.curves.paper import QUINTIC
+
+    t = np.concatenate([np.geomspace(1e-7, 0.03, 3000), [0.0112]])  # 0.0112: the car at 25 m/s, 3.5 m
+    newton = QUINTIC._k1_by_newton(t)
+    vouched = ~np.isnan(newton)
+    assert vouched.mean() > 0.9 and vouched[-1]
+    assert np.array_equal(_bits(newton[vouched]), _bits(QUINTIC._k1_by_bisection(t[vouched])))

@@ -161,9 +161,12 @@ _RIDGE_TABLE: list[tuple[FloatArray, FloatArray, FloatArray]] = []
 
 
 def _quintic_ridge_table(quintic: "Quintic") -> tuple[FloatArray, FloatArray, FloatArray]:
-    """k1 on a geometric grid over (u0/1024, u0), shape (1024,); Y·κmax there (decreasing); dk1/d(Y·κmax), shape (1023,)."""
+    """k1 on a geometric grid over (u0/1024, u0), then approaching u0 geometrically to within 1e-9 of the last
+    step (long, gentle transfers: a lane change at speed), shape (1204,); Y·κmax there (decreasing);
+    dk1/d(Y·κmax), shape (1203,)."""
     if not _RIDGE_TABLE:
         k = np.geomspace(_QUINTIC_U0 / 1024.0, _QUINTIC_U0, 1025)[:-1]
+        k = np.concatenate([k, _QUINTIC_U0 - (_QUINTIC_U0 - k[-1]) * np.geomspace(1.0, 1e-9, 181)[1:]])
         h = quintic._scaled_peak_on_ridge(k)
         _RIDGE_TABLE.append((k, h, np.diff(k) / np.diff(h)))
     return _RIDGE_TABLE[0]

@@ -366,6 +366,7 @@ def _rsplan_path():
 def speed(args: argparse.Namespace) -> None:
     """Issue 12: one answer in-process, a park row, the quintic's X_min, batch streaming, against rsplan."""
     import csv
+    import importlib
     import io
     import random
 
@@ -398,6 +399,17 @@ def speed(args: argparse.Namespace) -> None:
         plan_trajectory = None
 
     line("one park (car, gap 6.2, curve auto), no trajectory", _median_call(lambda: parking.plan_park(car, 6.2), 10, repeat), 15)
+    # the limits of a case do not depend on the gap and are kept between calls (parking/limits.py): a new gap
+    # at every call, and a first call (nothing kept), show what the repeated call above does not
+    kept = getattr(importlib.import_module("ffplan.manoeuvres.parking.limits"), "_CACHE", {})
+    gaps_seen = iter(np.linspace(5.5, 9.0, 100_000))
+    line("one park, a new gap at every call (limits kept)",
+         _median_call(lambda: parking.plan_park(car, float(next(gaps_seen))), 10, repeat), 15)
+
+    def first_call():
+        kept.clear()
+        return parking.plan_park(car, 6.2)
+    line("one park, first call (nothing kept)", _median_call(first_call, 10, repeat), 15)
     if plan_trajectory is not None:
         def park_traj():
             plan = parking.plan_park(car, 6.2)
@@ -405,6 +417,11 @@ def speed(args: argparse.Namespace) -> None:
         line("one park with its trajectory", _median_call(park_traj, 5, repeat), 25)
     line("one moveoff (car, space ahead 1.8), no trajectory",
          _median_call(lambda: parking.plan_moveoff(car, space_ahead=1.8, curve="auto"), 10, repeat), 15)
+
+    def first_moveoff():
+        kept.clear()
+        return parking.plan_moveoff(car, space_ahead=1.8, curve="auto")
+    line("one moveoff, first call (nothing kept)", _median_call(first_moveoff, 10, repeat), 15)
     try:
         from ffplan.manoeuvres.lanechange import plan_lanechange
         line("one lane change (car, 25 m/s)", _median_call(lambda: plan_lanechange(car, speed=25.0), 10, repeat), 15)

@@ -38,6 +38,7 @@ __all__ = [
     "signed_distance",
     "signed_distance_to_box",
     "rect_box_signed_distance",
+    "BodyBoxDistance",
     "point_rect_distance",
     "minimize_along",
 ]
@@ -180,38 +181,68 @@ def rect_box_signed_distance(
     All arguments broadcast. Exact: when apart, the distance of two convex
     polygons is that of a vertex of one to the other (each a point-to-box
     distance in the box's own frame); when they overlap, minus the smallest
-    overlap over the four separating axes. The four corners of each polygon
-    are evaluated together along a leading axis (few numpy calls for few poses).
+    overlap over the four separating axes. See :class:`BodyBoxDistance` to
+    evaluate one body and box at many poses in turn.
     """
-    args = [np.asarray(v, dtype=float) for v in (x, y, cos, sin, front, rear, half, x_min, x_max, y_min, y_max)]
-    if max(v.size for v in args) > _FUSED_POSES:
-        return _rect_box_by_corner(*args)
-    shape = (4,) + (1,) * max(v.ndim for v in args)
-    first_two, first_last = _FIRST_TWO.reshape(shape), _FIRST_LAST.reshape(shape)
-    x, y, c, s, front, rear, half, x0, x1, y0, y1 = (v[None] for v in args)
-    # the body's corners in the scene, and their distances to the box
-    a = np.where(first_two, front, -rear)
-    l = np.where(first_last, -half, half)
-    px, py = x + a * c - l * s, y + a * s + l * c
-    dx = np.maximum(np.maximum(x0 - px, px - x1), 0.0)
-    dy = np.maximum(np.maximum(y0 - py, py - y1), 0.0)
-    apart = np.hypot(dx, dy).min(axis=0)
-    # the box's corners in the body frame, and their distances to the body
-    bx = np.where(first_last, x0, x1)
-    by = np.where(first_two, y0, y1)
-    along = (bx - x) * c + (by - y) * s
-    across = -(bx - x) * s + (by - y) * c
-    da = np.maximum(np.maximum(-rear - along, along - front), 0.0)
-    dl = np.maximum(np.maximum(-half - across, across - half), 0.0)
-    apart = np.minimum(apart, np.hypot(da, dl).min(axis=0))
-    front, rear, half, x0, x1, y0, y1 = (v[0] for v in (front, rear, half, x0, x1, y0, y1))
-    overlap = np.minimum(
-        np.minimum(np.minimum(px.max(axis=0) - x0, x1 - px.min(axis=0)),
-                   np.minimum(py.max(axis=0) - y0, y1 - py.min(axis=0))),
-        np.minimum(np.minimum(front - along.min(axis=0), along.max(axis=0) + rear),
-                   np.minimum(half - across.min(axis=0), across.max(axis=0) + half)),
-    )
-    return np.where(overlap > 0.0, -overlap, apart)
+    poses = [np.asarray(v, dtype=float) for v in (x, y, cos, sin)]
+    return BodyBoxDistance(front, rear, half, x_min, x_max, y_min, y_max, ndim=max(v.ndim for v in poses))(*poses)
+
+
+class BodyBoxDistance:
+    """:func:`rect_box_signed_distance` of one body and box (m; arrays broadcast), prepared for many calls.
+
+    ``ndim``: the most dimensions the poses passed will have. Calling it with
+    poses (x, y, cos, sin) gives the signed distance, shape of everything
+    broadcast. For few poses the four corners of each polygon are evaluated
+    together along a leading axis (few numpy calls); for many, one corner at a
+    time (fewer operations); both give the same bits.
+    """
+
+    def __init__(self, front: ArrayLike, rear: ArrayLike, half: ArrayLike, x_min: ArrayLike, x_max: ArrayLike,
+                 y_min: ArrayLike, y_max: ArrayLike, *, ndim: int) -> None:
+        self.given = [np.asarray(v, dtype=float) for v in (front, rear, half, x_min, x_max, y_min, y_max)]
+        self.ndim = max(ndim, *(v.ndim for v in self.given))
+        self.size = max(v.size for v in self.given)
+        shape = (4,) + (1,) * self.ndim
+        first_two, first_last = _FIRST_TWO.reshape(shape), _FIRST_LAST.reshape(shape)
+        front, rear, half, x0, x1, y0, y1 = (self._lead(v) for v in self.given)
+        # the body's corners in the body frame, the box's in the scene, along the leading axis
+        self.a = np.where(first_two, front, -rear)
+        self.l = np.where(first_last, -half, half)
+        self.bx = np.where(first_last, x0, x1)
+        self.by = np.where(first_two, y0, y1)
+        self.lead = (front, -rear, half, -half, x0, x1, y0, y1)
+
+    def _lead(self, v: FloatArray) -> FloatArray:
+        """``v`` with a leading axis of one (and as many more as it needs to broadcast from the right)."""
+        return v[(None,) * (self.ndim + 1 - v.ndim)]
+
+    def __call__(self, x: ArrayLike, y: ArrayLike, cos: ArrayLike, sin: ArrayLike) -> FloatArray:
+        poses = [np.asarray(v, dtype=float) for v in (x, y, cos, sin)]
+        if max(self.size, *(v.size for v in poses)) > _FUSED_POSES:
+            return _rect_box_by_corner(*poses, *self.given)
+        x, y, c, s = (self._lead(v) for v in poses)
+        front, neg_rear, half, neg_half, x0, x1, y0, y1 = self.lead
+        a, l = self.a, self.l
+        # the body's corners in the scene, and their distances to the box
+        px, py = x + a * c - l * s, y + a * s + l * c
+        dx = np.maximum(np.maximum(x0 - px, px - x1), 0.0)
+        dy = np.maximum(np.maximum(y0 - py, py - y1), 0.0)
+        apart = np.hypot(dx, dy).min(axis=0)
+        # the box's corners in the body frame, and their distances to the body
+        along = (self.bx - x) * c + (self.by - y) * s
+        across = -(self.bx - x) * s + (self.by - y) * c
+        da = np.maximum(np.maximum(neg_rear - along, along - front), 0.0)
+        dl = np.maximum(np.maximum(neg_half - across, across - half), 0.0)
+        apart = np.minimum(apart, np.hypot(da, dl).min(axis=0))
+        front, neg_rear, half, x0, x1, y0, y1 = (v[0] for v in (front, neg_rear, half, x0, x1, y0, y1))
+        overlap = np.minimum(
+            np.minimum(np.minimum(px.max(axis=0) - x0, x1 - px.min(axis=0)),
+                       np.minimum(py.max(axis=0) - y0, y1 - py.min(axis=0))),
+            np.minimum(np.minimum(front - along.min(axis=0), along.max(axis=0) - neg_rear),
+                       np.minimum(half - across.min(axis=0), across.max(axis=0) + half)),
+        )
+        return np.where(overlap > 0.0, -overlap, apart)
 
 
 def _rect_box_by_corner(

@@ -8,7 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ffplan.curves import CURVES
-from ffplan.footprint import rect_box_signed_distance
+from ffplan.footprint import BodyBoxDistance, rect_box_signed_distance
 from ffplan.manoeuvres.geometry import CURVE_CODES, TransferGeometry, distinct, run_starts
 from ffplan.manoeuvres.parking.limits import (
     _GROUP_ROWS,
@@ -76,13 +76,16 @@ def _clearance_rows(geometry: TransferGeometry, boxes: FloatArray, samples: int 
     next-lowest local minimum too where it could dip below the first.
     """
     front, rear, half = geometry.L + geometry.TF, geometry.TB, 0.5 * geometry.W
+    bodies: dict[int, BodyBoxDistance] = {}  # by the poses' dimensions: the grid's (R, M, K), the searches' (R, K)
 
     def distance(u: FloatArray, bounds: FloatArray) -> FloatArray:
         x, y, cos, sin = geometry.pose(u)
-        col = (slice(None),) + (None,) * (u.ndim - 1)
-        return rect_box_signed_distance(
-            x, y, -cos, -sin, front[col], rear[col], half[col],  # the front points against the travel: θ + π
-            bounds[..., 0], bounds[..., 1], bounds[..., 2], bounds[..., 3])
+        body = bodies.get(u.ndim)
+        if body is None:
+            col = (slice(None),) + (None,) * (u.ndim - 1)
+            body = bodies[u.ndim] = BodyBoxDistance(front[col], rear[col], half[col], bounds[..., 0], bounds[..., 1],
+                                                    bounds[..., 2], bounds[..., 3], ndim=u.ndim)
+        return body(x, y, -cos, -sin)  # the front points against the travel: θ + π
 
     present = distinct(geometry.codes)
     if present.size > 1 and geometry.rows > _GROUP_ROWS:  # one curve at a time: see limits_arrays

@@ -212,6 +212,7 @@ class BodyBoxDistance:
         self.bx = np.where(first_last, x0, x1)
         self.by = np.where(first_two, y0, y1)
         self.lead = (front, -rear, half, -half, x0, x1, y0, y1)
+        self.ends = tuple(v[0] for v in (front, -rear, half, x0, x1, y0, y1))  # without the leading axis
 
     def _lead(self, v: FloatArray) -> FloatArray:
         """``v`` with a leading axis of one (and as many more as it needs to broadcast from the right)."""
@@ -219,28 +220,30 @@ class BodyBoxDistance:
 
     def __call__(self, x: ArrayLike, y: ArrayLike, cos: ArrayLike, sin: ArrayLike) -> FloatArray:
         poses = [np.asarray(v, dtype=float) for v in (x, y, cos, sin)]
-        if max(self.size, *(v.size for v in poses)) > _FUSED_POSES:
+        if max(self.size, poses[0].size, poses[1].size, poses[2].size, poses[3].size) > _FUSED_POSES:
             return _rect_box_by_corner(*poses, *self.given)
         x, y, c, s = (self._lead(v) for v in poses)
+        low, high = np.minimum.reduce, np.maximum.reduce  # over the corners (what ndarray.min and .max call)
         front, neg_rear, half, neg_half, x0, x1, y0, y1 = self.lead
         a, l = self.a, self.l
         # the body's corners in the scene, and their distances to the box
         px, py = x + a * c - l * s, y + a * s + l * c
         dx = np.maximum(np.maximum(x0 - px, px - x1), 0.0)
         dy = np.maximum(np.maximum(y0 - py, py - y1), 0.0)
-        apart = np.hypot(dx, dy).min(axis=0)
+        apart = low(np.hypot(dx, dy))
         # the box's corners in the body frame, and their distances to the body
-        along = (self.bx - x) * c + (self.by - y) * s
-        across = -(self.bx - x) * s + (self.by - y) * c
+        rel_x, rel_y = self.bx - x, self.by - y
+        along = rel_x * c + rel_y * s
+        across = -rel_x * s + rel_y * c
         da = np.maximum(np.maximum(neg_rear - along, along - front), 0.0)
         dl = np.maximum(np.maximum(neg_half - across, across - half), 0.0)
-        apart = np.minimum(apart, np.hypot(da, dl).min(axis=0))
-        front, neg_rear, half, x0, x1, y0, y1 = (v[0] for v in (front, neg_rear, half, x0, x1, y0, y1))
+        apart = np.minimum(apart, low(np.hypot(da, dl)))
+        front, neg_rear, half, x0, x1, y0, y1 = self.ends
         overlap = np.minimum(
-            np.minimum(np.minimum(px.max(axis=0) - x0, x1 - px.min(axis=0)),
-                       np.minimum(py.max(axis=0) - y0, y1 - py.min(axis=0))),
-            np.minimum(np.minimum(front - along.min(axis=0), along.max(axis=0) - neg_rear),
-                       np.minimum(half - across.min(axis=0), across.max(axis=0) + half)),
+            np.minimum(np.minimum(high(px) - x0, x1 - low(px)),
+                       np.minimum(high(py) - y0, y1 - low(py))),
+            np.minimum(np.minimum(front - low(along), high(along) - neg_rear),
+                       np.minimum(half - low(across), high(across) + half)),
         )
         return np.where(overlap > 0.0, -overlap, apart)
 

@@ -34,15 +34,12 @@ def golden_minimise(func, lo: FloatArray, hi: FloatArray, iterations: int) -> tu
         left = fc < fd  # the minimum lies in [a, d]
         b = np.where(left, d, b)
         a = np.where(left, a, c)
-        keep = np.where(left, c, d)  # the surviving interior point
-        fkeep = np.where(left, fc, fd)
         step = _GOLDEN * (b - a)
         new = np.where(left, b - step, a + step)
         fnew = func(new)
-        c = np.where(left, new, keep)
-        fc = np.where(left, fnew, fkeep)
-        d = np.where(left, keep, new)
-        fd = np.where(left, fkeep, fnew)
+        # the surviving interior point (c on the left, d on the right) and the new one, in order
+        c, d = np.where(left, new, d), np.where(left, c, new)
+        fc, fd = np.where(left, fnew, fd), np.where(left, fc, fnew)
     best_u = np.where(fc < fd, c, d)
     best_f = np.minimum(fc, fd)
     for end in (lo, hi):

@@ -38,6 +38,7 @@ __all__ = [
     "signed_distance",
     "signed_distance_to_box",
     "rect_box_signed_distance",
+    "BodyBoxDistance",
     "point_rect_distance",
     "minimize_along",
 ]
@@ -158,6 +159,16 @@ def signed_distance_to_box(
     return np.where(penetration > 0.0, -penetration, np.minimum(d_q, d_b))
 
 
+#: Which of the four corners (along a leading axis) take the first of two values: the body's corners
+#: front_right, front_left, rear_left, rear_right take a = front, front, −rear, −rear and l = −half, half,
+#: half, −half; the box's corners (x0, y0), (x1, y0), (x1, y1), (x0, y1).
+_FIRST_TWO = np.array([True, True, False, False])
+_FIRST_LAST = np.array([True, False, False, True])
+#: Up to this many poses the corners are evaluated together (few numpy calls); beyond, one at a time (fewer
+#: operations on large arrays). Both give the same bits.
+_FUSED_POSES = 512
+
+
 def rect_box_signed_distance(
     x: ArrayLike, y: ArrayLike, cos: ArrayLike, sin: ArrayLike,
     front: ArrayLike, rear: ArrayLike, half: ArrayLike,
@@ -170,8 +181,79 @@ def rect_box_signed_distance(
     All arguments broadcast. Exact: when apart, the distance of two convex
     polygons is that of a vertex of one to the other (each a point-to-box
     distance in the box's own frame); when they overlap, minus the smallest
-    overlap over the four separating axes.
+    overlap over the four separating axes. See :class:`BodyBoxDistance` to
+    evaluate one body and box at many poses in turn.
     """
+    poses = [np.asarray(v, dtype=float) for v in (x, y, cos, sin)]
+    return BodyBoxDistance(front, rear, half, x_min, x_max, y_min, y_max, ndim=max(v.ndim for v in poses))(*poses)
+
+
+class BodyBoxDistance:
+    """:func:`rect_box_signed_distance` of one body and box (m; arrays broadcast), prepared for many calls.
+
+    ``ndim``: the most dimensions the poses passed will have. Calling it with
+    poses (x, y, cos, sin) gives the signed distance, shape of everything
+    broadcast. For few poses the four corners of each polygon are evaluated
+    together along a leading axis (few numpy calls); for many, one corner at a
+    time (fewer operations); both give the same bits.
+    """
+
+    def __init__(self, front: ArrayLike, rear: ArrayLike, half: ArrayLike, x_min: ArrayLike, x_max: ArrayLike,
+                 y_min: ArrayLike, y_max: ArrayLike, *, ndim: int) -> None:
+        self.given = [np.asarray(v, dtype=float) for v in (front, rear, half, x_min, x_max, y_min, y_max)]
+        self.ndim = max(ndim, *(v.ndim for v in self.given))
+        self.size = max(v.size for v in self.given)
+        shape = (4,) + (1,) * self.ndim
+        first_two, first_last = _FIRST_TWO.reshape(shape), _FIRST_LAST.reshape(shape)
+        front, rear, half, x0, x1, y0, y1 = (self._lead(v) for v in self.given)
+        # the body's corners in the body frame, the box's in the scene, along the leading axis
+        self.a = np.where(first_two, front, -rear)
+        self.l = np.where(first_last, -half, half)
+        self.bx = np.where(first_last, x0, x1)
+        self.by = np.where(first_two, y0, y1)
+        self.lead = (front, -rear, half, -half, x0, x1, y0, y1)
+        self.ends = tuple(v[0] for v in (front, -rear, half, x0, x1, y0, y1))  # without the leading axis
+
+    def _lead(self, v: FloatArray) -> FloatArray:
+        """``v`` with a leading axis of one (and as many more as it needs to broadcast from the right)."""
+        return v[(None,) * (self.ndim + 1 - v.ndim)]
+
+    def __call__(self, x: ArrayLike, y: ArrayLike, cos: ArrayLike, sin: ArrayLike) -> FloatArray:
+        poses = [np.asarray(v, dtype=float) for v in (x, y, cos, sin)]
+        if max(self.size, poses[0].size, poses[1].size, poses[2].size, poses[3].size) > _FUSED_POSES:
+            return _rect_box_by_corner(*poses, *self.given)
+        x, y, c, s = (self._lead(v) for v in poses)
+        low, high = np.minimum.reduce, np.maximum.reduce  # over the corners (what ndarray.min and .max call)
+        front, neg_rear, half, neg_half, x0, x1, y0, y1 = self.lead
+        a, l = self.a, self.l
+        # the body's corners in the scene, and their distances to the box
+        px, py = x + a * c - l * s, y + a * s + l * c
+        dx = np.maximum(np.maximum(x0 - px, px - x1), 0.0)
+        dy = np.maximum(np.maximum(y0 - py, py - y1), 0.0)
+        apart = low(np.hypot(dx, dy))
+        # the box's corners in the body frame, and their distances to the body
+        rel_x, rel_y = self.bx - x, self.by - y
+        along = rel_x * c + rel_y * s
+        across = -rel_x * s + rel_y * c
+        da = np.maximum(np.maximum(neg_rear - along, along - front), 0.0)
+        dl = np.maximum(np.maximum(neg_half - across, across - half), 0.0)
+        apart = np.minimum(apart, low(np.hypot(da, dl)))
+        front, neg_rear, half, x0, x1, y0, y1 = self.ends
+        overlap = np.minimum(
+            np.minimum(np.minimum(high(px) - x0, x1 - low(px)),
+                       np.minimum(high(py) - y0, y1 - low(py))),
+            np.minimum(np.minimum(front - low(along), high(along) - neg_rear),
+                       np.minimum(half - low(across), high(across) + half)),
+        )
+        return np.where(overlap > 0.0, -overlap, apart)
+
+
+def _rect_box_by_corner(
+    x: ArrayLike, y: ArrayLike, cos: ArrayLike, sin: ArrayLike,
+    front: ArrayLike, rear: ArrayLike, half: ArrayLike,
+    x_min: ArrayLike, x_max: ArrayLike, y_min: ArrayLike, y_max: ArrayLike,
+) -> FloatArray:
+    """:func:`rect_box_signed_distance` one corner at a time: fewer operations, for many poses (the same bits)."""
     x, y, c, s = (np.asarray(v, dtype=float) for v in (x, y, cos, sin))
     front, rear, half = (np.asarray(v, dtype=float) for v in (front, rear, half))
     x0, x1, y0, y1 = (np.asarray(v, dtype=float) for v in (x_min, x_max, y_min, y_max))

@@ -26,6 +26,7 @@ commands' result columns (the scalar fields of their ``--json`` objects).
 from __future__ import annotations
 
 import difflib
+import itertools
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -235,10 +236,7 @@ class Answers:
 
     def counts(self) -> dict[str, int]:
         """Rows by status: ``{"ok": .., "infeasible": .., "error": ..}``."""
-        out = {OK: 0, INFEASIBLE: 0, FAILED: 0}
-        for status in self.status:
-            out[status] += 1
-        return out
+        return {OK: self.status.count(OK), INFEASIBLE: self.status.count(INFEASIBLE), FAILED: self.status.count(FAILED)}
 
     def columns(self) -> dict[str, list[object]]:
         """Every output column as a list of plain Python values (None: empty; NaN floats become None)."""
@@ -317,12 +315,50 @@ def _dedup_key(cases_values: dict[str, np.ndarray], options: Sequence[Option], s
             parts.append(values.view(np.int64))
         elif values.dtype.kind in "iu":
             parts.append(values.astype(np.int64))
-        else:  # vehicles: interned objects (equal vehicles are one object); other values by value; by first appearance
+        elif option.kind == "vehicle":  # interned objects (equal vehicles are one object), numbered by first appearance
+            parts.append(_first_appearance(values))
+        else:  # other values by value, by first appearance
             seen: dict[object, int] = {}
-            by_id = option.kind == "vehicle"
-            parts.append(np.fromiter((-1 if v is None else seen.setdefault(id(v) if by_id else v, len(seen))
-                                      for v in values), dtype=np.int64, count=size))
+            parts.append(np.fromiter((-1 if v is None else seen.setdefault(v, len(seen)) for v in values),
+                                     dtype=np.int64, count=size))
     return np.stack(parts, axis=1) if parts else np.zeros((size, 1), dtype=np.int64)
+
+
+def _first_appearance(objects: np.ndarray) -> np.ndarray:
+    """Codes of an object array by identity: -1 for None, else 0, 1, ... in order of first appearance, shape (R,)."""
+    codes = np.full(objects.size, -1, dtype=np.int64)
+    given = np.flatnonzero(objects != None)  # noqa: E711  (elementwise)
+    if given.size:
+        ids = np.fromiter(map(id, objects[given].tolist()), dtype=np.int64, count=given.size)
+        _, first, inverse = np.unique(ids, return_index=True, return_inverse=True)
+        rank = np.empty(first.size, dtype=np.int64)
+        rank[np.argsort(first, kind="stable")] = np.arange(first.size)
+        codes[given] = rank[inverse.reshape(-1)]
+    return codes
+
+
+def _unique_rows(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``np.unique(keys, axis=0, return_index=True, return_inverse=True)[1:]`` by a stable lexsort.
+
+    The distinct rows come in the same order (lexicographic on the signed int64 columns), each at its
+    first occurrence, without the structured view and comparisons of ``np.unique(axis=0)``.
+    """
+    size = keys.shape[0]
+    order = np.lexsort(keys.T[::-1]) if keys.shape[1] > 1 else np.argsort(keys[:, 0], kind="stable")
+    ranked = keys[order]
+    new = np.ones(size, dtype=bool)
+    if size > 1:
+        new[1:] = (ranked[1:] != ranked[:-1]).any(axis=1)
+    inverse = np.empty(size, dtype=np.intp)
+    inverse[order] = np.cumsum(new) - 1
+    return order[new], inverse
+
+
+def _filled(cells: Sequence[object]) -> np.ndarray:
+    """Positions of the cells that are not empty (:func:`~ffplan.batch.registry.is_empty`), shape (k,)."""
+    if set(map(type, cells)) == {str}:
+        return np.flatnonzero(np.fromiter(map(bool, map(str.strip, cells)), dtype=bool, count=len(cells)))
+    return np.array([j for j, raw in enumerate(cells) if not is_empty(raw)], dtype=np.intp)
 
 
 def run_jobs(
@@ -358,6 +394,12 @@ def run_jobs(
     Answers
         One row per input row, in input order; ``Answers.columns()`` gives
         the output table.
+
+    Notes
+    -----
+    Work is done per column and per distinct cell text, not per row: commands, curves and vehicles are
+    parsed once per distinct text, numbers in one pass (:func:`~ffplan.batch.registry.plain_numbers`),
+    and only the cells that fail are looked at one by one, for their messages.
     """
     resolver = resolver or VehicleResolver(vehicles_dir)
     lengths = {len(v) for v in jobs.values()}
@@ -373,33 +415,48 @@ def run_jobs(
         for i, message in enumerate(row_errors):
             if message:
                 error[i] = f"{_row_label(i, first_row, lines)}: {message}"
-    groups: dict[object, list[int]] = {}
-    for i, raw in enumerate(commands):
-        if error[i] is None:
-            if isinstance(raw, str):
-                groups.setdefault(raw.strip().lower(), []).append(i)  # as curves
-            else:  # null, a number, a list: not a command name
-                error[i] = f"{_row_label(i, first_row, lines)}: {_unknown_command(raw)}"
+    # each row's command by its name as curves are matched (stripped, any case), numbered by first appearance
+    names: dict[object, int] = {}
+    normal: dict[str, int] = {}
+    text = set(map(type, commands)) == {str}
+    for raw in dict.fromkeys(commands if text else (c for c in commands if isinstance(c, str))):
+        names[raw] = normal.setdefault(raw.strip().lower(), len(normal))
+    if text:
+        codes = np.fromiter(map(names.__getitem__, commands), dtype=np.intp, count=n)
+    else:
+        codes = np.fromiter((names[c] if isinstance(c, str) else -1 for c in commands), dtype=np.intp, count=n)
+    if row_errors is not None:
+        codes[[i for i, message in enumerate(error) if message is not None]] = -2
+    for i in np.flatnonzero(codes == -1).tolist():  # null, a number, a list: not a command name
+        error[i] = f"{_row_label(i, first_row, lines)}: {_unknown_command(commands[i])}"
+    groups: dict[str, np.ndarray] = {}
+    by_code = list(normal)
+    present, first = np.unique(codes[codes >= 0], return_index=True)
+    for k in np.argsort(first, kind="stable").tolist():
+        code = int(present[k])
+        groups[by_code[code]] = np.flatnonzero(codes == code)
     answers = Answers(n, list(range(first_row, first_row + n)), commands,
                       {name: jobs.get(name) for name in echo_names()}, status, error)
     for name, index in groups.items():
-        command = COMMANDS.get(name) if isinstance(name, str) else None
+        command = COMMANDS.get(name)
         if command is None:
             message = _unknown_command(name)
-            for i in index:
+            for i in index.tolist():
                 error[i] = f"{_row_label(i, first_row, lines)}: {message}"
             continue
         part = _answer_command(command, index, jobs, resolver, error, first_row, lines)
         if part is not None:
             answers.parts.append(part)
-    for i, message in enumerate(error):
-        if message is not None:
-            error[i] = bounded(message)
-            status[i] = FAILED
+    if error.count(None) != n:
+        for i, message in enumerate(error):
+            if message is not None:
+                error[i] = bounded(message)
+                status[i] = FAILED
     for part in answers.parts:
-        for i, ok in zip(part.index.tolist(), part.feasible.tolist()):
-            if not ok and status[i] == OK:
-                status[i] = INFEASIBLE
+        if not part.feasible.all():
+            for i in part.index[~part.feasible].tolist():
+                if status[i] == OK:
+                    status[i] = INFEASIBLE
     return answers
 
 
@@ -452,83 +509,126 @@ def _answer_isolating_failures(command: Command, cases: Cases) -> CommandOutput:
 
 def _answer_command(
     command: Command,
-    index: list[int],
+    index: np.ndarray,
     jobs: Mapping[str, Sequence[object]],
     resolver: VehicleResolver,
     error: list[str | None],
     first_row: int,
     lines: Sequence[int] | None,
 ) -> Part | None:
-    """Parse, resolve, deduplicate and answer the rows ``index`` of ``command``; errors go into ``error``."""
-    m = len(index)
+    """Parse, resolve, deduplicate and answer the rows ``index`` of ``command``; errors go into ``error``.
+
+    Each check runs on a whole column (per distinct text where cells repeat); a row keeps the message of
+    the first check it fails: unknown columns, then the options in order, directories, vehicles.
+    """
+    index = np.asarray(index, dtype=np.intp)
+    m = index.size
+    positions = index.tolist()
+    whole = m == len(error)  # every row of the table: the columns as they are
+    bad = np.zeros(m, dtype=bool)
 
     def fail(j: int, message: str) -> None:
-        i = index[j]
+        i = positions[j]
         if error[i] is None:
             error[i] = f"{_row_label(i, first_row, lines)}: {message}"
+            bad[j] = True
+
+    def taken(cells: Sequence[object]) -> list[object]:
+        return list(cells) if whole else list(map(cells.__getitem__, positions))
 
     for column, cells in jobs.items():
         if column == COMMAND or column in command.option_names:
             continue
-        for j, i in enumerate(index):
-            if not is_empty(cells[i]):
-                fail(j, unknown_column_message(column, command))
+        message = unknown_column_message(column, command)
+        for j in _filled(taken(cells)).tolist():
+            fail(j, message)
     values: dict[str, np.ndarray] = {}
     for option in command.options:
         array = empty_column(option, m)
         cells = jobs.get(option.name)
         if cells is not None:
-            raws = [cells[i] for i in index]
-            slow = range(m)
+            raws = taken(cells)
             if option.kind in NUMERIC_KINDS:  # plain numbers within range at C speed; the rest cell by cell
-                slow = plain_numbers(option, raws, array)
-            memo: dict[str, object] = {}  # text cells (curves, vehicles, flags) repeat: parse each text once
-            for j in slow:
-                raw = raws[j]
-                if is_empty(raw):
-                    continue
-                try:
-                    if type(raw) is str and option.kind not in NUMERIC_KINDS:
-                        if raw not in memo:
-                            memo[raw] = parse_cell(option, raw)
-                        array[j] = memo[raw]
+                for j in plain_numbers(option, raws, array):
+                    raw = raws[j]
+                    if not is_empty(raw):
+                        _parse_into(array, j, option, raw, fail)
+            elif set(map(type, raws)) == {str}:  # text cells (curves, vehicles, flags) repeat: each text once
+                parsed: dict[str, object] = {}
+                failed: dict[str, Exception] = {}
+                texts = dict.fromkeys(raws)
+                for raw in texts:
+                    if is_empty(raw):
+                        continue
+                    try:
+                        parsed[raw] = parse_cell(option, raw)
+                    except (CellError, ValueError, TypeError, OverflowError, RecursionError) as exc:
+                        failed[raw] = exc
+                if len(parsed) == len(texts):  # every cell parsed
+                    picked = list(map(parsed.__getitem__, raws))
+                    if array.dtype == object:
+                        array[:] = np.fromiter(picked, dtype=object, count=m)
                     else:
-                        array[j] = parse_cell(option, raw)
-                except CellError as exc:
-                    fail(j, f"column {option.name!r}: {exc}")
-                except (ValueError, TypeError, OverflowError, RecursionError) as exc:  # a value no rule foresaw
-                    fail(j, f"column {option.name!r}: cannot be used ({type(exc).__name__}), got {shown(raw)}")
+                        array[:] = picked
+                else:
+                    for j in _filled(raws).tolist():
+                        raw = raws[j]
+                        if raw in failed:
+                            _fail_cell(fail, j, option, raw, failed[raw])
+                        else:
+                            array[j] = parsed[raw]
+            else:  # JSON values: cell by cell
+                for j, raw in enumerate(raws):
+                    if not is_empty(raw):
+                        _parse_into(array, j, option, raw, fail)
         if option.required:
-            for j, i in enumerate(index):
-                if cells is None or is_empty(cells[i]):
-                    fail(j, f"column {option.name!r} is required by {command.name}")
+            given = np.zeros(m, dtype=bool)
+            if cells is not None:
+                given[_filled(raws)] = True
+            for j in np.flatnonzero(~given).tolist():
+                fail(j, f"column {option.name!r} is required by {command.name}")
         values[option.name] = array
     directories = [o.name for o in command.options if o.kind == "directory"]
     directory = values[directories[0]] if directories else np.full(m, None, dtype=object)
-    for j in range(m):
-        if directory[j] is not None:
-            problem = resolver.directory_problem(directory[j])
-            if problem is not None:
-                fail(j, f"column {directories[0]!r}: {problem}")
+    given_dirs = np.flatnonzero(directory != None)  # noqa: E711  (elementwise)
+    for j in given_dirs.tolist():
+        problem = resolver.directory_problem(directory[j])
+        if problem is not None:
+            fail(j, f"column {directories[0]!r}: {problem}")
     for option in command.options:
         if option.kind != "vehicle":
             continue
         specs = values[option.name]
-        for j in range(m):
-            if specs[j] is None or error[index[j]] is not None:
-                continue
+        wanted = np.flatnonzero((specs != None) & ~bad)  # noqa: E711  (elementwise)
+        if not wanted.size:
+            continue
+        found: dict[tuple[object, object], object] = {}
+        if not given_dirs.size:  # one directory for all: a vehicle per distinct name
+            keys = list(zip(specs[wanted].tolist(), itertools.repeat(None)))
+        else:
+            keys = list(zip(specs[wanted].tolist(), directory[wanted].tolist()))
+        for key in dict.fromkeys(keys):
             try:
-                specs[j] = resolver.resolve(specs[j], directory[j])
+                found[key] = resolver.resolve(*key)
             except CellError as exc:
-                specs[j] = None
-                fail(j, f"column {option.name!r}: {exc}")
-    good = np.array([j for j in range(m) if error[index[j]] is None], dtype=np.intp)
+                found[key] = exc
+        vehicles = list(map(found.__getitem__, keys))
+        if any(isinstance(v, CellError) for v in found.values()):
+            for j, vehicle in zip(wanted.tolist(), vehicles):
+                if isinstance(vehicle, CellError):
+                    specs[j] = None
+                    fail(j, f"column {option.name!r}: {vehicle}")
+            keep = [not isinstance(v, CellError) for v in vehicles]
+            wanted = wanted[keep]
+            vehicles = [v for v in vehicles if not isinstance(v, CellError)]
+        specs[wanted] = np.fromiter(vehicles, dtype=object, count=len(vehicles))
+    good = np.flatnonzero(~bad)
     if good.size == 0:
         return None
-    values = {name: array[good] for name, array in values.items()}
+    if good.size < m:
+        values = {name: array[good] for name, array in values.items()}
     keys = _dedup_key(values, command.options, good.size)
-    _, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
-    inverse = inverse.reshape(-1)
+    first, inverse = _unique_rows(keys)
     distinct = {name: array[first] for name, array in values.items()}
     output = _answer_isolating_failures(command, Cases(first.size, distinct, command.options))
     columns: dict[str, np.ndarray] = {}
@@ -543,4 +643,20 @@ def _answer_command(
         for j, k in enumerate(inverse.tolist()):
             if output.errors[k]:
                 fail(int(good[j]), output.errors[k])
-    return Part(command, np.asarray(index, dtype=np.intp)[good], columns, feasible)
+    return Part(command, index[good], columns, feasible)
+
+
+def _fail_cell(fail, j: int, option: Option, raw: object, exc: Exception) -> None:
+    """Row ``j``'s cell of ``option`` cannot be parsed: the rule's message, or what no rule foresaw."""
+    if isinstance(exc, CellError):
+        fail(j, f"column {option.name!r}: {exc}")
+    else:
+        fail(j, f"column {option.name!r}: cannot be used ({type(exc).__name__}), got {shown(raw)}")
+
+
+def _parse_into(array: np.ndarray, j: int, option: Option, raw: object, fail) -> None:
+    """Parse one non-empty cell into ``array[j]``, or fail its row with the message."""
+    try:
+        array[j] = parse_cell(option, raw)
+    except (CellError, ValueError, TypeError, OverflowError, RecursionError) as exc:
+        _fail_cell(fail, j, option, raw, exc)

@@ -41,8 +41,10 @@ import csv
 import io
 import json
 import math
+from collections import deque
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
+from itertools import repeat
 from typing import TextIO
 
 import numpy as np
@@ -109,6 +111,68 @@ def _source_error(name: str, line: int | None, exc: Exception) -> InputError:
     return InputError(f"{where}: {exc}")
 
 
+#: Whether CSV is read, decoded and written column-wise where the text allows it (False: cell by cell with the
+#: csv module throughout, the reference the fast path is tested against).
+FAST = True
+
+#: Bytes asked of the input per read (a block of whole lines is split and decoded at once).
+BLOCK_BYTES = 1 << 18
+
+
+class _Feed:
+    """The raw lines of a binary stream, read in blocks of whole lines.
+
+    A block ends at a ``\\n`` (or at the end of the stream), so a ``\\r\\n`` is never cut in two; the lines
+    of a block are split off one at a time (:meth:`line`) only where a reader needs them so, and the rest
+    of a block is handed over whole (:meth:`rest`). Memory holds one block, whatever the length of the
+    stream.
+    """
+
+    def __init__(self, buffer) -> None:
+        self._read = getattr(buffer, "read1", None) or buffer.read
+        self._tail: list[bytes] = []  # bytes read after the last \n
+        self._lines: deque[bytes] = deque()  # lines split off a block and not yet handed out
+        self._eof = False
+
+    def _block(self) -> bytes:
+        while not self._eof:
+            data = self._read(BLOCK_BYTES)
+            if not data:
+                self._eof = True
+                break
+            cut = data.rfind(b"\n") + 1
+            if cut == 0:  # no line end yet: keep it all
+                self._tail.append(data)
+                continue
+            whole = b"".join([*self._tail, data[:cut]]) if self._tail else data[:cut]
+            self._tail = [data[cut:]] if cut < len(data) else []
+            return whole
+        whole = b"".join(self._tail)
+        self._tail = []
+        return whole
+
+    def line(self) -> bytes:
+        """The next line with its end (``b""`` at the end of the stream)."""
+        if not self._lines:
+            block = self._block()
+            if not block:
+                return b""
+            self._lines.extend(block.splitlines(keepends=True))
+        return self._lines.popleft()
+
+    def rest(self) -> bytes:
+        """The lines of the current block not yet handed out, or the next block (``b""`` at the end)."""
+        if self._lines:
+            data = b"".join(self._lines)
+            self._lines.clear()
+            return data
+        return self._block()
+
+    def push(self, data: bytes) -> None:
+        """Give back ``data`` (whole lines, as :meth:`rest` returned them) to be read line by line."""
+        self._lines.extend(data.splitlines(keepends=True))
+
+
 class _Lines:
     """The lines of a text stream, one at a time, with the number of the last one read (1-based).
 
@@ -116,35 +180,72 @@ class _Lines:
     that is not UTF-8 is reported on its own line (a text stream decodes in blocks of thousands of lines). A
     line ends at ``\\n``, ``\\r\\n`` or ``\\r``, as in a text stream opened with ``newline=""``; a byte-order mark
     at the start is skipped.
+
+    Through the binary buffer, :meth:`block` also hands over many lines at once as one text (the CSV reader's
+    fast path), where they decode as a whole.
     """
 
     def __init__(self, stream: TextIO, name: str) -> None:
         self.number = 0
         self.name = name
         buffer = getattr(stream, "buffer", None) if isinstance(stream, io.TextIOWrapper) else None
-        self._source = self._decoded(buffer) if buffer is not None else iter(stream)
+        self.feed = _Feed(buffer) if buffer is not None else None
+        self._source = iter(stream) if buffer is None else None
+        self._first = True
 
-    def _decoded(self, buffer) -> Iterator[str]:
-        first = True
-        for raw in buffer:
-            pieces = raw.splitlines(keepends=True) if b"\r" in raw else (raw,)
-            for piece in pieces:
-                try:
-                    text = piece.decode("utf-8")
-                except UnicodeDecodeError as exc:
-                    raise _source_error(self.name, self.number + 1, exc) from None
-                if first:
-                    text = text.removeprefix("\ufeff")
-                    first = False
-                yield text  # counted by __next__
+    def _decode(self, piece: bytes) -> str:
+        try:
+            text = piece.decode("utf-8")
+        except UnicodeDecodeError as exc:
+            raise _source_error(self.name, self.number + 1, exc) from None
+        if self._first:
+            text = text.removeprefix("\ufeff")
+            self._first = False
+        return text
 
     def __iter__(self) -> "_Lines":
         return self
 
     def __next__(self) -> str:
-        text = next(self._source)
+        if self.feed is not None:
+            piece = self.feed.line()
+            if not piece:
+                raise StopIteration
+            text = self._decode(piece)
+        else:
+            text = next(self._source)
         self.number += 1
         return text
+
+    def block(self) -> tuple[str | None, bytes]:
+        """The next lines as one text without line ends (``\\n`` between them), or (None, their bytes).
+
+        The text is given only where every line of it is a CSV row the csv module would split at each comma
+        and nothing else: no quote, no NUL, no ``\\r`` but in ``\\r\\n``, UTF-8 throughout, after the first
+        line of the stream; the lines are then counted as read. Otherwise the bytes are returned, not counted:
+        give them back (:meth:`_Feed.push`) to be read line by line. ``(None, b"")`` at the end of the stream.
+        """
+        if self.feed is None:
+            return None, b""
+        data = self.feed.rest()
+        if not data:
+            return None, data
+        if self._first or b'"' in data or b"\x00" in data or len(data) > _FIELD_LIMIT:
+            return None, data
+        if b"\r" in data:
+            if data.count(b"\r") != data.count(b"\r\n"):
+                return None, data
+            plain = data.replace(b"\r\n", b"\n")
+        else:
+            plain = data
+        try:
+            text = plain.decode("utf-8")
+        except UnicodeDecodeError:
+            return None, data
+        if text.endswith("\n"):
+            text = text[:-1]
+        self.number += text.count("\n") + 1
+        return text, data
 
 
 def _checked_header(cells: list[str], name: str) -> tuple[str, ...]:
@@ -222,17 +323,52 @@ def read_csv(stream: TextIO, size: int, *, name: str = "input",
 
     def chunks() -> Iterator[Chunk]:
         row = 1
-        rows: list[list[str]] = []
+        rows: list = []
         lines_of: list[int] = []
-        for start, cells in rows_of:
-            if not isinstance(cells, _Row) and (not cells or (len(cells) == 1 and not cells[0].strip())):
-                continue
-            rows.append(cells)
-            lines_of.append(start)
-            if len(rows) == size:
-                yield Chunk("csv", header, rows, row, lines_of, position() if position else 0)
-                row += len(rows)
-                rows, lines_of = [], []
+        fast = FAST and lines.feed is not None
+        while True:
+            if fast:  # a block of plain lines: kept as text, split into cells by decode()
+                base = lines.number
+                text, data = lines.block()
+                if text is not None:
+                    pieces = text.split("\n")
+                    if all(map(str.strip, pieces)):
+                        numbers: list[int] | range = range(base + 1, base + 1 + len(pieces))
+                    else:  # blank lines are not jobs
+                        numbers = [base + 1 + k for k, piece in enumerate(pieces) if piece.strip()]
+                        pieces = [piece for piece in pieces if piece.strip()]
+                    at = 0
+                    while at < len(pieces):
+                        room = size - len(rows)
+                        rows.extend(pieces[at : at + room])
+                        lines_of.extend(numbers[at : at + room])
+                        at += room
+                        if len(rows) == size:
+                            yield Chunk("csv", header, rows, row, lines_of, position() if position else 0)
+                            row += len(rows)
+                            rows, lines_of = [], []
+                    continue
+                if not data:
+                    break
+                # quotes, a lone \r, a byte that is not UTF-8, ...: these lines through the csv module
+                target = lines.number + len(data.splitlines())
+                lines.feed.push(data)
+            else:
+                target = None
+            for start, cells in rows_of:
+                if not isinstance(cells, _Row) and (not cells or (len(cells) == 1 and not cells[0].strip())):
+                    pass
+                else:
+                    rows.append(cells)
+                    lines_of.append(start)
+                    if len(rows) == size:
+                        yield Chunk("csv", header, rows, row, lines_of, position() if position else 0)
+                        row += len(rows)
+                        rows, lines_of = [], []
+                if target is not None and lines.number >= target:
+                    break
+            else:
+                break
         if rows:
             yield Chunk("csv", header, rows, row, lines_of, position() if position else 0)
 
@@ -286,6 +422,18 @@ def _parse_json(text: str) -> tuple[object, str | None]:
         return {}, f"not valid JSON ({msg} at column {colno})" if colno else f"not valid JSON ({msg})"
 
 
+def _plain_columns(rows: list, header: tuple[str, ...]) -> dict[str, list[str]] | None:
+    """The columns of a chunk whose rows are all plain lines (text) of exactly one cell per column, each
+    at most :data:`MAX_CELL` characters, split at once; None for any other chunk."""
+    n, width = len(rows), len(header)
+    if not n or set(map(type, rows)) != {str} or max(map(len, rows)) > MAX_CELL:
+        return None
+    if list(map(str.count, rows, repeat(","))).count(width - 1) != n:
+        return None
+    cells = ",".join(rows).split(",")
+    return {name: cells[k::width] for k, name in enumerate(header)}
+
+
 def decode(chunk: Chunk) -> tuple[dict[str, list[object]], list[str | None] | None]:
     """The job columns of a chunk and the rows found malformed while reading it (None if none)."""
     n = len(chunk.rows)
@@ -294,6 +442,12 @@ def decode(chunk: Chunk) -> tuple[dict[str, list[object]], list[str | None] | No
         header = chunk.header or ()
         width = len(header)
         rows = chunk.rows
+        columns = _plain_columns(rows, header) if FAST else None
+        if columns is not None:
+            return columns, None
+        for r, cells in enumerate(rows):
+            if type(cells) is str:  # a plain line of the fast reader: the csv module would split it so
+                rows[r] = cells.split(",")
         for r, cells in enumerate(rows):
             if isinstance(cells, _Row):
                 problem = cells.problem

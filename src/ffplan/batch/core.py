@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import difflib
 import itertools
+import operator
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -327,7 +328,7 @@ def _dedup_key(cases_values: dict[str, np.ndarray], options: Sequence[Option], s
 def _first_appearance(objects: np.ndarray) -> np.ndarray:
     """Codes of an object array by identity: -1 for None, else 0, 1, ... in order of first appearance, shape (R,)."""
     codes = np.full(objects.size, -1, dtype=np.int64)
-    given = np.flatnonzero(objects != None)  # noqa: E711  (elementwise)
+    given = np.flatnonzero(_given(objects))
     if given.size:
         ids = np.fromiter(map(id, objects[given].tolist()), dtype=np.int64, count=given.size)
         _, first, inverse = np.unique(ids, return_index=True, return_inverse=True)
@@ -335,6 +336,11 @@ def _first_appearance(objects: np.ndarray) -> np.ndarray:
         rank[np.argsort(first, kind="stable")] = np.arange(first.size)
         codes[given] = rank[inverse.reshape(-1)]
     return codes
+
+
+def _given(objects: np.ndarray) -> np.ndarray:
+    """``objects is not None`` for each element of an object array (by identity: no ``__eq__`` called), shape (R,)."""
+    return np.fromiter(map(operator.is_not, objects.tolist(), itertools.repeat(None)), dtype=bool, count=objects.size)
 
 
 def _unique_rows(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -590,7 +596,7 @@ def _answer_command(
         values[option.name] = array
     directories = [o.name for o in command.options if o.kind == "directory"]
     directory = values[directories[0]] if directories else np.full(m, None, dtype=object)
-    given_dirs = np.flatnonzero(directory != None)  # noqa: E711  (elementwise)
+    given_dirs = np.flatnonzero(_given(directory))
     for j in given_dirs.tolist():
         problem = resolver.directory_problem(directory[j])
         if problem is not None:
@@ -599,7 +605,7 @@ def _answer_command(
         if option.kind != "vehicle":
             continue
         specs = values[option.name]
-        wanted = np.flatnonzero((specs != None) & ~bad)  # noqa: E711  (elementwise)
+        wanted = np.flatnonzero(_given(specs) & ~bad)
         if not wanted.size:
             continue
         found: dict[tuple[object, object], object] = {}

@@ -508,13 +508,36 @@ def _text(value: object) -> str:
 def _cells(values: np.ndarray, kind: str) -> list[str]:
     """CSV cells of a result array of a declared type."""
     if kind == "float":
-        cells = list(map(float.__repr__, values.tolist()))
-        missing = np.isnan(values)
-        if missing.any():
-            for j in np.flatnonzero(missing).tolist():
-                cells[j] = ""
-        return cells
+        return _float_cells(values)
     return _texts(values.tolist())
+
+
+def _float_cells(values: np.ndarray) -> list[str]:
+    """``repr`` of each float, NaN as an empty cell; each distinct value (by bit pattern) written once.
+
+    ``repr`` of a float costs ~10 times a list look-up, and result columns repeat (a vehicle's wheelbase,
+    R_min, a curve's k1): where at most half the values are distinct, the distinct ones are written and
+    the cells picked from them.
+    """
+    values = np.asarray(values, dtype=float)
+    n = values.size
+    if FAST and n > 8:
+        bits, inverse = np.unique(values.view(np.int64), return_inverse=True)
+        if 2 * bits.size <= n:
+            distinct = list(map(float.__repr__, bits.view(np.float64).tolist()))
+            for k in np.flatnonzero(np.isnan(bits.view(np.float64))).tolist():
+                distinct[k] = ""
+            return list(map(distinct.__getitem__, inverse.reshape(-1).tolist()))
+    cells = list(map(float.__repr__, values.tolist()))
+    missing = np.isnan(values)
+    if missing.any():
+        for j in np.flatnonzero(missing).tolist():
+            cells[j] = ""
+    return cells
+
+
+#: Cells of booleans and None (``_text``); looked up, not converted, where a column holds only these.
+_FLAG_TEXT = {True: "true", False: "false", None: ""}
 
 
 def _texts(items: list[object]) -> list[str]:
@@ -524,6 +547,8 @@ def _texts(items: list[object]) -> list[str]:
         return items
     if kinds <= {str, type(None)}:
         return ["" if v is None else v for v in items]
+    if kinds <= {bool, np.bool_, type(None)}:
+        return list(map(_FLAG_TEXT.__getitem__, items))
     return [_text(v) for v in items]
 
 
@@ -575,13 +600,13 @@ def _csv_lines(columns: list[list[str]], blank: list[str]) -> str:
     """The bytes ``csv.writer(lineterminator="\\n").writerows(zip(*columns))`` writes, column-wise.
 
     A batch row has ~130 cells, most of them blank for a given command: columns blank in every
-    row become runs of commas in one line template, filled with ``str.format`` per row. Any
+    row become runs of commas between the others, joined row by row with ``str.join``. Any
     column with a cell the csv module would quote (an error message with a comma, ...) sends the
     chunk to the csv module itself.
     """
     if not blank:
         return ""
-    template, kept = [], []
+    template, kept, where = [], [], set()
     for k, column in enumerate(columns):
         if column is not blank and any(column):
             try:
@@ -592,6 +617,7 @@ def _csv_lines(columns: list[list[str]], blank: list[str]) -> str:
                 kept = []
                 break
             kept.append(column)
+            where.add(k)
             template.append("," + "{}" if k else "{}")
         else:
             template.append("," if k else "")
@@ -599,8 +625,24 @@ def _csv_lines(columns: list[list[str]], blank: list[str]) -> str:
         buffer = io.StringIO()
         csv.writer(buffer, lineterminator="\n").writerows(zip(*columns))
         return buffer.getvalue()
-    line = "".join(template) + "\n"
-    return "".join(map(line.format, *kept))
+    if not FAST:
+        line = "".join(template) + "\n"
+        return "".join(map(line.format, *kept))
+    # each row joined at commas: the kept columns, and before each one a constant cell of the commas of the
+    # blank columns there but one (",".join writes that one); the same for the blank columns at the end
+    parts: list = []
+    gap = 0
+    for k, column in enumerate(columns):
+        if k in where:
+            if gap:
+                parts.append(repeat("," * (gap - 1)))
+            parts.append(column)
+            gap = 0
+        else:
+            gap += 1
+    if gap:
+        parts.append(repeat("," * (gap - 1)))
+    return "\n".join(map(",".join, zip(*parts))) + "\n"
 
 
 _json_value = to_jsonable  # one JSON conversion (ffplan.jsonable)

@@ -320,13 +320,20 @@ def plain_numbers(option: Option, raws: list[object], out: np.ndarray) -> list[i
     """
     from ffplan.validation import MAX_DIGITS
 
-    values = np.full(len(raws), np.nan)
-    for j, raw in enumerate(raws):
-        if type(raw) is str and len(raw) <= MAX_DIGITS:
-            try:
-                values[j] = float(raw)
-            except ValueError:
-                pass
+    values = None
+    if raws and set(map(type, raws)) == {str} and max(map(len, raws)) <= MAX_DIGITS:
+        try:  # every cell a number: one pass
+            values = np.fromiter(map(float, raws), dtype=float, count=len(raws))
+        except ValueError:
+            pass
+    if values is None:
+        values = np.full(len(raws), np.nan)
+        for j, raw in enumerate(raws):
+            if type(raw) is str and len(raw) <= MAX_DIGITS:
+                try:
+                    values[j] = float(raw)
+                except ValueError:
+                    pass
     range_ = _cell_range(option)
     size = np.abs(values) if range_.symmetric else values
     with np.errstate(invalid="ignore"):
@@ -437,15 +444,11 @@ def vehicle_fields(vehicles: np.ndarray, *fields: str) -> tuple[np.ndarray, ...]
 
     Each distinct vehicle object is read once, however many rows share it.
     """
-    seen: dict[int, int] = {}
-    distinct: list[object] = []
-    codes = np.empty(len(vehicles), dtype=np.intp)
-    for i, vehicle in enumerate(vehicles):
-        k = seen.get(id(vehicle))
-        if k is None:
-            k = seen[id(vehicle)] = len(distinct)
-            distinct.append(vehicle)
-        codes[i] = k
+    items = list(vehicles)
+    ids = np.fromiter(map(id, items), dtype=np.int64, count=len(items))
+    _, first, codes = np.unique(ids, return_index=True, return_inverse=True)
+    codes = codes.reshape(-1)
+    distinct = [items[k] for k in first.tolist()]
     table = np.array([[float(getattr(v, f)) for f in fields] for v in distinct], dtype=float)
     table = table.reshape(len(distinct), len(fields))
     return tuple(table[codes, j] for j in range(len(fields)))

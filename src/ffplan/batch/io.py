@@ -23,7 +23,16 @@ Input rules
   :data:`MAX_DIGITS` digits, JSON nested too deeply for the parser, a line
   that is not a JSON object — each is one error row, and every other row is
   answered. Only text that is not UTF-8 stops the run (exit 2), naming the
-  line of the bad byte: each line is decoded on its own.
+  line of the bad byte: a block that does not decode whole is decoded line
+  by line, and the rows before the bad line are answered first.
+
+Reading is column-wise where the text allows it: the input is read in blocks
+of whole lines (:data:`BLOCK_BYTES`); a block without quotes, NUL or a lone
+``\r`` is decoded at once and its lines are split at every comma in one pass
+(:func:`decode`), which is what the csv module does with such lines; any
+other block goes through the csv module line by line (a quoted cell may span
+lines and blocks). :data:`FAST` = False reads everything through the csv
+module (the reference the tests hold the fast path to).
 
 Output rules
 ------------
@@ -72,7 +81,8 @@ FORMATS = ("csv", "jsonl")
 
 @dataclass
 class Chunk:
-    """Rows of input as read: CSV rows (lists of cells, with the header) or JSON Lines (the text of each line)."""
+    """Rows of input as read: CSV rows (lists of cells, or a plain line as one text that :func:`decode` splits
+    at its commas; with the header) or JSON Lines (the text of each line)."""
 
     format: str
     header: tuple[str, ...] | None
@@ -572,7 +582,7 @@ def format_csv(answers: Answers) -> str:
 
     echo(echo_names("first"))
     columns.append(answers.status)
-    columns.append(_texts(list(answers.error)))
+    columns.append(blank if answers.error.count(None) == n else _texts(list(answers.error)))
     types = result_types()
     filled: dict[str, list[str]] = {}
     for part in answers.parts:

@@ -322,10 +322,16 @@ def plain_numbers(option: Option, raws: list[object], out: np.ndarray) -> list[i
 
     values = None
     if raws and set(map(type, raws)) == {str} and max(map(len, raws)) <= MAX_DIGITS:
-        try:  # every cell a number: one pass
-            values = np.fromiter(map(float, raws), dtype=float, count=len(raws))
+        try:  # every cell a number, or blank: one pass over the others
+            given = np.flatnonzero(np.fromiter(map(bool, map(str.strip, raws)), dtype=bool, count=len(raws)))
+            if given.size == len(raws):
+                values = np.fromiter(map(float, raws), dtype=float, count=len(raws))
+            else:
+                values = np.full(len(raws), np.nan)
+                values[given] = np.fromiter(map(float, map(raws.__getitem__, given.tolist())), dtype=float,
+                                            count=given.size)
         except ValueError:
-            pass
+            values = None
     if values is None:
         values = np.full(len(raws), np.nan)
         for j, raw in enumerate(raws):

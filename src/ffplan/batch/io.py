@@ -531,7 +531,7 @@ def _float_cells(values: np.ndarray) -> list[str]:
     """
     values = np.asarray(values, dtype=float)
     n = values.size
-    if FAST and n > 8:
+    if FAST and n > 8 and 2 * np.unique(values[:64].view(np.int64)).size <= min(n, 64):  # repeats in a sample
         bits, inverse = np.unique(values.view(np.int64), return_inverse=True)
         if 2 * bits.size <= n:
             distinct = list(map(float.__repr__, bits.view(np.float64).tolist()))

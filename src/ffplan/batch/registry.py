@@ -324,13 +324,26 @@ def plain_numbers(option: Option, raws: list[object], out: np.ndarray) -> list[i
     """
     from ffplan.validation import MAX_DIGITS
 
-    values = np.full(len(raws), np.nan)
-    for j, raw in enumerate(raws):
-        if type(raw) is str and len(raw) <= MAX_DIGITS:
-            try:
-                values[j] = float(raw)
-            except ValueError:
-                pass
+    values = None
+    if raws and set(map(type, raws)) == {str} and max(map(len, raws)) <= MAX_DIGITS:
+        try:  # every cell a number, or blank: one pass over the others
+            given = np.flatnonzero(np.fromiter(map(bool, map(str.strip, raws)), dtype=bool, count=len(raws)))
+            if given.size == len(raws):
+                values = np.fromiter(map(float, raws), dtype=float, count=len(raws))
+            else:
+                values = np.full(len(raws), np.nan)
+                values[given] = np.fromiter(map(float, map(raws.__getitem__, given.tolist())), dtype=float,
+                                            count=given.size)
+        except ValueError:
+            values = None
+    if values is None:
+        values = np.full(len(raws), np.nan)
+        for j, raw in enumerate(raws):
+            if type(raw) is str and len(raw) <= MAX_DIGITS:
+                try:
+                    values[j] = float(raw)
+                except ValueError:
+                    pass
     range_ = _cell_range(option)
     size = np.abs(values) if range_.symmetric else values
     with np.errstate(invalid="ignore"):
@@ -441,15 +454,11 @@ def vehicle_fields(vehicles: np.ndarray, *fields: str) -> tuple[np.ndarray, ...]
 
     Each distinct vehicle object is read once, however many rows share it.
     """
-    seen: dict[int, int] = {}
-    distinct: list[object] = []
-    codes = np.empty(len(vehicles), dtype=np.intp)
-    for i, vehicle in enumerate(vehicles):
-        k = seen.get(id(vehicle))
-        if k is None:
-            k = seen[id(vehicle)] = len(distinct)
-            distinct.append(vehicle)
-        codes[i] = k
+    items = list(vehicles)
+    ids = np.fromiter(map(id, items), dtype=np.int64, count=len(items))
+    _, first, codes = np.unique(ids, return_index=True, return_inverse=True)
+    codes = codes.reshape(-1)
+    distinct = [items[k] for k in first.tolist()]
     table = np.array([[float(getattr(v, f)) for f in fields] for v in distinct], dtype=float)
     table = table.reshape(len(distinct), len(fields))
     return tuple(table[codes, j] for j in range(len(fields)))

@@ -16,8 +16,8 @@ terms that keep y, y', y'' at both ends). For coefficients c:
    whole footprint against both parked cars with the clearance; a kerb that
    the body would come within c of is a penalty).
 
-The parameters minimise that gap (scipy.optimize, Nelder-Mead, a fixed
-number of evaluations from fixed starts: deterministic). With a finite σ the
+The parameters minimise that gap (Nelder-Mead as scipy.optimize's, step
+for step, a fixed number of evaluations from fixed starts: deterministic). With a finite σ the
 polynomial members are searched from the quintic (c = 0) and the ramp members
 from wide ramps; with σ = inf only the ramp members, from short ramps (each
 ramp at least :data:`_MIN_RAMP` of X: the steering rises from straight over
@@ -205,8 +205,6 @@ def fit_park(*, wheelbase: float, front_overhang: float, rear_overhang: float, w
 
 @lru_cache(maxsize=256)
 def _fit(key: tuple[float, ...]) -> FitResult:
-    from scipy.optimize import minimize
-
     from ffplan.manoeuvres.geometry import TransferGeometry
 
     L, TF, TB, W, phi, Wp, Y, c, kerb, sigma = key
@@ -236,11 +234,9 @@ def _fit(key: tuple[float, ...]) -> FitResult:
     quintic_gap, _, _ = gap_of(start)
     candidates = [(quintic_gap, Fitted((), sigma))]
     if math.isfinite(sigma):  # the polynomial members: a bounded gradient wants long, gentle ramps
-        result = minimize(lambda v: gap_of(v)[0], start, method="Nelder-Mead",
-                          options={"maxfev": _EVALUATIONS, "initial_simplex": _simplex(), "xatol": 1e-6,
-                                   "fatol": 1e-7})
-        if result.fun < quintic_gap:
-            candidates.append((float(result.fun), Fitted(tuple(float(v) for v in result.x), sigma)))
+        x, fun = _nelder_mead(lambda v: gap_of(v)[0], _simplex(), _EVALUATIONS, xatol=1e-6, fatol=1e-7)
+        if fun < quintic_gap:
+            candidates.append((fun, Fitted(tuple(float(v) for v in x), sigma)))
 
     def ramp_gap(p: np.ndarray) -> float:
         try:
@@ -254,15 +250,98 @@ def _fit(key: tuple[float, ...]) -> FitResult:
     ramps = not math.isfinite(sigma) or sigma > _quintic_gradient(L, Y, phi)
     for start_ramp in _RAMP_STARTS[math.isfinite(sigma)] if ramps else ():
         p0 = _ramp_vector(*start_ramp)
-        result = minimize(ramp_gap, p0, method="Nelder-Mead",
-                          options={"maxfev": _RAMP_EVALUATIONS, "initial_simplex": _ramp_simplex(p0),
-                                   "xatol": 1e-7, "fatol": 1e-8})
-        if math.isfinite(result.fun):
-            candidates.append((float(result.fun), Fitted(sigma=sigma, ramp=_ramp_params(result.x))))
+        x, fun = _nelder_mead(ramp_gap, _ramp_simplex(p0), _RAMP_EVALUATIONS, xatol=1e-7, fatol=1e-8)
+        if math.isfinite(fun):
+            candidates.append((fun, Fitted(sigma=sigma, ramp=_ramp_params(x))))
     # the exact length and the search's gap of each candidate; the shortest gap wins (ties: the first)
     best_gap, fitted = min(candidates, key=lambda item: item[0])
     X = steer_bounds_length(fitted, Y, L, phi, sigma) * (1.0 + 1e-12)
     return FitResult(fitted, X, best_gap, quintic_gap, evaluations)
+
+
+class _Exhausted(Exception):
+    """Raised by :func:`_nelder_mead`'s counter when the evaluations are used up."""
+
+
+def _nelder_mead(func, initial_simplex: np.ndarray, maxfev: int, xatol: float, fatol: float) -> tuple[np.ndarray, float]:
+    """Minimise ``func`` by the Nelder-Mead simplex from ``initial_simplex``: (x, f(x)).
+
+    The same steps, in the same order, as ``scipy.optimize.minimize(method="Nelder-Mead")`` with
+    these options (reflection 1, expansion 2, contraction ½, shrink ½, not adaptive; stop after
+    ``maxfev`` evaluations or when the simplex is within ``xatol`` and its values within
+    ``fatol``), so that the answers are the same to the bit; written out here because importing
+    scipy.optimize costs more than a lane change's whole fit.
+
+    Parameters
+    ----------
+    func : callable
+        f(x) -> float, x of shape (n,).
+    initial_simplex : ndarray, shape (n + 1, n)
+    maxfev : int
+    xatol, fatol : float
+    """
+    sim = np.array(initial_simplex, dtype=float)
+    n = sim.shape[1]
+    calls = 0
+
+    def f(x: np.ndarray) -> float:
+        nonlocal calls
+        if calls >= maxfev:
+            raise _Exhausted
+        calls += 1
+        return float(func(np.copy(x)))
+
+    fsim = np.full((n + 1,), np.inf, dtype=float)
+    try:
+        for k in range(n + 1):
+            fsim[k] = f(sim[k])
+    except _Exhausted:
+        pass
+    ind = np.argsort(fsim)
+    sim, fsim = np.take(sim, ind, 0), np.take(fsim, ind, 0)
+    ind = np.argsort(fsim)
+    fsim, sim = np.take(fsim, ind, 0), np.take(sim, ind, 0)
+    while calls < maxfev:
+        try:
+            if np.max(np.ravel(np.abs(sim[1:] - sim[0]))) <= xatol and np.max(np.abs(fsim[0] - fsim[1:])) <= fatol:
+                break
+            xbar = np.add.reduce(sim[:-1], 0) / n
+            xr = 2 * xbar - sim[-1]
+            fxr = f(xr)
+            if fxr < fsim[0]:
+                xe = 3 * xbar - 2 * sim[-1]
+                fxe = f(xe)
+                if fxe < fxr:
+                    sim[-1], fsim[-1] = xe, fxe
+                else:
+                    sim[-1], fsim[-1] = xr, fxr
+            elif fxr < fsim[-2]:
+                sim[-1], fsim[-1] = xr, fxr
+            else:
+                shrink = False
+                if fxr < fsim[-1]:  # outside contraction
+                    xc = 1.5 * xbar - 0.5 * sim[-1]
+                    fxc = f(xc)
+                    if fxc <= fxr:
+                        sim[-1], fsim[-1] = xc, fxc
+                    else:
+                        shrink = True
+                else:  # inside contraction
+                    xcc = 0.5 * xbar + 0.5 * sim[-1]
+                    fxcc = f(xcc)
+                    if fxcc < fsim[-1]:
+                        sim[-1], fsim[-1] = xcc, fxcc
+                    else:
+                        shrink = True
+                if shrink:
+                    for j in range(1, n + 1):
+                        sim[j] = sim[0] + 0.5 * (sim[j] - sim[0])
+                        fsim[j] = f(sim[j])
+        except _Exhausted:
+            pass
+        ind = np.argsort(fsim)
+        sim, fsim = np.take(sim, ind, 0), np.take(fsim, ind, 0)
+    return sim[0], float(np.min(fsim))
 
 
 def _quintic_gradient(wheelbase: float, offset: float, max_steer: float) -> float:
@@ -382,8 +461,6 @@ def fit_transfer(*, wheelbase: float, offset: float, max_steer: float, sigma: fl
 
 @lru_cache(maxsize=256)
 def _fit_transfer(L: float, Y: float, phi: float, sigma: float) -> Fitted:
-    from scipy.optimize import minimize
-
     def ratio_of(curve: Fitted) -> float:
         grid = _search_grid(curve)
         g1 = curve.g1(grid)
@@ -393,9 +470,9 @@ def _fit_transfer(L: float, Y: float, phi: float, sigma: float) -> Fitted:
 
     quintic = Fitted((), sigma)
     candidates = [(-ratio_of(quintic), quintic)]
-    result = minimize(lambda v: -ratio_of(Fitted(tuple(float(c) for c in v))), np.zeros(TERMS), method="Nelder-Mead",
-                      options={"maxfev": _EVALUATIONS, "initial_simplex": _simplex(), "xatol": 1e-6, "fatol": 1e-9})
-    candidates.append((float(result.fun), Fitted(tuple(float(c) for c in result.x), sigma)))
+    x, fun = _nelder_mead(lambda v: -ratio_of(Fitted(tuple(float(c) for c in v))), _simplex(), _EVALUATIONS,
+                          xatol=1e-6, fatol=1e-9)
+    candidates.append((fun, Fitted(tuple(float(c) for c in x), sigma)))
     if not math.isfinite(sigma):
         def ramp_objective(p: np.ndarray) -> float:
             try:
@@ -404,8 +481,6 @@ def _fit_transfer(L: float, Y: float, phi: float, sigma: float) -> Fitted:
                 return 0.0
 
         p0 = _ramp_vector(*_RAMP_STARTS[0][0])
-        result = minimize(ramp_objective, p0, method="Nelder-Mead",
-                          options={"maxfev": _RAMP_EVALUATIONS, "initial_simplex": _ramp_simplex(p0),
-                                   "xatol": 1e-7, "fatol": 1e-10})
-        candidates.append((float(result.fun), Fitted(sigma=sigma, ramp=_ramp_params(result.x))))
+        x, fun = _nelder_mead(ramp_objective, _ramp_simplex(p0), _RAMP_EVALUATIONS, xatol=1e-7, fatol=1e-10)
+        candidates.append((fun, Fitted(sigma=sigma, ramp=_ramp_params(x))))
     return min(candidates, key=lambda item: item[0])[1]

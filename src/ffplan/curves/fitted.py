@@ -74,9 +74,23 @@ def _derivative(coeffs: np.ndarray) -> np.ndarray:
 
 
 def _horner(coeffs: np.ndarray, s: np.ndarray) -> np.ndarray:
-    out = np.zeros_like(s)
-    for a in coeffs[::-1]:
+    """Σ coeffs[k]·s^k by Horner's rule (from the leading coefficient: 0·s + a = a exactly)."""
+    out = np.full(np.shape(s), coeffs[-1], dtype=float)
+    for a in coeffs[-2::-1]:
         out = out * s + a
+    return out
+
+
+def _horner_rows(rows: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Each row of ascending coefficients (shape (m, n)) evaluated at s by Horner's rule: shape (m, *s.shape).
+
+    Row by row the same operations as :func:`_horner` (a row's leading zeros give 0·s + 0 = 0 exactly).
+    """
+    s = np.asarray(s, dtype=float)
+    lead = rows[:, -1].reshape((-1,) + (1,) * s.ndim)
+    out = np.broadcast_to(lead, (rows.shape[0],) + s.shape).astype(float)
+    for k in range(rows.shape[1] - 2, -1, -1):
+        out = out * s + rows[:, k].reshape(lead.shape)
     return out
 
 
@@ -108,6 +122,10 @@ class Fitted(Curve):
         self._q = [q]
         for _ in range(3):
             self._q.append(_derivative(self._q[-1]))
+        # q, q', q'' as the rows of one matrix, padded with leading zeros (0·s + a = a: the same bits)
+        self._q012 = np.zeros((3, q.size))
+        for k in range(3):
+            self._q012[k, : self._q[k].size] = self._q[k]
 
     def _p(self, u: ArrayLike, order: int) -> np.ndarray:
         """d^order p / ds^order at s = 1 − 2u, in factored form so that the ends are exact zeros.
@@ -120,13 +138,41 @@ class Fitted(Curve):
         q = [_horner(c, s) for c in self._q[: order + 1]]
         if order == 0:
             return (15.0 * s - 10.0 * s**3 + 3.0 * s**5) / 8.0 + s * w**3 * q[0]
+        if order == 1:
+            return self._p1(s, w, q)
+        if order == 2:
+            return self._p2(s, w, q)
         B = (s * w**3, w * w * (1.0 - 7.0 * s * s), w * s * (42.0 * s * s - 18.0),
              -210.0 * s**4 + 180.0 * s * s - 18.0)
-        if order == 1:
-            return 15.0 * w * w / 8.0 + B[1] * q[0] + B[0] * q[1]
-        if order == 2:
-            return -7.5 * s * w + B[2] * q[0] + 2.0 * B[1] * q[1] + B[0] * q[2]
         return -7.5 * (1.0 - 3.0 * s * s) + B[3] * q[0] + 3.0 * B[2] * q[1] + 3.0 * B[1] * q[2] + B[0] * q[3]
+
+    @staticmethod
+    def _p1(s: np.ndarray, w: np.ndarray, q: list[np.ndarray]) -> np.ndarray:
+        """dp/ds from s, w = 1 − s² and q, q' at s (B = s·w³, B' = w²·(1 − 7s²))."""
+        return 15.0 * w * w / 8.0 + w * w * (1.0 - 7.0 * s * s) * q[0] + s * w**3 * q[1]
+
+    @staticmethod
+    def _p2(s: np.ndarray, w: np.ndarray, q: list[np.ndarray]) -> np.ndarray:
+        """d²p/ds² from s, w and q, q', q'' at s (B'' = w·s·(42s² − 18))."""
+        return (-7.5 * s * w + w * s * (42.0 * s * s - 18.0) * q[0] + 2.0 * (w * w * (1.0 - 7.0 * s * s)) * q[1]
+                + s * w**3 * q[2])
+
+    def scaled_curvature(self, u: ArrayLike, ratio: ArrayLike) -> FloatArray:
+        """Y·|κ| at u for slope ratio r (eq. 4), as :meth:`Curve.scaled_curvature`, g' and g'' from one evaluation.
+
+        The same arithmetic as g1 and g2 called apart (the same bits), with s, 1 − s² and the
+        polynomial q evaluated once: the numeric X_min (eq. 19) calls this thousands of times.
+        """
+        if self._ramp is not None:
+            return super().scaled_curvature(u, ratio)
+        r = np.asarray(ratio, dtype=float)
+        r2 = r * r
+        s = 1.0 - 2.0 * np.asarray(u, dtype=float)
+        w = 1.0 - s * s
+        q = _horner_rows(self._q012, s)
+        g1 = self._p1(s, w, q)
+        g2 = -2.0 * self._p2(s, w, q)
+        return r2 * np.abs(g2) / (1.0 + r2 * g1**2) ** 1.5
 
     def g(self, u: ArrayLike, ratio: ArrayLike | None = None) -> FloatArray:
         if self._ramp is not None:

@@ -101,10 +101,12 @@ def _bounded_ratio(g1, g2, g3, offset, wheelbase, max_steer, sigma):
         grow = 1.0 + r2 * g1sq
         scaled = r2 * g2 / (grow * np.sqrt(grow))  # Y·|κ|
         fine = scaled.max(axis=1) <= t
-        if math.isfinite(sigma):
+        if math.isfinite(sigma) and fine.any():  # the gradient of the rows within the steering bound only
+            rows = np.nonzero(fine)[0]
+            r, r2, grow, scaled = r[rows], r2[rows], grow[rows], scaled[rows]
             kappa = scaled / offset
             dk = (r * r2 / offset**2) * np.abs(g3 * grow - 3.0 * r2 * g1g2sq) / (grow * grow * grow)
-            fine &= (wheelbase * dk / (1.0 + (wheelbase * kappa) ** 2)).max(axis=1) <= sigma
+            fine[rows] = (wheelbase * dk / (1.0 + (wheelbase * kappa) ** 2)).max(axis=1) <= sigma
         return fine
 
     lo, hi = 1e-4, 50.0
@@ -435,6 +437,19 @@ def fitted_for(vehicle, *, offset: float | None = None, clearance: float = 0.05,
                     rear_overhang=vehicle.rear_overhang, width=vehicle.width, max_steer=vehicle.max_steer,
                     parked_width=parked.width, offset=vehicle.offset if offset is None else offset,
                     clearance=clearance, kerb=math.nan if kerb is None else kerb, sigma=default_sigma(sigma))
+
+
+def grid_length(curve, *, wheelbase: float, offset: float, max_steer: float, sigma: float = math.inf) -> float:
+    """X, m, of ``curve`` under |φ| ≤ φmax and |dφ/ds| ≤ σ on the fit's search grid (within ~3e-5 of the exact X).
+
+    The objective of :func:`fit_transfer`; inf where g' < 0 somewhere (not a monotone transfer).
+    """
+    grid = _search_grid(curve)
+    g1 = curve.g1(grid)
+    if np.any(g1 < 0.0):
+        return math.inf
+    Y = abs(float(offset))
+    return Y / _bounded_ratio(g1, curve.g2(grid), curve.g3(grid), Y, float(wheelbase), float(max_steer), float(sigma))
 
 
 def fit_transfer(*, wheelbase: float, offset: float, max_steer: float, sigma: float = math.inf) -> Fitted:

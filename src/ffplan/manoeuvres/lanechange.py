@@ -192,11 +192,12 @@ def transfer_length_in_motion(
     wheelbase = vehicle.wheelbase
     y = abs(float(offset))
     limit_deg = min(float(max_steer_deg), vehicle.max_steer_deg)
-    x_steer = float(x_min_array(curve, wheelbase, y, math.radians(limit_deg))[0])
-    x_lat = None
+    limits = [math.radians(limit_deg)]
     if max_lat_accel is not None and math.isfinite(max_lat_accel):
-        phi_lat = math.atan(wheelbase * max_lat_accel / speed**2)
-        x_lat = float(x_min_array(curve, wheelbase, y, phi_lat)[0])
+        limits.append(math.atan(wheelbase * max_lat_accel / speed**2))
+    x_limits = x_min_array(curve, wheelbase, y, np.array(limits))[0]  # both in one (vectorised) search
+    x_steer = float(x_limits[0])
+    x_lat = float(x_limits[1]) if len(limits) > 1 else None
     x_rate = None
     if steer_rate is not None and math.isfinite(steer_rate):
         target = steer_rate / speed  # largest |dφ/ds| allowed, rad/m
@@ -211,7 +212,12 @@ def transfer_length_in_motion(
     return TransferLength(length, x_steer, x_lat, x_rate, governed, limit_deg)
 
 
-def fit_in_motion(fit: Curve, choice: TransferLength, vehicle: Vehicle, *, offset: float, speed: float,
+#: The fit's X on the search grid must be this much (relative) shorter than the quintic's there for the
+#: quintic's exact X to be skipped: the grid and the exact X agree within ~3e-5 (measured; both ways).
+_SURE_MARGIN = 1e-3
+
+
+def fit_in_motion(fit: Curve, choice: TransferLength | None, vehicle: Vehicle, *, offset: float, speed: float,
                   max_lat_accel: float | None, max_steer_deg: float,
                   steer_rate: float | None) -> tuple[Curve, TransferLength]:
     """The ``fitted`` member for a transfer at speed, and its X: never longer than the quintic's.
@@ -222,9 +228,11 @@ def fit_in_motion(fit: Curve, choice: TransferLength, vehicle: Vehicle, *, offse
     steer_rate / v (the steering rate at speed). Its X is then found exactly
     like any curve's (:func:`transfer_length_in_motion`), and the member with
     no terms (the quintic's shape) is kept if the fit is not shorter. ``fit``
-    and ``choice``: the registered ``fitted`` and its X (the quintic's).
+    and ``choice``: the registered ``fitted`` and its X (the quintic's), or
+    None to have it computed only where the comparison needs it (the fit is
+    not clearly shorter on the search grid, by :data:`_SURE_MARGIN`).
     """
-    from ffplan.manoeuvres.fitting import fit_transfer
+    from ffplan.manoeuvres.fitting import fit_transfer, grid_length
 
     limit = math.radians(min(float(max_steer_deg), vehicle.max_steer_deg))
     if max_lat_accel is not None and math.isfinite(max_lat_accel):
@@ -233,7 +241,29 @@ def fit_in_motion(fit: Curve, choice: TransferLength, vehicle: Vehicle, *, offse
     member = fit_transfer(wheelbase=vehicle.wheelbase, offset=offset, max_steer=limit, sigma=sigma)
     fitted = transfer_length_in_motion(member, vehicle, offset=offset, speed=speed, max_lat_accel=max_lat_accel,
                                        max_steer_deg=max_steer_deg, steer_rate=steer_rate)
+    if choice is None:
+        if not any(member.coefficients) and member.ramp is None:  # the quintic's shape: the same X, to the bit
+            return fit, fitted
+        bounds = dict(wheelbase=vehicle.wheelbase, offset=offset, max_steer=limit, sigma=sigma)
+        if grid_length(member, **bounds) < (1.0 - _SURE_MARGIN) * grid_length(fit, **bounds):
+            return member, fitted
+        choice = transfer_length_in_motion(fit, vehicle, offset=offset, speed=speed, max_lat_accel=max_lat_accel,
+                                           max_steer_deg=max_steer_deg, steer_rate=steer_rate)
     return (member, fitted) if fitted.length < choice.length else (fit, choice)
+
+
+def check_drivable_in_motion(fit: Curve, manoeuvre: str, speed: float) -> Curve:
+    """``fit``, or a :class:`FieldError` on ``curve`` for a curve that steers at standstill inside the transfer.
+
+    The two arcs (``arcs``) reverse the steering at rest at their inflection: there is no
+    member to drive at speed, not even an infeasible one (the cubic and cosine, whose steering
+    jumps only at the ends, are answered infeasible with the size of the jump).
+    """
+    if fit.standstill_points:
+        raise FieldError("curve", f"the {fit.name} curve reverses the steering at standstill at its inflection "
+                                  f"(eq. 8), so {manoeuvre} at {speed:g} m/s cannot be driven on it; "
+                                  "use quintic or fitted (continuous steering)")
+    return fit
 
 
 @dataclass(frozen=True)
@@ -370,14 +400,15 @@ def plan_lanechange(
             max_lat_accel = None
     if not 0.0 < float(max_steer_deg) < 90.0:
         raise FieldError("max_steer_deg", f"must be between 0 and 90 degrees (exclusive), got {max_steer_deg!r}")
-    fit = get_curve(curve)
-    choice = transfer_length_in_motion(
-        fit, vehicle, offset=lane_width, speed=speed, max_lat_accel=max_lat_accel,
-        max_steer_deg=max_steer_deg, steer_rate=steer_rate,
-    )
+    fit = check_drivable_in_motion(get_curve(curve), "a lane change", speed)
     if fit.name == "fitted":
-        fit, choice = fit_in_motion(fit, choice, vehicle, offset=lane_width, speed=speed,
+        fit, choice = fit_in_motion(fit, None, vehicle, offset=lane_width, speed=speed,
                                     max_lat_accel=max_lat_accel, max_steer_deg=max_steer_deg, steer_rate=steer_rate)
+    else:
+        choice = transfer_length_in_motion(
+            fit, vehicle, offset=lane_width, speed=speed, max_lat_accel=max_lat_accel,
+            max_steer_deg=max_steer_deg, steer_rate=steer_rate,
+        )
     transfer = ParallelTransfer(fit, choice.length, lane_width)
     peak = peak_steer(transfer, vehicle.wheelbase)
     jump = math.degrees(math.atan(vehicle.wheelbase * abs(float(curvature(transfer, 0.0)))))

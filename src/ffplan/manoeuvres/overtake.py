@@ -51,6 +51,7 @@ from ffplan.manoeuvres.lanechange import (
     DEFAULT_MAX_LAT_ACCEL,
     DEFAULT_MAX_STEER_IN_MOTION_DEG,
     TransferLength,
+    check_drivable_in_motion,
     fit_in_motion,
     transfer_length_in_motion,
 )
@@ -456,14 +457,15 @@ def plan_overtake(
     if not 0.0 < float(max_steer_deg) < 90.0:
         raise FieldError("max_steer_deg", f"must be between 0 and 90 degrees (exclusive), got {max_steer_deg!r}")
 
-    fit = get_curve(curve)
-    choice = transfer_length_in_motion(
-        fit, vehicle, offset=offset, speed=speed, max_lat_accel=max_lat_accel,
-        max_steer_deg=max_steer_deg, steer_rate=steer_rate,
-    )
+    fit = check_drivable_in_motion(get_curve(curve), "an overtake", speed)
     if fit.name == "fitted":
-        fit, choice = fit_in_motion(fit, choice, vehicle, offset=offset, speed=speed, max_lat_accel=max_lat_accel,
+        fit, choice = fit_in_motion(fit, None, vehicle, offset=offset, speed=speed, max_lat_accel=max_lat_accel,
                                     max_steer_deg=max_steer_deg, steer_rate=steer_rate)
+    else:
+        choice = transfer_length_in_motion(
+            fit, vehicle, offset=offset, speed=speed, max_lat_accel=max_lat_accel,
+            max_steer_deg=max_steer_deg, steer_rate=steer_rate,
+        )
     x = choice.length
     out = ParallelTransfer(fit, x, offset)
     back = ParallelTransfer(fit, x, -offset)

@@ -214,7 +214,7 @@ class Curve(ABC):
         side = np.zeros(flat.shape)
         for _ in range(_REFINE_STEPS):
             width = b - a
-            if np.all(width <= 4e-16 * b):
+            if np.all((width <= 4e-16 * b) | (fa == 0.0) | (fb == 0.0)):  # bracketed to the last bits, or hit
                 break
             with np.errstate(invalid="ignore", divide="ignore"):
                 r = (a * fb - b * fa) / (fb - fa)

@@ -101,8 +101,11 @@ def _bounded_ratio(g1, g2, g3, offset, wheelbase, max_steer, sigma):
         grow = 1.0 + r2 * g1sq
         scaled = r2 * g2 / (grow * np.sqrt(grow))  # Y·|κ|
         fine = scaled.max(axis=1) <= t
-        if math.isfinite(sigma) and fine.any():  # the gradient of the rows within the steering bound only
-            rows = np.nonzero(fine)[0]
+        if math.isfinite(sigma) and fine.any():
+            # the gradient only of the rows within the steering bound up to its first failure: the caller
+            # reads the first False only (``all`` and ``argmin``), which cannot lie beyond it
+            first = int(np.argmin(fine)) if not fine.all() else fine.size
+            rows = np.nonzero(fine[:first])[0]
             r, r2, grow, scaled = r[rows], r2[rows], grow[rows], scaled[rows]
             kappa = scaled / offset
             dk = (r * r2 / offset**2) * np.abs(g3 * grow - 3.0 * r2 * g1g2sq) / (grow * grow * grow)
@@ -111,7 +114,7 @@ def _bounded_ratio(g1, g2, g3, offset, wheelbase, max_steer, sigma):
 
     lo, hi = 1e-4, 50.0
     for _ in range(_PASSES):
-        r = np.geomspace(lo, hi, _CANDIDATES)
+        r = _geomspace(lo, hi)
         good = ok(r)
         if good.all():
             return float(r[-1])
@@ -120,6 +123,21 @@ def _bounded_ratio(g1, g2, g3, offset, wheelbase, max_steer, sigma):
             return float(r[0])
         lo, hi = float(r[first_bad - 1]), float(r[first_bad])
     return lo
+
+
+#: 0, 1, ..., _CANDIDATES - 1, for :func:`_geomspace`.
+_STEPS = np.arange(0, _CANDIDATES, dtype=float)
+
+
+def _geomspace(lo: float, hi: float) -> np.ndarray:
+    """``np.geomspace(lo, hi, _CANDIDATES)`` for 0 < lo < hi, with the same operations (the same bits), less overhead."""
+    start, stop = np.log10(np.float64(lo)), np.log10(np.float64(hi))
+    y = _STEPS * ((stop - start) / (_CANDIDATES - 1))
+    y += start
+    y[-1] = stop
+    out = np.power(10.0, y)
+    out[0], out[-1] = lo, hi
+    return out
 
 
 def _search_grid(curve) -> np.ndarray:

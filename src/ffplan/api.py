@@ -73,6 +73,15 @@ def vehicle(spec: VehicleLike = defaults.VEHICLE, *, vehicles_dir: Path | str | 
     return found.with_overrides(offset=offset, max_steer_deg=max_steer_deg)
 
 
+def _sigma(deg_per_m: float | None) -> float | None:
+    """σ in rad/m from °/m checked against :data:`ffplan.validation.STEER_GRADIENT_DEG_M` (None: the default)."""
+    from ffplan.validation import STEER_GRADIENT_DEG_M
+
+    if deg_per_m is None:
+        return None
+    return math.radians(STEER_GRADIENT_DEG_M.check(deg_per_m, "max_steer_gradient_deg_m"))
+
+
 def _vehicle(spec: VehicleLike, vehicles_dir: Path | str | None = None, max_steer_deg: float | None = None) -> Vehicle:
     return vehicle(spec, vehicles_dir=vehicles_dir, max_steer_deg=max_steer_deg)
 
@@ -187,7 +196,7 @@ def park(vehicle: VehicleLike = defaults.VEHICLE, *, gap: float, curve: str = de
 
     car = _vehicle(vehicle, vehicles_dir, max_steer_deg)
     parked = None if parked_vehicle is None else _vehicle(parked_vehicle, vehicles_dir)
-    sigma = None if max_steer_gradient_deg_m is None else math.radians(max_steer_gradient_deg_m)
+    sigma = _sigma(max_steer_gradient_deg_m)
     return plan_park_moves(car, gap, max_moves=max_moves, tolerance=tolerance, curve=curve, offset=offset,
                            start=start, length=length, clearance=clearance, kerb=kerb, parked=parked,
                            max_steer_gradient=sigma).with_motion(speed, accel, steer_rate_deg_s)
@@ -219,7 +228,7 @@ def moveoff(vehicle: VehicleLike = defaults.VEHICLE, *, space_ahead: float | Non
 
     car = _vehicle(vehicle, vehicles_dir, max_steer_deg)
     parked = None if parked_vehicle is None else _vehicle(parked_vehicle, vehicles_dir)
-    sigma = None if max_steer_gradient_deg_m is None else math.radians(max_steer_gradient_deg_m)
+    sigma = _sigma(max_steer_gradient_deg_m)
     return plan_moveoff_moves(car, space_ahead=space_ahead, space_behind=space_behind, max_moves=max_moves,
                               tolerance=tolerance, curve=curve, offset=offset, length=length, clearance=clearance,
                               kerb=kerb, parked=parked, max_steer_gradient=sigma).with_motion(speed, accel,

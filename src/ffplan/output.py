@@ -204,11 +204,24 @@ def _name_anonymous(fd: int, directory: Path, prefix: str) -> str:
     return name
 
 
+#: The standard output that data (a CSV, a profile) was written to, if any: the human table then goes to
+#: stderr (:func:`console`), so that ``ffplan park --gap 6.2 --csv - | ...`` pipes the CSV alone.
+_data_stdout = None
+
+
+def forget_data_stdout() -> None:
+    """Tables go to stdout again (the CLI calls this before each command run in one process)."""
+    global _data_stdout
+    _data_stdout = None
+
+
 def write_text(text: str, path: Path | str | None) -> None:
     """Write ``text`` to ``path`` atomically, or to stdout when ``path`` is None or ``-``."""
+    global _data_stdout
     if path is None or str(path) == "-":
         sys.stdout.write(text)
         sys.stdout.flush()
+        _data_stdout = sys.stdout
         return
     with atomic_writer(path) as handle:
         handle.write(text)
@@ -253,10 +266,14 @@ def fmt(value: float | None, digits: int = 3, unit: str = "") -> str:
 
 
 def console(stderr: bool = False):  # -> rich.console.Console
-    """A rich console on stdout (or stderr); wide when not a terminal, so tables do not wrap in logs."""
+    """A rich console on stdout (or stderr); wide when not a terminal, so tables do not wrap in logs.
+
+    Once data has been written to this stdout (``--csv -``, ``--trajectory -``), the console is on
+    stderr: the table stays readable on the terminal and the data on stdout stays parseable.
+    """
     from rich.console import Console
 
-    stream = sys.stderr if stderr else sys.stdout
+    stream = sys.stderr if stderr or (_data_stdout is not None and _data_stdout is sys.stdout) else sys.stdout
     width = None if stream.isatty() else int(os.environ.get("COLUMNS", "160"))
     return Console(file=stream, width=width, highlight=False, soft_wrap=False)
 

@@ -244,6 +244,11 @@ ACCEL = Range(1e-3, 1e3, "m/s²", "a number of m/s²", inf_ok=True)
 LAT_ACCEL = ACCEL
 #: A steering-rate limit of the road wheels, deg/s: from 1e-6 to 1e6 deg/s, or inf (none).
 STEER_RATE_DEG_S = Range(1e-6, 1e6, "deg/s", "a number of deg/s", inf_ok=True)
+#: A bound σ on the steering gradient |dφ/ds| of the fitted curve, °/m: from 1 °/m (a road vehicle's gentlest
+#: steering, 5 °/s at 5 m/s; below it a ramp to 40° of steering alone takes over 40 m of path, and the
+#: answers run to kilometres) to 1e6 °/m, or inf (no bound). The default, 30 °/m, is the default
+#: steering-rate limit 30 °/s over the default speed limit 1 m/s.
+STEER_GRADIENT_DEG_M = Range(1.0, 1e6, "°/m", "a number of degrees per metre", inf_ok=True)
 #: A steering limit φmax, degrees: from 0.01° to 89.9999° (0 and 90 are not steering limits).
 STEER_LIMIT_DEG = Range(1e-2, 89.9999, "degrees", "a number of degrees",
                         words="between 0 and 90 degrees (exclusive: from 0.01 to 89.9999)")

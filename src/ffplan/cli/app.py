@@ -184,6 +184,9 @@ def main(argv: Sequence[str] | None = None) -> None:
         # A reader that stops early (ffplan table | head) ends ffplan as it ends other Unix tools, by
         # SIGPIPE, rather than as typer would, by a silent exit 1 (our "infeasible"). batch handles it itself.
         signal.signal(signal.SIGPIPE, signal.SIG_DFL)
+    output = sys.modules.get("ffplan.output")  # a run in-process after another: stdout carries no data yet
+    if output is not None:
+        output.forget_data_stdout()
     try:
         result = command.main(args=args, prog_name="ffplan", standalone_mode=False)
         _flush_stdout()

@@ -9,6 +9,7 @@ infeasible plan. Exit 0 feasible, 1 infeasible (the reason on stderr), 2 bad inp
 
 from __future__ import annotations
 
+import contextlib
 import math
 import sys
 from enum import Enum
@@ -78,7 +79,7 @@ CsvOpt = Annotated[
         callback=output_file,
         help=(
             "Write the path samples as CSV (every 0.05 m): leg, gear, s (m), x (m), y (m), heading_deg, "
-            "curvature (1/m), steer_deg."
+            "curvature (1/m), steer_deg; '-': stdout, the table then on stderr."
         ),
     ),
 ]
@@ -144,6 +145,17 @@ def _finish(plan: Any, data: dict[str, Any], json: bool, title: str, rows: list[
         raise typer.Exit(EXIT_INFEASIBLE)
 
 
+@contextlib.contextmanager
+def _curve_option():
+    """The planner's complaint about its ``curve`` field, named as the option ``--curve`` (the arcs in motion)."""
+    try:
+        yield
+    except FieldError as exc:
+        if exc.field != "curve":
+            raise
+        raise OptionError("--curve", exc.message) from None
+
+
 def _fmt(value: Any, digits: int = 3) -> str:
     from ffplan.output import fmt
 
@@ -172,7 +184,8 @@ def lanechange(
     curve: Annotated[
         CurveName, typer.Option("--curve", "-c", case_sensitive=False,
                                 help="Fitting curve: quintic, or fitted (fitted to these limits for the shortest X, "
-                                     "never longer than the quintic's); the others need standstill steering: exit 1.")
+                                     "never longer than the quintic's); cubic and cosine jump the steering at their ends: exit 1; "
+                                     "arcs reverses it at standstill midway: exit 2.")
     ] = CurveName.quintic,
     accel: AccelOpt = DEFAULT_ACCEL,
     steer_rate: SteerRateOpt = DEFAULT_STEER_RATE_DEG_S,
@@ -196,11 +209,12 @@ def lanechange(
 
     car = load_vehicle(vehicle, vehicles_dir)
     a, r = limits(accel, steer_rate)
-    plan = plan_lanechange(
-        car, speed=speed, lane_width=lane_width, max_lat_accel=None if math.isinf(max_lat_accel) else max_lat_accel,
-        max_steer_deg=max_steer, curve="cosine" if curve.value == "triangular" else curve.value,
-        accel=a, steer_rate=r,
-    )
+    with _curve_option():
+        plan = plan_lanechange(
+            car, speed=speed, lane_width=lane_width, max_lat_accel=None if math.isinf(max_lat_accel) else max_lat_accel,
+            max_steer_deg=max_steer, curve="cosine" if curve.value == "triangular" else curve.value,
+            accel=a, steer_rate=r,
+        )
     _write_files(plan, plan.route, car, csv, trajectory, png, "lanechange")
     data = plan.as_dict()
     choice = plan.choice
@@ -263,7 +277,8 @@ def overtake(
     curve: Annotated[
         CurveName, typer.Option("--curve", "-c", case_sensitive=False,
                                 help="Curve of both transfers: quintic, or fitted (fitted to the same limits for "
-                                     "the shortest X, never longer); others need standstill steering: exit 1.")
+                                     "the shortest X, never longer); cubic and cosine need standstill steering: exit 1; "
+                                     "arcs: exit 2.")
     ] = CurveName.quintic,
     accel: AccelOpt = DEFAULT_ACCEL,
     steer_rate: SteerRateOpt = DEFAULT_STEER_RATE_DEG_S,
@@ -287,13 +302,14 @@ def overtake(
 
     car = load_vehicle(vehicle, vehicles_dir)
     a, r = limits(accel, steer_rate)
-    plan = plan_overtake(
-        car, obstacle_length=obstacle_length, obstacle_width=obstacle_width, offset=offset, speed=speed,
-        obstacle_speed=obstacle_speed, max_steer_deg=max_steer,
-        max_lat_accel=None if math.isinf(max_lat_accel) else max_lat_accel,
-        clearance=clearance, gap_ahead=gap_ahead, accel=a, steer_rate=r,
-        curve="cosine" if curve.value == "triangular" else curve.value,
-    )
+    with _curve_option():
+        plan = plan_overtake(
+            car, obstacle_length=obstacle_length, obstacle_width=obstacle_width, offset=offset, speed=speed,
+            obstacle_speed=obstacle_speed, max_steer_deg=max_steer,
+            max_lat_accel=None if math.isinf(max_lat_accel) else max_lat_accel,
+            clearance=clearance, gap_ahead=gap_ahead, accel=a, steer_rate=r,
+            curve="cosine" if curve.value == "triangular" else curve.value,
+        )
     columns = None
     if csv is not None:
         columns = _overtake_columns(plan, car)

@@ -119,7 +119,8 @@ TrajectoryOpt = Annotated[
         callback=output_file,
         help=(
             "Write the trajectory as CSV: t (s), s (m), x (m), y (m), heading_deg, steer_deg, "
-            "speed (m/s, negative in reverse), steer_rate_deg_s, gear (forward/reverse/standstill)."
+            "speed (m/s, negative in reverse), steer_rate_deg_s, gear (forward/reverse/standstill); '-': stdout, "
+            "the table then on stderr."
         ),
     ),
 ]

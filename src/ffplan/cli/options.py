@@ -81,12 +81,8 @@ def curve_names(choice: "Enum | str") -> list[str]:
 
 
 def steer_gradient(value: Optional[float]) -> Optional[float]:
-    """Callback: a bound on |dφ/ds| in °/m, positive, or inf for none (None when not given)."""
-    if value is None:
-        return None
-    if not value > 0.0:  # NaN fails too
-        raise typer.BadParameter(f"must be a positive number of degrees per metre, or inf for no bound; got {value!r}")
-    return value
+    """Callback: a bound on |dφ/ds| in °/m within :data:`ffplan.validation.STEER_GRADIENT_DEG_M`, or inf (None when not given)."""
+    return _callback(validation.STEER_GRADIENT_DEG_M)(value)
 
 
 #: ``--max-steer-gradient``: the bound σ on |dφ/ds| of the ``fitted`` curve.

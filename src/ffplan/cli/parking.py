@@ -67,7 +67,7 @@ LengthOpt = Annotated[
 ]
 CsvOpt = Annotated[Optional[Path], typer.Option(
     "--csv", metavar="FILE", callback=output_file,
-    help="Write the path samples as CSV: leg, gear, s, x, y, heading_deg, curvature, steer_deg and the x, y of the six traced points.")]
+    help="Write the path samples as CSV: leg, gear, s, x, y, heading_deg, curvature, steer_deg and the x, y of the six traced points; '-': stdout, the table then on stderr.")]
 PngOpt = Annotated[Optional[Path], typer.Option("--png", metavar="FILE", callback=picture_file,
                                                 help="Draw the footprint sweep (.png, .svg or .pdf).")]
 StepOpt = Annotated[float, typer.Option("--step", metavar="DS", callback=positive_length, help="CSV sample spacing along x, m.")]

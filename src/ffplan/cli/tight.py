@@ -144,7 +144,7 @@ def turn(
     max_steer: MaxSteerOpt = None,
     csv: Annotated[Optional[Path], typer.Option(
         "--csv", metavar="FILE", callback=output_file,
-        help="Write every move's path samples as CSV (leg, gear, s, x, y, heading_deg, ...).")] = None,
+        help="Write every move's path samples as CSV (leg, gear, s, x, y, heading_deg, ...); '-': stdout, the table then on stderr.")] = None,
     png: Annotated[Optional[Path], typer.Option("--png", metavar="FILE", callback=picture_file,
                                                 help="Draw the moves (.png, .svg or .pdf).")] = None,
     gif: GifOpt = None,

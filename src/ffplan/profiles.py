@@ -370,16 +370,22 @@ def resolve_vehicle(spec: str, vehicles_dir: Path | str | None = None) -> Vehicl
         check_path(spec, "vehicle")
     except InputError as exc:
         raise FieldError("vehicle", getattr(exc, "message", str(exc))) from None
+    directory_words = (f"{show_path(spec)} is a directory; give a profile name or a YAML file "
+                       "(a directory of profiles is given with --vehicles-dir)")
     if _looks_like_path(spec):
         path = Path(spec)
         if not path.exists():
             raise FieldError("vehicle", f"no such profile file {show_path(spec)}")
+        if path.is_dir():
+            raise FieldError("vehicle", directory_words)
         return load_profile(path)
     dirs = profile_dirs(vehicles_dir)
     for directory in dirs:
         found = _find_in(directory, spec)
         if found is not None:
             return _load_named(found, directory)
+    if Path(spec).is_dir():  # a directory in the working directory, named like a profile
+        raise FieldError("vehicle", directory_words)
     known = available_names(dirs)
     close = difflib.get_close_matches(spec, known, n=1)
     hint = f"did you mean '{close[0]}'? " if close else ""

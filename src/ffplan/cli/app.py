@@ -86,6 +86,38 @@ def _stdout_clash(args: list[str]) -> str | None:
     return None
 
 
+def _empty_path(command, args: list[str]) -> str | None:
+    """The error line for a file option or argument given an empty path, if any.
+
+    Typer reads ``''`` as ``Path('.')``, the current directory, so the options' own checks
+    would say "'.' is a directory"; an empty path is refused as ``--vehicles-dir ''`` is.
+    """
+    if "" not in args and not any(a.startswith("--") and a.endswith("=") for a in args):
+        return None
+    path, i = ["ffplan"], 0
+    while isinstance(getattr(command, "commands", None), dict) and i < len(args) and args[i] in command.commands:
+        command = command.commands[args[i]]
+        path.append(args[i])
+        i += 1
+    files = [p for p in getattr(command, "params", ()) if getattr(p.type, "name", None) == "path"]
+    where = f" (see '{' '.join(path)} --help')"
+    for j in range(i, len(args)):
+        for param in files:
+            if param.param_type_name != "option":
+                continue
+            for opt in param.opts:
+                if (args[j] == f"{opt}=" and opt.startswith("--")) or (
+                        args[j] == opt and j + 1 < len(args) and args[j + 1] == ""):
+                    shown = " / ".join(f"'{o}'" for o in param.opts)
+                    return f"Invalid value for {shown}: an empty path; give a file name{where}"
+    arguments = [p for p in getattr(command, "params", ()) if p.param_type_name == "argument"]
+    positional = [a for a in args[i:] if not a.startswith("-")]
+    for param, value in zip(arguments, positional):
+        if param in files and value == "":
+            return f"argument {param.human_readable_name}: an empty path; give a file name{where}"
+    return None
+
+
 class _ClosedStdout(io.TextIOBase):
     """Stands in for a closed standard output (``ffplan table >&-``): writing to it is bad input, exit 2."""
 
@@ -172,6 +204,10 @@ def main(argv: Sequence[str] | None = None) -> None:
 
     args = list(sys.argv[1:] if argv is None else argv)
     command = _click_command(args)
+    empty = _empty_path(command, args)
+    if empty:
+        sys.stderr.write(f"ffplan: error: {empty}\n")
+        sys.exit(EXIT_INPUT)
     clash = _stdout_clash(args)
     if clash:
         sys.stderr.write(f"ffplan: error: option {clash} - and --json both write to stdout; give {clash} a file\n")

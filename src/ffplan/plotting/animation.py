@@ -313,16 +313,17 @@ def animate(
     for k, y_lane in enumerate(sorted(lanes)):
         middle = 0 < k < len(lanes) - 1
         ax.axhline(y_lane, color="0.35", linewidth=0.9, linestyle="--" if middle else "-", zorder=1)
+    kerbs = [rect for rect in obstacles if _is_kerb(rect.name)]
     for rect in obstacles:
-        kerb = rect.name == "kerb"
+        kerb = _is_kerb(rect.name)
         ax.add_patch(Rectangle((rect.x_min, rect.y_min), rect.x_max - rect.x_min, rect.y_max - rect.y_min,
                                facecolor="#e8e2d0" if kerb else "#d0d0d0", edgecolor="dimgray",
                                hatch="//" if kerb else None, linewidth=1.0, zorder=2,
-                               label="kerb" if kerb else None))
+                               label=("kerbs" if len(kerbs) > 1 else "kerb") if kerb and rect is kerbs[0] else None))
         if not kerb:
             ax.annotate(rect.name.replace("_", " "), ((rect.x_min + rect.x_max) / 2, (rect.y_min + rect.y_max) / 2),
                         ha="center", va="center", fontsize="small", color="0.3", zorder=3)
-    if any(r.name != "kerb" for r in obstacles):
+    if any(not _is_kerb(r.name) for r in obstacles):
         ax.plot([], [], "s", color="#d0d0d0", markeredgecolor="dimgray", label="parked cars")
     middle_x = 0.5 * (x0 + x1)
     for x, label in limits_x:
@@ -471,6 +472,11 @@ def _write_mp4(figure: Any, draw: Callable[[int], bool], times: FrameTimes, hand
 
 
 # --------------------------------------------------------------------------- the manoeuvres' scenes
+
+
+def _is_kerb(name: str) -> bool:
+    """A kerb among the obstacles: the park's ``kerb``, the turn's ``near_kerb`` and ``far_kerb``."""
+    return name == "kerb" or name.endswith("_kerb")
 
 
 def scene_of(kind: str, plan: Any) -> dict[str, Any]:

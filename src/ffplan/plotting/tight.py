@@ -39,9 +39,10 @@ def plot_moves(plan: Any, *, title: str, ax: Any = None) -> dict[str, Any]:
     vehicle = plan.vehicle
     drawn: dict[str, Any] = {"obstacles": [], "moves": [], "outlines": []}
     for rect in plan.obstacles:
+        kerb = rect.name == "kerb" or rect.name.endswith("_kerb")  # the park's kerb, the turn's two kerbs
         patch = Rectangle((rect.x_min, rect.y_min), rect.x_max - rect.x_min, rect.y_max - rect.y_min,
-                          facecolor="#e8e2d0" if rect.name == "kerb" else "#d9d9d9", edgecolor="dimgray",
-                          hatch="//" if rect.name == "kerb" else None, zorder=1)
+                          facecolor="#e8e2d0" if kerb else "#d9d9d9", edgecolor="dimgray",
+                          hatch="//" if kerb else None, zorder=1)
         ax.add_patch(patch)
         if rect.name != "kerb":
             ax.annotate(_obstacle_words(rect.name), ((rect.x_min + rect.x_max) / 2, (rect.y_min + rect.y_max) / 2),

@@ -21,12 +21,15 @@ __all__ = ["to_jsonable"]
 
 def to_jsonable(value: Any) -> Any:
     """Convert numpy scalars and arrays, tuples and non-finite floats (to None) for JSON."""
+    if isinstance(value, np.ndarray):
+        if value.dtype.kind == "f" and value.ndim == 1:  # a column of floats (batch answers): non-finite to None
+            isfinite = math.isfinite
+            return [x if isfinite(x) else None for x in value.tolist()]
+        return [to_jsonable(v) for v in value.tolist()]
     if isinstance(value, Mapping):
         return {str(k): to_jsonable(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
         return [to_jsonable(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return [to_jsonable(v) for v in value.tolist()]
     if isinstance(value, (bool, np.bool_)):
         return bool(value)
     if isinstance(value, (int, np.integer)):

@@ -461,12 +461,7 @@ def format_jsonl(answers: Answers) -> str:
         lists = []
         for name in names:
             values = part.columns[name]
-            items = values.tolist()
-            if values.dtype.kind == "f":
-                items = [None if x != x or x in (math.inf, -math.inf) else x for x in items]
-            else:
-                items = [_json_value(v) for v in items]
-            lists.append(items)
+            lists.append(_json_value(values))  # a column at once (ffplan.jsonable's array path)
         for i, row in zip(part.index.tolist(), zip(*lists)):
             results[i] = dict(zip(names, row))
     echo = {name: answers.echo.get(name) for name in echo_names()}

@@ -16,8 +16,8 @@ terms that keep y, y', y'' at both ends). For coefficients c:
    whole footprint against both parked cars with the clearance; a kerb that
    the body would come within c of is a penalty).
 
-The parameters minimise that gap (scipy.optimize, Nelder-Mead, a fixed
-number of evaluations from fixed starts: deterministic). With a finite σ the
+The parameters minimise that gap (Nelder-Mead as scipy.optimize's, step
+for step, a fixed number of evaluations from fixed starts: deterministic). With a finite σ the
 polynomial members are searched from the quintic (c = 0) and the ramp members
 from wide ramps; with σ = inf only the ramp members, from short ramps (each
 ramp at least :data:`_MIN_RAMP` of X: the steering rises from straight over
@@ -101,15 +101,20 @@ def _bounded_ratio(g1, g2, g3, offset, wheelbase, max_steer, sigma):
         grow = 1.0 + r2 * g1sq
         scaled = r2 * g2 / (grow * np.sqrt(grow))  # Y·|κ|
         fine = scaled.max(axis=1) <= t
-        if math.isfinite(sigma):
+        if math.isfinite(sigma) and fine.any():
+            # the gradient only of the rows within the steering bound up to its first failure: the caller
+            # reads the first False only (``all`` and ``argmin``), which cannot lie beyond it
+            first = int(np.argmin(fine)) if not fine.all() else fine.size
+            rows = np.nonzero(fine[:first])[0]
+            r, r2, grow, scaled = r[rows], r2[rows], grow[rows], scaled[rows]
             kappa = scaled / offset
             dk = (r * r2 / offset**2) * np.abs(g3 * grow - 3.0 * r2 * g1g2sq) / (grow * grow * grow)
-            fine &= (wheelbase * dk / (1.0 + (wheelbase * kappa) ** 2)).max(axis=1) <= sigma
+            fine[rows] = (wheelbase * dk / (1.0 + (wheelbase * kappa) ** 2)).max(axis=1) <= sigma
         return fine
 
     lo, hi = 1e-4, 50.0
     for _ in range(_PASSES):
-        r = np.geomspace(lo, hi, _CANDIDATES)
+        r = _geomspace(lo, hi)
         good = ok(r)
         if good.all():
             return float(r[-1])
@@ -118,6 +123,21 @@ def _bounded_ratio(g1, g2, g3, offset, wheelbase, max_steer, sigma):
             return float(r[0])
         lo, hi = float(r[first_bad - 1]), float(r[first_bad])
     return lo
+
+
+#: 0, 1, ..., _CANDIDATES - 1, for :func:`_geomspace`.
+_STEPS = np.arange(0, _CANDIDATES, dtype=float)
+
+
+def _geomspace(lo: float, hi: float) -> np.ndarray:
+    """``np.geomspace(lo, hi, _CANDIDATES)`` for 0 < lo < hi, with the same operations (the same bits), less overhead."""
+    start, stop = np.log10(np.float64(lo)), np.log10(np.float64(hi))
+    y = _STEPS * ((stop - start) / (_CANDIDATES - 1))
+    y += start
+    y[-1] = stop
+    out = np.power(10.0, y)
+    out[0], out[-1] = lo, hi
+    return out
 
 
 def _search_grid(curve) -> np.ndarray:
@@ -205,8 +225,6 @@ def fit_park(*, wheelbase: float, front_overhang: float, rear_overhang: float, w
 
 @lru_cache(maxsize=256)
 def _fit(key: tuple[float, ...]) -> FitResult:
-    from scipy.optimize import minimize
-
     from ffplan.manoeuvres.geometry import TransferGeometry
 
     L, TF, TB, W, phi, Wp, Y, c, kerb, sigma = key
@@ -236,11 +254,9 @@ def _fit(key: tuple[float, ...]) -> FitResult:
     quintic_gap, _, _ = gap_of(start)
     candidates = [(quintic_gap, Fitted((), sigma))]
     if math.isfinite(sigma):  # the polynomial members: a bounded gradient wants long, gentle ramps
-        result = minimize(lambda v: gap_of(v)[0], start, method="Nelder-Mead",
-                          options={"maxfev": _EVALUATIONS, "initial_simplex": _simplex(), "xatol": 1e-6,
-                                   "fatol": 1e-7})
-        if result.fun < quintic_gap:
-            candidates.append((float(result.fun), Fitted(tuple(float(v) for v in result.x), sigma)))
+        x, fun = _nelder_mead(lambda v: gap_of(v)[0], _simplex(), _EVALUATIONS, xatol=1e-6, fatol=1e-7)
+        if fun < quintic_gap:
+            candidates.append((fun, Fitted(tuple(float(v) for v in x), sigma)))
 
     def ramp_gap(p: np.ndarray) -> float:
         try:
@@ -254,15 +270,98 @@ def _fit(key: tuple[float, ...]) -> FitResult:
     ramps = not math.isfinite(sigma) or sigma > _quintic_gradient(L, Y, phi)
     for start_ramp in _RAMP_STARTS[math.isfinite(sigma)] if ramps else ():
         p0 = _ramp_vector(*start_ramp)
-        result = minimize(ramp_gap, p0, method="Nelder-Mead",
-                          options={"maxfev": _RAMP_EVALUATIONS, "initial_simplex": _ramp_simplex(p0),
-                                   "xatol": 1e-7, "fatol": 1e-8})
-        if math.isfinite(result.fun):
-            candidates.append((float(result.fun), Fitted(sigma=sigma, ramp=_ramp_params(result.x))))
+        x, fun = _nelder_mead(ramp_gap, _ramp_simplex(p0), _RAMP_EVALUATIONS, xatol=1e-7, fatol=1e-8)
+        if math.isfinite(fun):
+            candidates.append((fun, Fitted(sigma=sigma, ramp=_ramp_params(x))))
     # the exact length and the search's gap of each candidate; the shortest gap wins (ties: the first)
     best_gap, fitted = min(candidates, key=lambda item: item[0])
     X = steer_bounds_length(fitted, Y, L, phi, sigma) * (1.0 + 1e-12)
     return FitResult(fitted, X, best_gap, quintic_gap, evaluations)
+
+
+class _Exhausted(Exception):
+    """Raised by :func:`_nelder_mead`'s counter when the evaluations are used up."""
+
+
+def _nelder_mead(func, initial_simplex: np.ndarray, maxfev: int, xatol: float, fatol: float) -> tuple[np.ndarray, float]:
+    """Minimise ``func`` by the Nelder-Mead simplex from ``initial_simplex``: (x, f(x)).
+
+    The same steps, in the same order, as ``scipy.optimize.minimize(method="Nelder-Mead")`` with
+    these options (reflection 1, expansion 2, contraction ½, shrink ½, not adaptive; stop after
+    ``maxfev`` evaluations or when the simplex is within ``xatol`` and its values within
+    ``fatol``), so that the answers are the same to the bit; written out here because importing
+    scipy.optimize costs more than a lane change's whole fit.
+
+    Parameters
+    ----------
+    func : callable
+        f(x) -> float, x of shape (n,).
+    initial_simplex : ndarray, shape (n + 1, n)
+    maxfev : int
+    xatol, fatol : float
+    """
+    sim = np.array(initial_simplex, dtype=float)
+    n = sim.shape[1]
+    calls = 0
+
+    def f(x: np.ndarray) -> float:
+        nonlocal calls
+        if calls >= maxfev:
+            raise _Exhausted
+        calls += 1
+        return float(func(np.copy(x)))
+
+    fsim = np.full((n + 1,), np.inf, dtype=float)
+    try:
+        for k in range(n + 1):
+            fsim[k] = f(sim[k])
+    except _Exhausted:
+        pass
+    ind = np.argsort(fsim)
+    sim, fsim = np.take(sim, ind, 0), np.take(fsim, ind, 0)
+    ind = np.argsort(fsim)
+    fsim, sim = np.take(fsim, ind, 0), np.take(sim, ind, 0)
+    while calls < maxfev:
+        try:
+            if np.max(np.ravel(np.abs(sim[1:] - sim[0]))) <= xatol and np.max(np.abs(fsim[0] - fsim[1:])) <= fatol:
+                break
+            xbar = np.add.reduce(sim[:-1], 0) / n
+            xr = 2 * xbar - sim[-1]
+            fxr = f(xr)
+            if fxr < fsim[0]:
+                xe = 3 * xbar - 2 * sim[-1]
+                fxe = f(xe)
+                if fxe < fxr:
+                    sim[-1], fsim[-1] = xe, fxe
+                else:
+                    sim[-1], fsim[-1] = xr, fxr
+            elif fxr < fsim[-2]:
+                sim[-1], fsim[-1] = xr, fxr
+            else:
+                shrink = False
+                if fxr < fsim[-1]:  # outside contraction
+                    xc = 1.5 * xbar - 0.5 * sim[-1]
+                    fxc = f(xc)
+                    if fxc <= fxr:
+                        sim[-1], fsim[-1] = xc, fxc
+                    else:
+                        shrink = True
+                else:  # inside contraction
+                    xcc = 0.5 * xbar + 0.5 * sim[-1]
+                    fxcc = f(xcc)
+                    if fxcc < fsim[-1]:
+                        sim[-1], fsim[-1] = xcc, fxcc
+                    else:
+                        shrink = True
+                if shrink:
+                    for j in range(1, n + 1):
+                        sim[j] = sim[0] + 0.5 * (sim[j] - sim[0])
+                        fsim[j] = f(sim[j])
+        except _Exhausted:
+            pass
+        ind = np.argsort(fsim)
+        sim, fsim = np.take(sim, ind, 0), np.take(fsim, ind, 0)
+    return sim[0], float(np.min(fsim))
 
 
 def _quintic_gradient(wheelbase: float, offset: float, max_steer: float) -> float:
@@ -358,6 +457,19 @@ def fitted_for(vehicle, *, offset: float | None = None, clearance: float = 0.05,
                     clearance=clearance, kerb=math.nan if kerb is None else kerb, sigma=default_sigma(sigma))
 
 
+def grid_length(curve, *, wheelbase: float, offset: float, max_steer: float, sigma: float = math.inf) -> float:
+    """X, m, of ``curve`` under |φ| ≤ φmax and |dφ/ds| ≤ σ on the fit's search grid (within ~3e-5 of the exact X).
+
+    The objective of :func:`fit_transfer`; inf where g' < 0 somewhere (not a monotone transfer).
+    """
+    grid = _search_grid(curve)
+    g1 = curve.g1(grid)
+    if np.any(g1 < 0.0):
+        return math.inf
+    Y = abs(float(offset))
+    return Y / _bounded_ratio(g1, curve.g2(grid), curve.g3(grid), Y, float(wheelbase), float(max_steer), float(sigma))
+
+
 def fit_transfer(*, wheelbase: float, offset: float, max_steer: float, sigma: float = math.inf) -> Fitted:
     """The fitted member with the shortest transfer X under |φ| ≤ φmax and |dφ/ds| ≤ σ (a transfer in motion).
 
@@ -382,8 +494,6 @@ def fit_transfer(*, wheelbase: float, offset: float, max_steer: float, sigma: fl
 
 @lru_cache(maxsize=256)
 def _fit_transfer(L: float, Y: float, phi: float, sigma: float) -> Fitted:
-    from scipy.optimize import minimize
-
     def ratio_of(curve: Fitted) -> float:
         grid = _search_grid(curve)
         g1 = curve.g1(grid)
@@ -393,9 +503,9 @@ def _fit_transfer(L: float, Y: float, phi: float, sigma: float) -> Fitted:
 
     quintic = Fitted((), sigma)
     candidates = [(-ratio_of(quintic), quintic)]
-    result = minimize(lambda v: -ratio_of(Fitted(tuple(float(c) for c in v))), np.zeros(TERMS), method="Nelder-Mead",
-                      options={"maxfev": _EVALUATIONS, "initial_simplex": _simplex(), "xatol": 1e-6, "fatol": 1e-9})
-    candidates.append((float(result.fun), Fitted(tuple(float(c) for c in result.x), sigma)))
+    x, fun = _nelder_mead(lambda v: -ratio_of(Fitted(tuple(float(c) for c in v))), _simplex(), _EVALUATIONS,
+                          xatol=1e-6, fatol=1e-9)
+    candidates.append((fun, Fitted(tuple(float(c) for c in x), sigma)))
     if not math.isfinite(sigma):
         def ramp_objective(p: np.ndarray) -> float:
             try:
@@ -404,8 +514,6 @@ def _fit_transfer(L: float, Y: float, phi: float, sigma: float) -> Fitted:
                 return 0.0
 
         p0 = _ramp_vector(*_RAMP_STARTS[0][0])
-        result = minimize(ramp_objective, p0, method="Nelder-Mead",
-                          options={"maxfev": _RAMP_EVALUATIONS, "initial_simplex": _ramp_simplex(p0),
-                                   "xatol": 1e-7, "fatol": 1e-10})
-        candidates.append((float(result.fun), Fitted(sigma=sigma, ramp=_ramp_params(result.x))))
+        x, fun = _nelder_mead(ramp_objective, _ramp_simplex(p0), _RAMP_EVALUATIONS, xatol=1e-7, fatol=1e-10)
+        candidates.append((fun, Fitted(sigma=sigma, ramp=_ramp_params(x))))
     return min(candidates, key=lambda item: item[0])[1]

@@ -252,13 +252,25 @@ def fmt(value: float | None, digits: int = 3, unit: str = "") -> str:
     return f"{float(value):.{digits}f}{unit}"
 
 
-def console(stderr: bool = False):  # -> rich.console.Console
-    """A rich console on stdout (or stderr); wide when not a terminal, so tables do not wrap in logs."""
-    from rich.console import Console
+def console(stderr: bool = False):  # -> rich.console.Console or ffplan.console.PlainConsole
+    """A console on stdout (or stderr); wide when not a terminal, so tables do not wrap in logs.
 
+    On a terminal, a rich console; otherwise a :class:`ffplan.console.PlainConsole`, which writes
+    the same characters without importing rich (and hands anything it cannot lay out to rich).
+    """
     stream = sys.stderr if stderr else sys.stdout
-    width = None if stream.isatty() else int(os.environ.get("COLUMNS", "160"))
-    return Console(file=stream, width=width, highlight=False, soft_wrap=False)
+    if stream.isatty():
+        from rich.console import Console
+
+        return Console(file=stream, width=None, highlight=False, soft_wrap=False)
+    from ffplan.console import PlainConsole, plain_console_allowed
+
+    width = int(os.environ.get("COLUMNS", "160"))
+    if not plain_console_allowed():
+        from rich.console import Console
+
+        return Console(file=stream, width=width, highlight=False, soft_wrap=False)
+    return PlainConsole(stream, width)
 
 
 def table(
@@ -268,18 +280,15 @@ def table(
     caption: str | None = None,
     show_header: bool = True,
 ):
-    """A rich Table; a column given as (header, 'left') is left-justified, others right."""
-    from rich import box
-    from rich.table import Table
+    """A table for :func:`console`; a column given as (header, 'left') is left-justified, others right.
 
-    result = Table(title=title, caption=caption, box=box.SIMPLE_HEAD, title_justify="left", caption_justify="left",
-                   show_header=show_header)
-    for column in columns:
-        header, justify = column if isinstance(column, tuple) else (column, "right")
-        result.add_column(header, justify=justify)
-    for row in rows:
-        result.add_row(*row)
-    return result
+    An :class:`ffplan.console.Table`: printed plainly where rich would print no colours, else as
+    the rich Table it stands for (box ``SIMPLE_HEAD``, title and caption on the left).
+    """
+    from ffplan.console import Table
+
+    return Table(title, [column if isinstance(column, tuple) else (column, "right") for column in columns], rows,
+                 caption=caption, show_header=show_header)
 
 
 def route_columns(route, vehicle, step: float = 0.05) -> dict[str, np.ndarray]:

@@ -160,7 +160,29 @@ def _click_command(args: list[str]):
                     return typer.main.get_command(app)
                 finally:
                     app.registered_commands, app.registered_groups = commands, groups
+    if args == ["--version"]:
+        return _root_group()
     return typer.main.get_command(app)
+
+
+def _root_group():
+    """``app`` built without its commands (its groups kept): enough for ``--version`` and the top-level help."""
+    commands = app.registered_commands
+    try:
+        app.registered_commands = []
+        return typer.main.get_command(app)
+    finally:
+        app.registered_commands = commands
+
+
+def _top_level_help(args: list[str]) -> str | None:
+    """``ffplan``, ``ffplan --help``, ``ffplan -h``: the help text laid out without rich (None: let Typer do it)."""
+    if args not in ([], ["--help"], ["-h"]):
+        return None
+    from ffplan.cli.help import group_help
+
+    root = _root_group()
+    return group_help(app, root, root.make_context("ffplan", [], resilient_parsing=True))
 
 
 def main(argv: Sequence[str] | None = None) -> None:
@@ -171,7 +193,8 @@ def main(argv: Sequence[str] | None = None) -> None:
         from click import exceptions as click_errors
 
     args = list(sys.argv[1:] if argv is None else argv)
-    command = _click_command(args)
+    help_text = _top_level_help(args)
+    command = _click_command(args) if help_text is None else None
     clash = _stdout_clash(args)
     if clash:
         sys.stderr.write(f"ffplan: error: option {clash} - and --json both write to stdout; give {clash} a file\n")
@@ -185,7 +208,11 @@ def main(argv: Sequence[str] | None = None) -> None:
         # SIGPIPE, rather than as typer would, by a silent exit 1 (our "infeasible"). batch handles it itself.
         signal.signal(signal.SIGPIPE, signal.SIG_DFL)
     try:
-        result = command.main(args=args, prog_name="ffplan", standalone_mode=False)
+        if command is None:
+            sys.stdout.write(help_text + "\n")  # typer's help ends with click's echo of an empty line too
+            result = 0
+        else:
+            result = command.main(args=args, prog_name="ffplan", standalone_mode=False)
         _flush_stdout()
     except _Terminated as exc:
         sys.stderr.write(f"ffplan: terminated by signal {exc.signum}\n")

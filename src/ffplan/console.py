@@ -162,7 +162,7 @@ class Table:
         texts = ([headers] if self.show_header else []) + cells
         widths = [max([len(row[k]) for row in texts] or [0]) for k in range(n)]
         table_width = sum(widths) + 3 * n + 1  # one space of padding each side, dividers and edges one space
-        if table_width > width or any(j not in ("left", "right") for _, j in self.columns):
+        if table_width > width or 0 in widths or any(j not in ("left", "right") for _, j in self.columns):
             return None
 
         def line(row: list[str]) -> str:

@@ -12,16 +12,13 @@ files are refused (:func:`atomic_writer`; docs/limits.md).
 from __future__ import annotations
 
 import contextlib
-import csv
 import errno
 import io
 import json
 import math
 import os
-import shutil
 import stat
 import sys
-import tempfile
 from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import IO, Any
@@ -124,6 +121,8 @@ def atomic_writer(path: Path | str, mode: str = "w", newline: str | None = None)
     tmp_name: str | None = None
     try:
         if fd is None:  # no O_TMPFILE here: a named temporary file, removed on any failure we see
+            import tempfile  # here, not at the top: a quick command's start-up does without it
+
             fd, tmp_name = tempfile.mkstemp(prefix=prefix, suffix=".tmp", dir=directory)
     except OSError as exc:
         raise _write_error(given, exc) from None
@@ -190,6 +189,9 @@ def _name_anonymous(fd: int, directory: Path, prefix: str) -> str:
                 break
     finally:
         os.close(dir_fd)
+    import shutil
+    import tempfile
+
     out, name = tempfile.mkstemp(prefix=prefix, suffix=".tmp", dir=directory)
     try:
         with open(source, "rb") as src, os.fdopen(out, "wb") as dst:
@@ -232,6 +234,8 @@ def csv_text(columns: Mapping[str, Sequence[Any] | np.ndarray], digits: int = 6)
     lengths = {len(a) for a in arrays}
     if len(lengths) > 1:
         raise ValueError(f"columns of unequal length: {dict(zip(names, map(len, arrays)))}")
+    import csv
+
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(names)

@@ -291,10 +291,11 @@ def vehicle_from_mapping(data: object, source: str | Path) -> Vehicle:
 @functools.lru_cache(maxsize=256)
 def _load_cached(path: str, _mtime_ns: int, _size: int, label: str) -> Vehicle:
     data = _read_yaml(Path(path))
-    from ffplan import formats  # Autoware, CommonRoad, MATLAB files: recognised from the content
+    if label != "built-in":  # the built-in profiles are ffplan's own: no need to load the foreign formats
+        from ffplan import formats  # Autoware, CommonRoad, MATLAB files: recognised from the content
 
-    if formats.detect(data) is not None:
-        return formats.import_vehicle(data, path)[0]
+        if formats.detect(data) is not None:
+            return formats.import_vehicle(data, path)[0]
     vehicle = vehicle_from_mapping(data, path)
     if label == "built-in":
         vehicle = replace(vehicle, source="built-in")

@@ -244,3 +244,54 @@ def test_quick_commands_import_neither_rich_console_nor_typers_rich_help(tmp_pat
     imported = {line.split("|")[-1].strip() for line in proc.stderr.splitlines() if "|" in line}
     assert "typer.main" in imported  # the import log is really there
     assert not imported & {"rich.console", "rich.table", "typer.rich_utils", "scipy", "matplotlib"}
+
+
+# --- the exit without the interpreter's teardown --------------------------------------------------
+
+
+def _run_python(code: str, tmp_path) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True, timeout=120)
+
+
+def test_the_quick_exit_runs_exit_handlers_flushes_and_keeps_the_code(tmp_path):
+    proc = _run_python(
+        "import atexit, sys\n"
+        "import ffplan.cli\n"
+        "app = sys.modules['ffplan.cli.app']\n"
+        "atexit.register(lambda: sys.stdout.write(' and the handler ran'))\n"
+        "sys.stdout.write('buffered answer')\n"
+        "sys.stderr.write('a note')\n"
+        "app._exit_without_teardown(3)\n"
+        "sys.stdout.write(' never printed')\n", tmp_path)
+    assert proc.returncode == 3
+    assert proc.stdout == "buffered answer and the handler ran"
+    assert proc.stderr == "a note"
+
+
+def test_the_quick_exit_waits_for_a_running_thread_like_a_normal_exit(tmp_path):
+    proc = _run_python(
+        "import sys, threading, time\n"
+        "import ffplan.cli\n"
+        "app = sys.modules['ffplan.cli.app']\n"
+        "threading.Thread(target=lambda: (time.sleep(0.2), print('thread finished'))).start()\n"
+        "app._exit_without_teardown(1)\n", tmp_path)
+    assert proc.returncode == 1 and proc.stdout == "thread finished\n"
+
+
+def test_a_whole_command_with_files_exits_with_its_answers_complete(tmp_path):
+    """Exit 0 and 1 through the quick exit: the JSON on stdout and the files written are whole."""
+    import json
+
+    base = [sys.executable, "-m", "ffplan"]
+    ok = subprocess.run([*base, "park", "--gap", "6.2", "--json", "--csv", "p.csv", "--trajectory", "t.csv"],
+                        cwd=tmp_path, capture_output=True, text=True, timeout=120)
+    assert ok.returncode == 0 and ok.stderr == ""
+    assert json.loads(ok.stdout)["feasible"] is True
+    lines = (tmp_path / "p.csv").read_text().splitlines()
+    assert lines[0].startswith("leg,gear,s,x,y") and len(lines) > 50
+    assert all(len(line.split(",")) == len(lines[0].split(",")) for line in lines)
+    assert len((tmp_path / "t.csv").read_text().splitlines()) > 50
+    short = subprocess.run([*base, "park", "--gap", "3", "--max-moves", "1", "--json"], cwd=tmp_path,
+                           capture_output=True, text=True, timeout=120)
+    assert short.returncode == 1 and json.loads(short.stdout)["feasible"] is False
+    assert short.stderr.startswith("ffplan: infeasible: gap 3.00 m") and short.stderr.count("\n") == 1

@@ -256,4 +256,32 @@ def main(argv: Sequence[str] | None = None) -> None:
         where = f"{type(exc).__name__}: {_one_line(str(exc))}" if str(exc) else type(exc).__name__
         sys.stderr.write(f"ffplan: internal error: {where} (please report it with the command that caused it)\n")
         sys.exit(EXIT_INTERNAL)
-    sys.exit(result if isinstance(result, int) else 0)
+    code = result if isinstance(result, int) else 0
+    if argv is None and "batch" not in args[:1]:
+        _exit_without_teardown(code)
+    sys.exit(code)
+
+
+def _exit_without_teardown(code: int) -> None:
+    """End the process after one command without the interpreter's teardown of every module.
+
+    Clearing the modules at exit (numpy, typer, ffplan: several hundred) costs about 30 ms, as
+    much as a quick command's own work. The exit handlers still run (``atexit``), unreachable
+    objects are collected (closing any file left to the garbage collector), and both standard
+    streams are flushed; with another thread still running, or without ``atexit._run_exitfuncs``,
+    it is a normal exit instead.
+    """
+    import atexit
+    import gc
+    import threading
+
+    run_exit_handlers = getattr(atexit, "_run_exitfuncs", None)
+    if run_exit_handlers is None or threading.active_count() > 1:
+        sys.exit(code)
+    run_exit_handlers()
+    gc.collect()
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(Exception):
+            if stream is not None:
+                stream.flush()
+    os._exit(code)

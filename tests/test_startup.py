@@ -295,3 +295,11 @@ def test_a_whole_command_with_files_exits_with_its_answers_complete(tmp_path):
                            capture_output=True, text=True, timeout=120)
     assert short.returncode == 1 and json.loads(short.stdout)["feasible"] is False
     assert short.stderr.startswith("ffplan: infeasible: gap 3.00 m") and short.stderr.count("\n") == 1
+
+
+@pytest.mark.parametrize("columns", ["abc", "0", "-5", ""])
+def test_a_table_command_with_a_meaningless_columns_variable_prints_at_160(tmp_path, columns):
+    proc = subprocess.run([sys.executable, "-m", "ffplan", "xmin"], cwd=tmp_path, capture_output=True, text=True,
+                          env={**os.environ, "COLUMNS": columns}, timeout=120)
+    assert proc.returncode == 0 and proc.stderr == ""
+    assert proc.stdout.splitlines()[0].startswith("X_min for car")

@@ -269,7 +269,8 @@ def console(stderr: bool = False):  # -> rich.console.Console or ffplan.console.
         return Console(file=stream, width=None, highlight=False, soft_wrap=False)
     from ffplan.console import PlainConsole, plain_console_allowed
 
-    width = int(os.environ.get("COLUMNS", "160"))
+    columns = os.environ.get("COLUMNS", "")
+    width = int(columns) if columns.isdigit() and 0 < int(columns) < 10_000 else 160  # COLUMNS=abc: not our bug
     if not plain_console_allowed():
         from rich.console import Console
 

@@ -181,8 +181,11 @@ def _top_level_help(args: list[str]) -> str | None:
         return None
     from ffplan.cli.help import group_help
 
-    root = _root_group()
-    return group_help(app, root, root.make_context("ffplan", [], resilient_parsing=True))
+    try:
+        root = _root_group()
+        return group_help(app, root, root.make_context("ffplan", [], resilient_parsing=True))
+    except Exception:  # a Typer whose internals differ: its own help, as before
+        return None
 
 
 def main(argv: Sequence[str] | None = None) -> None:

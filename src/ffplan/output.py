@@ -12,16 +12,13 @@ files are refused (:func:`atomic_writer`; docs/limits.md).
 from __future__ import annotations
 
 import contextlib
-import csv
 import errno
 import io
 import json
 import math
 import os
-import shutil
 import stat
 import sys
-import tempfile
 from collections.abc import Iterator, Mapping, Sequence
 from pathlib import Path
 from typing import IO, Any
@@ -124,6 +121,8 @@ def atomic_writer(path: Path | str, mode: str = "w", newline: str | None = None)
     tmp_name: str | None = None
     try:
         if fd is None:  # no O_TMPFILE here: a named temporary file, removed on any failure we see
+            import tempfile  # here, not at the top: a quick command's start-up does without it
+
             fd, tmp_name = tempfile.mkstemp(prefix=prefix, suffix=".tmp", dir=directory)
     except OSError as exc:
         raise _write_error(given, exc) from None
@@ -190,6 +189,9 @@ def _name_anonymous(fd: int, directory: Path, prefix: str) -> str:
                 break
     finally:
         os.close(dir_fd)
+    import shutil
+    import tempfile
+
     out, name = tempfile.mkstemp(prefix=prefix, suffix=".tmp", dir=directory)
     try:
         with open(source, "rb") as src, os.fdopen(out, "wb") as dst:
@@ -245,6 +247,8 @@ def csv_text(columns: Mapping[str, Sequence[Any] | np.ndarray], digits: int = 6)
     lengths = {len(a) for a in arrays}
     if len(lengths) > 1:
         raise ValueError(f"columns of unequal length: {dict(zip(names, map(len, arrays)))}")
+    import csv
+
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(names)
@@ -265,17 +269,28 @@ def fmt(value: float | None, digits: int = 3, unit: str = "") -> str:
     return f"{float(value):.{digits}f}{unit}"
 
 
-def console(stderr: bool = False):  # -> rich.console.Console
-    """A rich console on stdout (or stderr); wide when not a terminal, so tables do not wrap in logs.
+def console(stderr: bool = False):  # -> rich.console.Console or ffplan.console.PlainConsole
+    """A console on stdout (or stderr); wide when not a terminal, so tables do not wrap in logs.
 
+    On a terminal, a rich console; otherwise a :class:`ffplan.console.PlainConsole`, which writes
+    the same characters without importing rich (and hands anything it cannot lay out to rich).
     Once data has been written to this stdout (``--csv -``, ``--trajectory -``), the console is on
     stderr: the table stays readable on the terminal and the data on stdout stays parseable.
     """
-    from rich.console import Console
-
     stream = sys.stderr if stderr or (_data_stdout is not None and _data_stdout is sys.stdout) else sys.stdout
-    width = None if stream.isatty() else int(os.environ.get("COLUMNS", "160"))
-    return Console(file=stream, width=width, highlight=False, soft_wrap=False)
+    if stream.isatty():
+        from rich.console import Console
+
+        return Console(file=stream, width=None, highlight=False, soft_wrap=False)
+    from ffplan.console import PlainConsole, plain_console_allowed
+
+    columns = os.environ.get("COLUMNS", "")
+    width = int(columns) if columns.isdigit() and 0 < int(columns) < 10_000 else 160  # COLUMNS=abc: not our bug
+    if not plain_console_allowed():
+        from rich.console import Console
+
+        return Console(file=stream, width=width, highlight=False, soft_wrap=False)
+    return PlainConsole(stream, width)
 
 
 def table(
@@ -285,18 +300,15 @@ def table(
     caption: str | None = None,
     show_header: bool = True,
 ):
-    """A rich Table; a column given as (header, 'left') is left-justified, others right."""
-    from rich import box
-    from rich.table import Table
+    """A table for :func:`console`; a column given as (header, 'left') is left-justified, others right.
 
-    result = Table(title=title, caption=caption, box=box.SIMPLE_HEAD, title_justify="left", caption_justify="left",
-                   show_header=show_header)
-    for column in columns:
-        header, justify = column if isinstance(column, tuple) else (column, "right")
-        result.add_column(header, justify=justify)
-    for row in rows:
-        result.add_row(*row)
-    return result
+    An :class:`ffplan.console.Table`: printed plainly where rich would print no colours, else as
+    the rich Table it stands for (box ``SIMPLE_HEAD``, title and caption on the left).
+    """
+    from ffplan.console import Table
+
+    return Table(title, [column if isinstance(column, tuple) else (column, "right") for column in columns], rows,
+                 caption=caption, show_header=show_header)
 
 
 def route_columns(route, vehicle, step: float = 0.05) -> dict[str, np.ndarray]:

@@ -228,7 +228,32 @@ def _click_command(args: list[str]):
                     return typer.main.get_command(app)
                 finally:
                     app.registered_commands, app.registered_groups = commands, groups
+    if args == ["--version"]:
+        return _root_group()
     return typer.main.get_command(app)
+
+
+def _root_group():
+    """``app`` built without its commands (its groups kept): enough for ``--version`` and the top-level help."""
+    commands = app.registered_commands
+    try:
+        app.registered_commands = []
+        return typer.main.get_command(app)
+    finally:
+        app.registered_commands = commands
+
+
+def _top_level_help(args: list[str]) -> str | None:
+    """``ffplan``, ``ffplan --help``, ``ffplan -h``: the help text laid out without rich (None: let Typer do it)."""
+    if args not in ([], ["--help"], ["-h"]):
+        return None
+    from ffplan.cli.help import group_help
+
+    try:
+        root = _root_group()
+        return group_help(app, root, root.make_context("ffplan", [], resilient_parsing=True))
+    except Exception:  # a Typer whose internals differ: its own help, as before
+        return None
 
 
 def main(argv: Sequence[str] | None = None) -> None:
@@ -239,8 +264,9 @@ def main(argv: Sequence[str] | None = None) -> None:
         from click import exceptions as click_errors
 
     args = list(sys.argv[1:] if argv is None else argv)
-    command = _click_command(args)
-    empty = _empty_path(command, args)
+    help_text = _top_level_help(args)
+    command = _click_command(args) if help_text is None else None
+    empty = _empty_path(command, args) if command is not None else None
     if empty:
         sys.stderr.write(f"ffplan: error: {empty}\n")
         sys.exit(EXIT_INPUT)
@@ -260,7 +286,11 @@ def main(argv: Sequence[str] | None = None) -> None:
     if output is not None:
         output.forget_data_stdout()
     try:
-        result = command.main(args=args, prog_name="ffplan", standalone_mode=False)
+        if command is None:
+            sys.stdout.write(help_text + "\n")  # typer's help ends with click's echo of an empty line too
+            result = 0
+        else:
+            result = command.main(args=args, prog_name="ffplan", standalone_mode=False)
         _flush_stdout()
     except _Terminated as exc:
         sys.stderr.write(f"ffplan: terminated by signal {exc.signum}\n")
@@ -304,4 +334,32 @@ def main(argv: Sequence[str] | None = None) -> None:
         where = f"{type(exc).__name__}: {_one_line(str(exc))}" if str(exc) else type(exc).__name__
         sys.stderr.write(f"ffplan: internal error: {where} (please report it with the command that caused it)\n")
         sys.exit(EXIT_INTERNAL)
-    sys.exit(result if isinstance(result, int) else 0)
+    code = result if isinstance(result, int) else 0
+    if argv is None and "batch" not in args[:1]:
+        _exit_without_teardown(code)
+    sys.exit(code)
+
+
+def _exit_without_teardown(code: int) -> None:
+    """End the process after one command without the interpreter's teardown of every module.
+
+    Clearing the modules at exit (numpy, typer, ffplan: several hundred) costs about 30 ms, as
+    much as a quick command's own work. The exit handlers still run (``atexit``), unreachable
+    objects are collected (closing any file left to the garbage collector), and both standard
+    streams are flushed; with another thread still running, or without ``atexit._run_exitfuncs``,
+    it is a normal exit instead.
+    """
+    import atexit
+    import gc
+    import threading
+
+    run_exit_handlers = getattr(atexit, "_run_exitfuncs", None)
+    if run_exit_handlers is None or threading.active_count() > 1:
+        sys.exit(code)
+    run_exit_handlers()
+    gc.collect()
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(Exception):
+            if stream is not None:
+                stream.flush()
+    os._exit(code)

@@ -33,9 +33,18 @@ def test_xmin_json_contract_from_another_directory(ffplan_sub):
 def test_xmin_table_lists_each_curve(ffplan_sub):
     run = ffplan_sub("xmin", "--vehicle", "truck")
     assert run.code == 0
-    for name in ("quintic", "cubic", "cosine", "R_min", "X_min"):
+    for name in ("quintic", "cubic", "cosine", "R_min [m]", "X_min [m]"):  # units shown, not read as markup
         assert name in run.out
     assert "7.389" in run.out  # R_min of the truck
+
+
+def test_table_headers_show_their_units_on_every_console(ffplan_sub):
+    """A header such as 'length [m]' is text: neither the plain tables of a pipe nor rich may eat '[m]'."""
+    piped = ffplan_sub("park", "--gap", "4.5")
+    assert piped.code == 0 and "length [m]" in piped.out and "clearance [m]" in piped.out
+    assert "park time [s]" in ffplan_sub("curves").out
+    coloured = ffplan_sub("xmin", env={"FORCE_COLOR": "1"})  # rich's own rendering, with its escape codes
+    assert coloured.code == 0 and "\x1b[" in coloured.out and "R_min [m]" in coloured.out
 
 
 def test_xmin_overrides_and_alias(ffplan):

@@ -116,7 +116,8 @@ class Table:
     title, caption : str or None
         Above and below the table, left-aligned, wrapped to the table's width.
     columns : sequence of (str, str)
-        Each column's header and justification (``"left"`` or ``"right"``).
+        Each column's header and justification (``"left"`` or ``"right"``). A header is literal
+        text, never markup, so that a unit such as ``R_min [m]`` is shown as written.
     rows : sequence of sequence of str
         The cells, one string each.
     show_header : bool
@@ -141,11 +142,12 @@ class Table:
         """The rich Table (box ``SIMPLE_HEAD``), for a rich console."""
         from rich import box
         from rich.table import Table as RichTable
+        from rich.text import Text
 
         result = RichTable(title=self.title, caption=self.caption, box=box.SIMPLE_HEAD, title_justify="left",
                            caption_justify="left", show_header=self.show_header)
         for header, justify in self.columns:
-            result.add_column(header, justify=justify)
+            result.add_column(Text(header), justify=justify)
         for row in self.rows:
             result.add_row(*row)
         return result
@@ -155,7 +157,7 @@ class Table:
         n = len(self.columns)
         if n == 0 or any(len(row) != n for row in self.rows):
             return None
-        headers = [plain_markup(h) for h, _ in self.columns]
+        headers = [h if plain_allowed(h) else None for h, _ in self.columns]  # literal, as Text(h) is
         cells = [[plain_markup(str(c)) for c in row] for row in self.rows]
         if any(h is None or "\n" in h for h in headers) or any(c is None or "\n" in c for row in cells for c in row):
             return None

@@ -263,3 +263,10 @@ def test_a_curve_that_cannot_make_the_offset_is_bad_input_for_xmin_and_left_out_
     assert run.code == 0, run.err
     names = [row["curve"] for row in json.loads(run.out)]
     assert "arcs" not in names and "quintic" in names
+
+
+def test_a_contact_at_rounding_noise_is_shown_as_zero_not_minus_zero(ffplan_sub):
+    """The three-point turn in a 6 m road touches the near kerb at about -1e-13 m: the table says 0.000."""
+    run = ffplan_sub("turn", "--road-width", "6")
+    assert run.code == 0 and "near kerb" in run.out
+    assert "-0.000" not in run.out and " 0.000" in run.out

@@ -263,10 +263,19 @@ def write_csv(columns: Mapping[str, Sequence[Any] | np.ndarray], path: Path | st
 
 
 def fmt(value: float | None, digits: int = 3, unit: str = "") -> str:
-    """A number for a table cell: fixed decimals, '—' for None or non-finite."""
+    """A number for a table cell: fixed decimals, '—' for None or non-finite.
+
+    A value that rounds to zero is written without a sign (a contact at -1e-13 m is '0.000', not '-0.000').
+
+    >>> fmt(-1e-13), fmt(-0.0015), fmt(None), fmt(2.5, 1, " m")
+    ('0.000', '-0.002', '—', '2.5 m')
+    """
     if value is None or not math.isfinite(float(value)):
         return "—"
-    return f"{float(value):.{digits}f}{unit}"
+    text = f"{float(value):.{digits}f}"
+    if text.startswith("-") and not text.strip("-0."):
+        text = text[1:]
+    return f"{text}{unit}"
 
 
 def console(stderr: bool = False):  # -> rich.console.Console or ffplan.console.PlainConsole

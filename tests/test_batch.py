@@ -163,7 +163,8 @@ HEADER = (
     "needed_ahead,needed_behind,spare_ahead,spare_behind,reverse,chord_length,chord_heading_deg,"
     "start_angle_to_chord_deg,goal_angle_to_chord_deg,moves,max_moves,shape,legs,worst_clearance,closest,"
     "final_lateral_error,final_heading_error_deg,multi_move_start_offset,multi_move_driven_distance,"
-    "multi_move_gap_min,road_width,ratio_to_length,vehicle_length,in_max_moves,in_road_width"
+    "multi_move_gap_min,road_width,ratio_to_length,vehicle_length,paper_curve,paper_curve_gap_min,in_max_moves,"
+    "in_road_width"
 )
 
 TURN_OPTIONS = ['vehicle', 'road_width', 'max_moves', 'clearance', 'max_steer', 'speed', 'accel', 'steer_rate',
@@ -177,7 +178,7 @@ TURN_RESULTS = [
 ]
 GAPS_OPTIONS = ['vehicle', 'max_moves', 'clearance', 'kerb', 'parked_vehicle', 'vehicles_dir']
 GAPS_RESULTS = ['vehicle', 'clearance', 'kerb', 'max_moves', 'moves', 'gap_min', 'ratio_to_length',
-                'driven_distance', 'one_move_limit', 'vehicle_length']
+                'driven_distance', 'one_move_limit', 'vehicle_length', 'paper_curve', 'paper_curve_gap_min']
 
 FROZEN = {
     "xmin": (XMIN_OPTIONS, XMIN_RESULTS),
@@ -223,12 +224,13 @@ def test_registered_results_are_the_scalar_fields_of_the_single_commands_json():
     ("park", ["--gap", "6.2"]), ("moveoff", []), ("xmin", ["--curve", "cubic"]), ("lanechange", ["--speed", "25"]),
     ("overtake", ["--obstacle-length", "4.5"]), ("shift", ["--offset", "1.5", "--space-ahead", "4"]),
     ("connect", ["--from", "0,0,0", "--to", "0,0,60"]),  # with a transitional configuration: an object
+    ("turn", ["--road-width", "5.5"]), ("gaps", ["--max-moves", "2"]),  # issue 8: the same result columns
 ])
 def test_batch_rows_carry_every_scalar_key_of_the_commands_json(ffplan, name, args):
     """The batch result fields are the command's ``--json`` fields as the command line prints them."""
     data = json.loads(ffplan(name, *args, "--json").out)
     data = data[0] if isinstance(data, list) else data
-    counted = ("legs",) if name in ("park", "moveoff") else ()  # a park's legs: a count in batch
+    counted = ("legs",) if name in ("park", "moveoff", "turn") else ()  # a park's legs: a count in batch
     scalars = [k for k, v in data.items() if not isinstance(v, (list, dict)) or k in counted]
     missing = [k for k in scalars if k not in {r.name for r in COMMANDS[name].results}]
     assert not missing, f"{name} --json has fields the batch rows lack: {missing}"

@@ -630,7 +630,7 @@ GAPS = Command(
         VEHICLES_DIR,
     ),
     results=results_of("vehicle:str clearance kerb max_moves:int moves:int gap_min ratio_to_length driven_distance "
-                       "one_move_limit vehicle_length", appended=True),
+                       "one_move_limit vehicle_length paper_curve:str paper_curve_gap_min", appended=True),
     answer=row_by_row(_gaps),
 )
 

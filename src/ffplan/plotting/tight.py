@@ -53,6 +53,7 @@ def plot_moves(plan: Any, *, title: str, ax: Any = None) -> dict[str, Any]:
     sx, sy, sh = start.poses(np.array([start.shape.x_start]))
     ax.plot(*np.vstack([place(body_points(vehicle), sx, sy, sh)[0]] * 1 + [place(body_points(vehicle), sx, sy, sh)[0][:1]]).T,
             color="black", linewidth=1.2, zorder=3)
+    labelled: list[tuple[float, float]] = []  # where the move numbers went, so that close ones do not overlap
     for move in range(1, plan.moves + 1):
         legs = [leg for m, leg in zip(plan.leg_moves, plan.route.legs) if m == move]
         colour = colours[move - 1]
@@ -68,7 +69,9 @@ def plot_moves(plan: Any, *, title: str, ax: Any = None) -> dict[str, Any]:
         j = min(mid + 1, x.size - 1)
         ax.annotate("", (x[j], y[j]), xytext=(x[mid - 1], y[mid - 1]),
                     arrowprops=dict(arrowstyle="-|>", color=colour, lw=1.5), zorder=5)
-        ax.annotate(str(move), (x[mid], y[mid]), textcoords="offset points", xytext=(6, 6), color=colour,
+        near = sum(1 for px, py in labelled if np.hypot(px - x[mid], py - y[mid]) < 0.4)
+        labelled.append((float(x[mid]), float(y[mid])))
+        ax.annotate(str(move), (x[mid], y[mid]), textcoords="offset points", xytext=(6 + 9 * near, 6), color=colour,
                     fontsize="small", fontweight="bold")
         end = legs[-1]
         ex, ey, eh = end.poses(np.array([end.shape.x_end]))

@@ -42,3 +42,20 @@ def test_scalar_and_shaped_limits_keep_their_shape():
     assert float(k1) == float(QUINTIC._k1_by_bisection(np.array([1.3]))[0])
     k2, k1 = QUINTIC.k2_at_limit(np.full((2, 3), 1.3))
     assert k1.shape == (2, 3) and k2.shape == (2, 3)
+
+
+def test_rows_whose_predicate_wobbles_are_replayed_with_the_bisections_bits():
+    """Rows Newton cannot vouch for (the predicate flips more than once between adjacent floats) take the replay."""
+    t = _limits()[:20_000]
+    unvouched = t[np.isnan(QUINTIC._k1_by_newton(t))]
+    assert unvouched.size > 100  # the case exists among vehicles as they come
+    replay = QUINTIC._k1_by_replay(unvouched)
+    assert not np.isnan(replay).any()  # inside the table every such row is answered without the bisection
+    assert np.array_equal(replay.view(np.int64), QUINTIC._k1_by_bisection(unvouched).view(np.int64))
+
+
+def test_the_replay_leaves_rows_outside_its_reach_to_the_bisection():
+    t = np.geomspace(1e9, 1e12, 50)  # k1 below 2^-10: 64 halvings do not reach one ulp there
+    assert np.isnan(QUINTIC._k1_by_replay(t)).all()
+    k2, k1 = QUINTIC.k2_at_limit(t)
+    assert np.array_equal(k1.view(np.int64), QUINTIC._k1_by_bisection(t).view(np.int64))

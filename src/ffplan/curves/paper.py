@@ -103,6 +103,9 @@ class Quintic(Curve):
         k1 = self._k1_by_newton(t)
         bad = np.flatnonzero(np.isnan(k1))
         if bad.size:
+            k1[bad] = self._k1_by_replay(t[bad])
+            bad = bad[np.isnan(k1[bad])]
+        if bad.size:
             k1[bad] = self._k1_by_bisection(t[bad])
         k1 = k1.reshape(shape)[()]  # a scalar for a scalar t, as the bisection gave
         return quintic_k2_of_k1(k1), k1
@@ -148,6 +151,53 @@ class Quintic(Curve):
         hi = np.take_along_axis(ints, j + 1, axis=1)[:, 0].view(np.float64)
         return np.where(ok, 0.5 * (lo + hi), np.nan)
 
+    def _k1_by_replay(self, t: FloatArray) -> FloatArray:
+        """The bisection's k1 where its predicate wobbles at the ulp level, shape (n,) like t; NaN where unsure.
+
+        Near the root, Y·κmax(k1) > t (the predicate of :meth:`_k1_by_bisection`)
+        can change its answer more than once between adjacent floats, so the
+        bisection's result depends on which midpoints it happens to test and
+        :meth:`_k1_by_newton` cannot name it. Here the predicate is evaluated
+        once on the 17 floats around Newton's root; where the 3 lowest say
+        "above" and the 3 highest "below" (the wobble lies well inside), the
+        bisection's 64 steps are replayed on the same midpoints, 0.5·(lo + hi),
+        taking each decision from that window, or, for a midpoint outside it,
+        the side it lies on (certain there, as in :meth:`_k1_by_newton`). The
+        replay does the bisection's arithmetic, so its answer has the same bits,
+        and costs comparisons instead of 64 evaluations of eq. 20 and eq. 3.
+        """
+        table_k, table_h, slope = _quintic_ridge_table(self)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            i = np.searchsorted(-table_h, -t) - 1
+            ok = (i >= 0) & (i < table_k.size - 1)
+            i = np.clip(i, 0, table_k.size - 2)
+            k = table_k[i] + (t - table_h[i]) * slope[i]
+            k = _quintic_ridge_newton(_quintic_ridge_newton(k, t), t)
+            ok &= (k > 2.0**-10) & (k < _QUINTIC_U0)
+            k = np.where(ok, k, 0.1)
+            first = k.view(np.int64) + _REPLAY_WINDOW[0]
+            ints = first[:, None] + (_REPLAY_WINDOW - _REPLAY_WINDOW[0])
+            above = self._scaled_peak_on_ridge(ints.view(np.float64)) > t[:, None]
+        ok &= np.all(above[:, :3], axis=1) & ~np.any(above[:, -3:], axis=1)
+        # bit j + 1 of mask: the predicate at the j-th float of the window; bit 0 (any float below the window)
+        # is 1, "above"; the bits past the window are 0, "below"
+        mask = 1 + above.astype(np.int64) @ (np.int64(2) << np.arange(_REPLAY_WINDOW.size, dtype=np.int64))
+        below_first = first - 1
+        lo = np.zeros_like(t)
+        hi = np.full_like(t, _QUINTIC_U0)
+        mid = np.empty_like(t)
+        j = np.empty_like(first)
+        for _ in range(_BISECTION_STEPS):
+            np.add(lo, hi, out=mid)
+            mid *= 0.5
+            np.subtract(mid.view(np.int64), below_first, out=j)
+            np.clip(j, 0, 63, out=j)
+            np.right_shift(mask, j, out=j)
+            go_up = (j & 1).astype(bool)
+            np.copyto(lo, mid, where=go_up)
+            np.copyto(hi, mid, where=~go_up)
+        return np.where(ok, 0.5 * (lo + hi), np.nan)
+
     def _scaled_peak_on_ridge(self, k1: FloatArray) -> FloatArray:
         with np.errstate(divide="ignore", invalid="ignore"):
             r2 = 1.0 / quintic_k2_of_k1(k1) ** 2
@@ -157,6 +207,8 @@ class Quintic(Curve):
 
 #: Offsets, in ulps, of the floats around Newton's root on which the bisection's predicate is checked.
 _WINDOW = np.arange(-4, 5, dtype=np.int64)
+#: The wider window of :meth:`Quintic._k1_by_replay`, in ulps around Newton's root.
+_REPLAY_WINDOW = np.arange(-8, 9, dtype=np.int64)
 _RIDGE_TABLE: list[tuple[FloatArray, FloatArray, FloatArray]] = []
 
 

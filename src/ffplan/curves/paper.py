@@ -191,7 +191,8 @@ class Quintic(Curve):
             np.add(lo, hi, out=mid)
             mid *= 0.5
             np.subtract(mid.view(np.int64), below_first, out=j)
-            np.clip(j, 0, 63, out=j)
+            np.maximum(j, 0, out=j)  # two ufuncs: np.clip on integers costs a Python-level call per step
+            np.minimum(j, 63, out=j)
             np.right_shift(mask, j, out=j)
             go_up = (j & 1).astype(bool)
             np.copyto(lo, mid, where=go_up)

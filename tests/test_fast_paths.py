@@ -59,3 +59,25 @@ def test_the_replay_leaves_rows_outside_its_reach_to_the_bisection():
     assert np.isnan(QUINTIC._k1_by_replay(t)).all()
     k2, k1 = QUINTIC.k2_at_limit(t)
     assert np.array_equal(k1.view(np.int64), QUINTIC._k1_by_bisection(t).view(np.int64))
+
+
+def test_batch_r_min_is_math_tan_to_the_last_bit_for_every_limit():
+    """R_min = L / tan φmax in batch is the single command's (math.tan), whatever np.tan would round to."""
+    import csv
+    import io
+    import math
+
+    from ffplan.batch.runner import run_batch
+
+    rng = np.random.default_rng(40)
+    # the first six: limits where numpy's tan (SIMD) and the C library's differ in the last bit on x86-64
+    where_they_differ = ["24.913898", "31.625172", "9.339054", "78.971101", "78.930249", "16.107109"]
+    limits = where_they_differ + [f"{d:.6f}" for d in rng.uniform(5.0, 80.0, 300)] + ["", "40"]
+    source = io.StringIO("command,vehicle,max_steer\n" + "".join(f"xmin,truck,{d}\n" for d in limits))
+    sink = io.StringIO()
+    run_batch(source, sink)
+    rows = list(csv.DictReader(io.StringIO(sink.getvalue())))
+    assert [r["status"] for r in rows] == ["ok"] * len(limits)
+    expected = [repr(6.2 / math.tan(math.radians(float(d or 40.0)))) for d in limits]
+    assert [r["r_min"] for r in rows] == expected
+    assert rows[-1]["r_min"] == rows[-2]["r_min"] == repr(6.2 / math.tan(math.radians(40.0)))  # 7.389 (Table I)

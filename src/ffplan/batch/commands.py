@@ -74,6 +74,17 @@ def _curves() -> tuple:
     return CURVE_CODES
 
 
+def _math_tan(angle: np.ndarray) -> np.ndarray:
+    """``math.tan`` of each angle [rad], shape of ``angle``: called once per distinct value, not per row.
+
+    ``np.tan`` need not round as the C library's ``tan`` does (numpy may use its own SIMD code), so the
+    figure would no longer be the single command's to the last bit; the limits of a chunk are few
+    (one per vehicle profile, as a rule), so this costs one ``math.tan`` per distinct limit.
+    """
+    distinct, inverse = np.unique(angle, return_inverse=True)
+    return np.array([math.tan(a) for a in distinct.tolist()], dtype=float)[inverse.reshape(angle.shape)]
+
+
 def _xmin(cases: Cases) -> CommandOutput:
     from ffplan.steering import x_min_array
 
@@ -97,7 +108,7 @@ def _xmin(cases: Cases) -> CommandOutput:
         "wheelbase": L,
         "max_steer_deg": steer_deg,
         # as XMin does, with math.tan, so that the figure is the single command's to the last bit
-        "r_min": [w / math.tan(s) for w, s in zip(L.tolist(), max_steer.tolist())],
+        "r_min": L / _math_tan(max_steer),
         "x_min": x_min,
         "k1": k1,
         "k2": k2,

@@ -95,7 +95,9 @@ class Quintic(Curve):
         Along the stationary points of eq. 20, r² = 1/k2² is a closed form of k1,
         and Y·κmax = r²g''/(1 + r²g'²)^{3/2} falls monotonically from ∞ to 0 as k1
         runs over (0, u0); the k1 where it equals t = Y·tan φmax/L is found by
-        bisection, then k2 = 1/r.
+        bisection, then k2 = 1/r. The bisection's bits are reached without its 64
+        evaluations where that is certain (:meth:`_k1_by_newton`, then
+        :meth:`_k1_by_replay`); only the rest run it.
         """
         t = np.asarray(t, dtype=float)
         shape = t.shape
@@ -132,7 +134,8 @@ class Quintic(Curve):
         from the root are certain, ends on the same adjacent pair of floats, and
         its last midpoint is returned: the same bits. Elsewhere (outside the
         table, k1 < 2^-10 where 64 halvings do not reach one ulp, or a predicate
-        that wobbles at the ulp level) NaN: those rows take the bisection.
+        that wobbles at the ulp level) NaN: those rows take :meth:`_k1_by_replay` (the wobbling ones) or,
+        where it cannot vouch either, the bisection.
         """
         table_k, table_h, slope = _quintic_ridge_table(self)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):

@@ -192,7 +192,7 @@ def park(vehicle: VehicleLike = defaults.VEHICLE, *, gap: float, curve: str = de
     """
     import math
 
-    from ffplan.manoeuvres.tight import plan_park_moves
+    from ffplan.manoeuvres.moves import plan_park_moves
 
     car = _vehicle(vehicle, vehicles_dir, max_steer_deg)
     parked = None if parked_vehicle is None else _vehicle(parked_vehicle, vehicles_dir)
@@ -224,7 +224,7 @@ def moveoff(vehicle: VehicleLike = defaults.VEHICLE, *, space_ahead: float | Non
     """
     import math
 
-    from ffplan.manoeuvres.tight import plan_moveoff_moves
+    from ffplan.manoeuvres.moves import plan_moveoff_moves
 
     car = _vehicle(vehicle, vehicles_dir, max_steer_deg)
     parked = None if parked_vehicle is None else _vehicle(parked_vehicle, vehicles_dir)

@@ -203,7 +203,7 @@ def park(
     reason in numbers), 2 bad input.
     """
     from ffplan.cli.tight import parse_tolerance
-    from ffplan.manoeuvres.tight import plan_park_moves
+    from ffplan.manoeuvres.moves import plan_park_moves
 
     car, parked, offset = _vehicles(vehicle, parked_vehicle, vehicles_dir, offset, max_steer)
     plan = plan_park_moves(car, gap, curve=curve.value, offset=offset, start=start, length=length,
@@ -295,7 +295,7 @@ def moveoff(
     the road. Exit 0 feasible, 1 infeasible, 2 bad input.
     """
     from ffplan.cli.tight import parse_tolerance
-    from ffplan.manoeuvres.tight import plan_moveoff_moves
+    from ffplan.manoeuvres.moves import plan_moveoff_moves
 
     car, parked, offset = _vehicles(vehicle, parked_vehicle, vehicles_dir, offset, max_steer)
     plan = plan_moveoff_moves(car, space_ahead=space_ahead, space_behind=space_behind, curve=curve.value,

@@ -1,7 +1,5 @@
 """Commands of reverse parking and moving off (paper §4.3): ``park``, ``moveoff``, ``table``."""
 
-from __future__ import annotations
-
 import math
 import sys
 from pathlib import Path

@@ -68,7 +68,7 @@ def plan_park_moves(vehicle: Vehicle, gap: float, *, max_moves: int = DEFAULT_MA
     beside = one.offset - parked_width >= one.clearance - 1e-9
     if one.feasible or max_moves == 1 or not short or not beside or options.get("start") is not None \
             or options.get("length") is not None or options.get("curve", "auto") != "auto":
-        return _extend(MultiMoveParkPlan, one, {}, multi=None, max_moves=max_moves)
+        return _extend(_plan_class("MultiMoveParkPlan"), one, {}, multi=None, max_moves=max_moves)
     from ffplan.manoeuvres.tight import build_plan, plan_escape, smallest_gap
 
     parked = options.get("parked") or vehicle
@@ -85,7 +85,7 @@ def plan_park_moves(vehicle: Vehicle, gap: float, *, max_moves: int = DEFAULT_MA
                       f"the smallest gap with {_count(max_moves, 'move')} is {need:.3f} m)" if math.isfinite(need) else
                       f"no gap up to the one-move gap {float(one.gap_min):.3f} m parks in {_count(max_moves, 'move')} "
                       "here: see the kerb and the clearance)"))
-        return _extend(MultiMoveParkPlan, one, dict(reason=reason), multi=None, max_moves=max_moves,
+        return _extend(_plan_class("MultiMoveParkPlan"), one, dict(reason=reason), multi=None, max_moves=max_moves,
                        multi_move_gap_min=None if math.isinf(need) else need)
     multi = build_plan(vehicle, parked, escape, gap=gap, offset=offset, clearance=clearance, kerb=kerb,
                        reverse_in_time=True, scene="park")
@@ -108,7 +108,7 @@ def plan_park_moves(vehicle: Vehicle, gap: float, *, max_moves: int = DEFAULT_MA
         obstacles=multi.obstacles,
         clearances=Clearances(by_name, worst_name, None),
     )
-    return _extend(MultiMoveParkPlan, one, updates, multi=multi, max_moves=max_moves)
+    return _extend(_plan_class("MultiMoveParkPlan"), one, updates, multi=multi, max_moves=max_moves)
 
 
 def _count(n: int, noun: str) -> str:
@@ -216,8 +216,6 @@ def _multi_park_class():
     return MultiMoveParkPlan
 
 
-MultiMoveParkPlan = _multi_park_class()
-
 
 def plan_moveoff_moves(vehicle: Vehicle, *, space_ahead: float | None = None, space_behind: float | None = None,
                        max_moves: int = DEFAULT_MAX_MOVES, tolerance: tuple[float, float] = defaults.TOLERANCE, **options):
@@ -235,13 +233,13 @@ def plan_moveoff_moves(vehicle: Vehicle, *, space_ahead: float | None = None, sp
     one = plan_moveoff(vehicle, space_ahead=space_ahead, space_behind=space_behind, **options)
     if one.feasible or max_moves == 1 or space_ahead is None or space_behind is None \
             or options.get("length") is not None or "space" not in one.reason:
-        return _extend(MultiMoveOffPlan, one, {}, multi=None, max_moves=max_moves)
+        return _extend(_plan_class("MultiMoveOffPlan"), one, {}, multi=None, max_moves=max_moves)
     from ffplan.manoeuvres.tight import build_plan, plan_escape
 
     parked = options.get("parked") or vehicle
     offset, clearance, kerb = one.offset, one.clearance, options.get("kerb")
     if offset - parked.width < clearance - 1e-9:
-        return _extend(MultiMoveOffPlan, one, {}, multi=None, max_moves=max_moves)
+        return _extend(_plan_class("MultiMoveOffPlan"), one, {}, multi=None, max_moves=max_moves)
     car1_at = vehicle.wheelbase + vehicle.front_overhang + space_ahead
     gap = car1_at + vehicle.rear_overhang + space_behind
     escape = plan_escape(vehicle, gap, offset=offset, clearance=clearance, kerb=kerb, parked=parked,
@@ -249,7 +247,7 @@ def plan_moveoff_moves(vehicle: Vehicle, *, space_ahead: float | None = None, sp
     if not escape.feasible:
         reason = (f"no way out within {max_moves} moves (tried 1 to {max_moves} moves; "
                   f"{space_ahead:.3f} m ahead and {space_behind:.3f} m behind)")
-        return _extend(MultiMoveOffPlan, one, dict(reason=reason), multi=None, max_moves=max_moves)
+        return _extend(_plan_class("MultiMoveOffPlan"), one, dict(reason=reason), multi=None, max_moves=max_moves)
     multi = build_plan(vehicle, parked, escape, gap=gap, offset=offset, clearance=clearance, kerb=kerb,
                        reverse_in_time=False, scene="moveoff")
     ok = multi.final_lateral_error <= tolerance[0] and multi.final_heading_error_deg <= tolerance[1]
@@ -266,7 +264,7 @@ def plan_moveoff_moves(vehicle: Vehicle, *, space_ahead: float | None = None, sp
         obstacles=multi.obstacles,
         clearances=Clearances(by_name, min(by_name, key=by_name.get), None),
     )
-    return _extend(MultiMoveOffPlan, one, updates, multi=multi, max_moves=max_moves)
+    return _extend(_plan_class("MultiMoveOffPlan"), one, updates, multi=multi, max_moves=max_moves)
 
 
 def _multi_moveoff_class():
@@ -286,4 +284,20 @@ def _multi_moveoff_class():
     return MultiMoveOffPlan
 
 
-MultiMoveOffPlan = _multi_moveoff_class()
+#: The answer classes, each made on first use (a park does not make the move-off's, nor a move-off the park's).
+_MAKERS = {"MultiMoveParkPlan": _multi_park_class, "MultiMoveOffPlan": _multi_moveoff_class}
+
+
+def _plan_class(name: str) -> type:
+    """The answer class ``name`` of :data:`_MAKERS`, made once."""
+    cls = globals().get(name)
+    if cls is None:
+        cls = globals()[name] = _MAKERS[name]()
+    return cls
+
+
+def __getattr__(name: str) -> type:
+    if name in _MAKERS:
+        return _plan_class(name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+

@@ -165,6 +165,13 @@ def _as_rows(**values: ArrayLike) -> dict[str, FloatArray]:
     return {k: np.array(np.broadcast_to(a, shape)) for k, a in zip(values, arrays)}
 
 
+def _has_fitted(pair_code: NDArray[np.int_]) -> bool:
+    """Whether any (row, curve) pair is of the registered ``fitted`` curve (else its module is not imported)."""
+    from ffplan.curves import CURVE_CODES
+
+    return bool(np.any(pair_code == CURVE_CODES.index(CURVES["fitted"])))
+
+
 def _pair_limits(v: dict[str, FloatArray]):
     """The (row, curve) pairs of the rows ``v`` and their limits (see :func:`limits_arrays`).
 
@@ -172,7 +179,7 @@ def _pair_limits(v: dict[str, FloatArray]):
     """
     pair_row, pair_code = _pairs(v["curve"].astype(np.int_))
     length = v["length"][pair_row]
-    if "fitted" in CURVES:  # rows of the fitted curve: fit it to each case first (manoeuvres/fitting.py)
+    if "fitted" in CURVES and _has_fitted(pair_code):  # rows of the fitted curve: fit each case first (fitting.py)
         from ffplan.manoeuvres.fitting import fit_rows
 
         pair_code, length = fit_rows(pair_code, length, v, pair_row)

@@ -278,6 +278,31 @@ def test_the_quick_exit_waits_for_a_running_thread_like_a_normal_exit(tmp_path):
     assert proc.returncode == 1 and proc.stdout == "thread finished\n"
 
 
+def test_a_single_command_freezes_what_exists_before_it_and_still_collects_its_own_garbage(tmp_path):
+    """main() freezes the modules' objects (the exit's collection skips them); what the command leaves in a
+    reference cycle is still collected, its finaliser run, before the process ends."""
+    proc = _run_python(
+        "import gc, sys\n"
+        "import ffplan.cli\n"
+        "app = sys.modules['ffplan.cli.app']\n"
+        "class Left:\n"
+        "    def __del__(self):\n"
+        "        sys.stdout.write('|cycle collected')\n"
+        "def command(*args, **kwargs):\n"
+        "    left = Left(); left.me = left\n"
+        "    sys.stderr.write(f'frozen {gc.get_freeze_count()}')\n"
+        "    return 0\n"
+        "class Command:\n"
+        "    main = staticmethod(command)\n"
+        "app._click_command = lambda args: Command()\n"
+        "sys.argv = ['ffplan', 'xmin']\n"
+        "app.main()\n", tmp_path)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout == "|cycle collected"
+    frozen = int(proc.stderr.removeprefix("frozen "))
+    assert frozen > 5000  # the modules imported so far, not scanned again at the exit
+
+
 def test_a_whole_command_with_files_exits_with_its_answers_complete(tmp_path):
     """Exit 0 and 1 through the quick exit: the JSON on stdout and the files written are whole."""
     import json

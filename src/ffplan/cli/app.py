@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import contextlib
 import errno
+import gc
 import io
 import os
 import signal
@@ -278,6 +279,9 @@ def main(argv: Sequence[str] | None = None) -> None:
         sys.stdout = _ClosedStdout()
     if argv is None and "batch" not in args[:1]:
         _install_signal_handlers()
+        # The objects made so far (modules, the command) live until the end: the collection at the end
+        # (:func:`_exit_without_teardown`) need not look at them again, only at what the command made.
+        gc.freeze()
     if argv is None and hasattr(signal, "SIGPIPE") and "batch" not in args[:1]:
         # A reader that stops early (ffplan table | head) ends ffplan as it ends other Unix tools, by
         # SIGPIPE, rather than as typer would, by a silent exit 1 (our "infeasible"). batch handles it itself.
@@ -347,10 +351,11 @@ def _exit_without_teardown(code: int) -> None:
     much as a quick command's own work. The exit handlers still run (``atexit``), unreachable
     objects are collected (closing any file left to the garbage collector), and both standard
     streams are flushed; with another thread still running, or without ``atexit._run_exitfuncs``,
-    it is a normal exit instead.
+    it is a normal exit instead. The objects that existed before the command ran (the modules,
+    frozen by :func:`main` with :func:`gc.freeze`) are not collected again: a full collection of
+    them alone costs about 10 ms.
     """
     import atexit
-    import gc
     import threading
 
     run_exit_handlers = getattr(atexit, "_run_exitfuncs", None)

@@ -549,13 +549,15 @@ def memory12(args: argparse.Namespace) -> None:
     def park_rows(count: int):
         for _ in range(count):
             yield ("park", "car", f"{rng.uniform(4.5, 9.0):.6f}", f"{rng.uniform(1.5, 3.0):.6f}",
-                   f"{rng.uniform(0.0, 0.2):.6f}")
+                   f"{rng.uniform(0.0, 0.2):.6f}", "1")
 
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
         cases = {
             "xmin": (["command", "vehicle", "curve", "offset"], xmin_rows, 10_000, 1_000_000),
-            "park": (["command", "vehicle", "gap", "offset", "clearance"], park_rows, 10_000, 200_000),
+            # one-move rows (max_moves 1): the vectorised row engine; a multi-move row costs ~0.1 s, and a
+            # fifth of these gaps would need several moves under the default of 15
+            "park": (["command", "vehicle", "gap", "offset", "clearance", "max_moves"], park_rows, 10_000, 200_000),
         }
         print("\n## Peak memory (issue 12): ffplan batch --jobs 1, large against small (target ratio <= 1.2)")
         print(f"{'command':<8} {'small':>9} {'large':>9} {'small MB':>9} {'large MB':>9} {'ratio':>6}  large rows/s")

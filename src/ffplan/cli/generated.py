@@ -22,6 +22,7 @@ import typer
 
 from ffplan import defaults, validation
 from ffplan.cli.options import (
+    configuration,
     JsonOpt,
     VehiclesDirOpt,
     _callback,
@@ -30,7 +31,7 @@ from ffplan.cli.options import (
     output_file,
     picture_file,
 )
-from ffplan.errors import EXIT_INFEASIBLE, FieldError
+from ffplan.errors import EXIT_INFEASIBLE
 
 __all__ = ["build_command"]
 
@@ -39,17 +40,6 @@ _RANGES = {
     "length": "LENGTH", "distance": "DISTANCE", "coordinate": "COORDINATE", "signed": "SIGNED_LENGTH",
     "angle": "STEER_LIMIT_DEG", "speed": "SPEED", "speed0": "SPEED0", "limit": "ACCEL", "number": "NUMBER",
 }
-
-
-def _configuration(value: Optional[str]):
-    if value is None:
-        return None
-    from ffplan.manoeuvres.connect import Configuration
-
-    try:
-        return Configuration.parse(value, "value")
-    except FieldError as exc:
-        raise typer.BadParameter(exc.message) from None
 
 
 def _parameter(param: Any) -> tuple[Any, Any]:
@@ -70,7 +60,7 @@ def _parameter(param: Any) -> tuple[Any, Any]:
         kind_type = curve_enum(f"{param.name}_choices", last=("auto",) if param.auto else ())
         extra["case_sensitive"] = False
     elif kind == "configuration":
-        kind_type, extra["callback"] = str, _configuration
+        kind_type, extra["callback"] = str, configuration
     else:  # vehicle: resolved in the command
         kind_type = str
     default = param.default

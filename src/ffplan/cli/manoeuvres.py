@@ -35,6 +35,7 @@ from ffplan.cli.motion import (
     write_trajectory,
 )
 from ffplan.cli.options import (
+    configuration,
     CurveName,
     JsonOpt,
     MaxSteerOpt,
@@ -435,24 +436,13 @@ class ConnectCurve(str, Enum):
     fitted = "fitted"  # accepted so that every command takes every curve name; refused with the reason
 
 
-def _configuration(value: Optional[str]):
-    if value is None:
-        return None
-    from ffplan.manoeuvres.connect import Configuration
-
-    try:
-        return Configuration.parse(value, "value")
-    except FieldError as exc:
-        raise typer.BadParameter(exc.message) from None
-
-
 def connect(
     start: Annotated[
-        str, typer.Option("--from", metavar="X,Y,HEADING_DEG[,STEER_DEG]", callback=_configuration,
+        str, typer.Option("--from", metavar="X,Y,HEADING_DEG[,STEER_DEG]", callback=configuration,
                           help="Start configuration: rear-axle x, y in m, heading of the front and steering in degrees.")
     ],
     goal: Annotated[
-        str, typer.Option("--to", metavar="X,Y,HEADING_DEG[,STEER_DEG]", callback=_configuration,
+        str, typer.Option("--to", metavar="X,Y,HEADING_DEG[,STEER_DEG]", callback=configuration,
                           help="Goal configuration, as --from. Give STEER_DEG on both or on neither.")
     ],
     curve: Annotated[

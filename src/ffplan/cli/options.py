@@ -262,3 +262,15 @@ def load_vehicle(
     except FieldError as exc:
         raise OptionError(option, exc.message) from None
     return vehicle.with_overrides(offset=offset, max_steer_deg=max_steer_deg)
+
+
+def configuration(value: Optional[str]):
+    """Callback of a configuration option (``X,Y,HEADING_DEG[,STEER_DEG]``): the parsed configuration, or None."""
+    if value is None:
+        return None
+    from ffplan.manoeuvres.connect import Configuration
+
+    try:
+        return Configuration.parse(value, "value")
+    except FieldError as exc:
+        raise typer.BadParameter(exc.message) from None

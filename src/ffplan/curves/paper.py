@@ -123,6 +123,21 @@ class Quintic(Curve):
             hi = np.where(above, hi, mid)
         return 0.5 * (lo + hi)
 
+    def _k1_newton_guess(self, t: FloatArray) -> tuple[FloatArray, np.ndarray]:
+        """Newton's root of eq. 20 from the interpolated ridge table (two steps), and where it can be used.
+
+        Returns k1 (0.1 where unusable) and a mask: inside the table and 2^-10 < k1 < u0.
+        The caller sets ``np.errstate``.
+        """
+        table_k, table_h, slope = _quintic_ridge_table(self)
+        i = np.searchsorted(-table_h, -t) - 1
+        ok = (i >= 0) & (i < table_k.size - 1)
+        i = np.clip(i, 0, table_k.size - 2)
+        k = table_k[i] + (t - table_h[i]) * slope[i]
+        k = _quintic_ridge_newton(_quintic_ridge_newton(k, t), t)
+        ok &= (k > 2.0**-10) & (k < _QUINTIC_U0)
+        return np.where(ok, k, 0.1), ok
+
     def _k1_by_newton(self, t: FloatArray) -> FloatArray:
         """The bisection's k1 without its 64 steps, shape (n,) like t; NaN where it cannot vouch for the bits.
 
@@ -137,15 +152,8 @@ class Quintic(Curve):
         that wobbles at the ulp level) NaN: those rows take :meth:`_k1_by_replay` (the wobbling ones) or,
         where it cannot vouch either, the bisection.
         """
-        table_k, table_h, slope = _quintic_ridge_table(self)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            i = np.searchsorted(-table_h, -t) - 1
-            ok = (i >= 0) & (i < table_k.size - 1)
-            i = np.clip(i, 0, table_k.size - 2)
-            k = table_k[i] + (t - table_h[i]) * slope[i]
-            k = _quintic_ridge_newton(_quintic_ridge_newton(k, t), t)
-            ok &= (k > 2.0**-10) & (k < _QUINTIC_U0)
-            k = np.where(ok, k, 0.1)
+            k, ok = self._k1_newton_guess(t)
             ints = k.view(np.int64)[:, None] + _WINDOW
             above = self._scaled_peak_on_ridge(ints.view(np.float64)) > t[:, None]
         ok &= above[:, 0] & ~above[:, -1] & np.all(above[:, :-1] >= above[:, 1:], axis=1)
@@ -169,15 +177,8 @@ class Quintic(Curve):
         replay does the bisection's arithmetic, so its answer has the same bits,
         and costs comparisons instead of 64 evaluations of eq. 20 and eq. 3.
         """
-        table_k, table_h, slope = _quintic_ridge_table(self)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            i = np.searchsorted(-table_h, -t) - 1
-            ok = (i >= 0) & (i < table_k.size - 1)
-            i = np.clip(i, 0, table_k.size - 2)
-            k = table_k[i] + (t - table_h[i]) * slope[i]
-            k = _quintic_ridge_newton(_quintic_ridge_newton(k, t), t)
-            ok &= (k > 2.0**-10) & (k < _QUINTIC_U0)
-            k = np.where(ok, k, 0.1)
+            k, ok = self._k1_newton_guess(t)
             first = k.view(np.int64) + _REPLAY_WINDOW[0]
             ints = first[:, None] + (_REPLAY_WINDOW - _REPLAY_WINDOW[0])
             above = self._scaled_peak_on_ridge(ints.view(np.float64)) > t[:, None]

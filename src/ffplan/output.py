@@ -278,6 +278,17 @@ def fmt(value: float | None, digits: int = 3, unit: str = "") -> str:
     return f"{text}{unit}"
 
 
+def obstacle_words(name: str) -> str:
+    """An obstacle's name for people: car1 → car 1, car_ahead → car ahead, near_kerb → near kerb.
+
+    >>> obstacle_words("car1"), obstacle_words("car_ahead"), obstacle_words("near_kerb")
+    ('car 1', 'car ahead', 'near kerb')
+    """
+    import re
+
+    return re.sub(r"^car(\d)", r"car \1", name).replace("_", " ")
+
+
 def console(stderr: bool = False):  # -> rich.console.Console or ffplan.console.PlainConsole
     """A console on stdout (or stderr); wide when not a terminal, so tables do not wrap in logs.
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import re
 from pathlib import Path
 from typing import Annotated, Any, Optional
 
@@ -40,10 +39,6 @@ def _signed(value: float, digits: int = 1) -> str:
     return f"{round(float(value), digits) + 0.0:+.{digits}f}"
 
 
-def _obstacle_words(name: str) -> str:
-    """An obstacle's name for people: car1 → car 1, car_ahead → car ahead, near_kerb → near kerb."""
-    return re.sub(r"^car(\d)", r"car \1", name).replace("_", " ")
-
 def parse_tolerance(text: Optional[str]) -> tuple[float, float]:
     """``--tolerance LAT,DEG`` → (m, degrees); the default 0.01 m, 0.5°."""
     if text is None:
@@ -79,12 +74,12 @@ def multi_rows(rows: list[list[str]], plan: Any, multi: Any, *, one_move: str) -
 
 def moves_table(multi: Any):
     """One row per leg of a multi-move plan: move, gear, shape, length, steering, closest obstacle, clearance."""
-    from ffplan.output import fmt, table
+    from ffplan.output import fmt, obstacle_words, table
 
     rows = []
     for leg in multi.legs_info:
         rows.append([str(leg["move"]), leg["gear"], leg["shape"], fmt(leg["length"]),
-                     _signed(leg['start']['steer_deg']), _obstacle_words(str(leg["closest"])),
+                     _signed(leg['start']['steer_deg']), obstacle_words(str(leg["closest"])),
                      fmt(leg["clearance"])])
     return table(
         f"Moves ({multi.moves}; final pose off by {multi.final_lateral_error:.4f} m, "

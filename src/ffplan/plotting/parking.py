@@ -26,6 +26,30 @@ def _outline(ax: Any, corners: np.ndarray, **style: Any) -> Any:
     return ax.plot(closed[:, 0], closed[:, 1], **style)[0]
 
 
+def draw_obstacles(ax: Any, obstacles: Any, colliding: Any = ()) -> list[Any]:
+    """The parked cars and kerbs as patches (kerbs hatched, those in ``colliding`` red), named; the patches."""
+    from matplotlib.patches import Rectangle
+
+    from ffplan.output import obstacle_words
+
+    patches = []
+    for rect in obstacles:
+        bad = rect.name in colliding
+        kerb = rect.name == "kerb" or rect.name.endswith("_kerb")  # the park's kerb, the turn's two kerbs
+        patch = Rectangle(
+            (rect.x_min, rect.y_min), rect.x_max - rect.x_min, rect.y_max - rect.y_min,
+            facecolor="#f4c7c3" if bad else ("#e8e2d0" if kerb else "#d9d9d9"),
+            edgecolor="tab:red" if bad else "dimgray", hatch="//" if kerb else None,
+            linewidth=1.5 if bad else 1.0, zorder=1,
+        )
+        ax.add_patch(patch)
+        if rect.name != "kerb":
+            ax.annotate(obstacle_words(rect.name), ((rect.x_min + rect.x_max) / 2, (rect.y_min + rect.y_max) / 2),
+                        ha="center", va="center", fontsize="small", color="dimgray", zorder=2)
+        patches.append(patch)
+    return patches
+
+
 def plot_scene(plan: Any, *, title: str, ax: Any = None, outlines: int = 9) -> dict[str, Any]:
     """Draw a park or move-off plan: obstacles, the loci of the six traced points, outlines along the way.
 
@@ -43,8 +67,6 @@ def plot_scene(plan: Any, *, title: str, ax: Any = None, outlines: int = 9) -> d
     dict
         The artists drawn, by role.
     """
-    from matplotlib.patches import Rectangle
-
     ax = axes_or_new(ax)
     vehicle = plan.vehicle
     leg = plan.route.legs[0]
@@ -54,20 +76,7 @@ def plot_scene(plan: Any, *, title: str, ax: Any = None, outlines: int = 9) -> d
     drawn: dict[str, Any] = {"obstacles": [], "loci": {}, "outlines": []}
     worst = plan.clearances.worst_name
     colliding = {name for name, value in plan.clearances.by_name.items() if value < plan.clearance - 1e-9}
-    for rect in plan.obstacles:
-        bad = rect.name in colliding
-        face = "#f4c7c3" if bad else ("#e8e2d0" if rect.name == "kerb" else "#d9d9d9")
-        patch = Rectangle(
-            (rect.x_min, rect.y_min), rect.x_max - rect.x_min, rect.y_max - rect.y_min,
-            facecolor=face, edgecolor="tab:red" if bad else "dimgray", hatch="//" if rect.name == "kerb" else None,
-            linewidth=1.5 if bad else 1.0, zorder=1,
-        )
-        ax.add_patch(patch)
-        label = rect.name.replace("_", " ")
-        if rect.name != "kerb":
-            ax.annotate(label, ((rect.x_min + rect.x_max) / 2, (rect.y_min + rect.y_max) / 2),
-                        ha="center", va="center", fontsize="small", color="dimgray", zorder=2)
-        drawn["obstacles"].append(patch)
+    drawn["obstacles"] = draw_obstacles(ax, plan.obstacles, colliding)
     points = tracked_points(vehicle)
     locus = place(np.array([points[name] for name in TRACKED_POINTS]), x, y, heading)
     for k, name in enumerate(TRACKED_POINTS):

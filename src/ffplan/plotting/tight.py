@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import re
-
 from typing import Any
 
 import numpy as np
@@ -14,10 +12,6 @@ from ffplan.plotting import axes_or_new
 __all__ = ["plot_moves"]
 
 
-
-def _obstacle_words(name: str) -> str:
-    """An obstacle's name for people: car1 → car 1, car_ahead → car ahead, near_kerb → near kerb."""
-    return re.sub(r"^car(\d)", r"car \1", name).replace("_", " ")
 
 def plot_moves(plan: Any, *, title: str, ax: Any = None) -> dict[str, Any]:
     """Draw a multi-move plan: parked cars and kerb, each move's rear-axle path and end outline, arrows.
@@ -33,21 +27,12 @@ def plot_moves(plan: Any, *, title: str, ax: Any = None) -> dict[str, Any]:
     dict
         The artists drawn, by role.
     """
-    from matplotlib.patches import Rectangle
+    from ffplan.plotting.parking import draw_obstacles
 
     ax = axes_or_new(ax)
     vehicle = plan.vehicle
     drawn: dict[str, Any] = {"obstacles": [], "moves": [], "outlines": []}
-    for rect in plan.obstacles:
-        kerb = rect.name == "kerb" or rect.name.endswith("_kerb")  # the park's kerb, the turn's two kerbs
-        patch = Rectangle((rect.x_min, rect.y_min), rect.x_max - rect.x_min, rect.y_max - rect.y_min,
-                          facecolor="#e8e2d0" if kerb else "#d9d9d9", edgecolor="dimgray",
-                          hatch="//" if kerb else None, zorder=1)
-        ax.add_patch(patch)
-        if rect.name != "kerb":
-            ax.annotate(_obstacle_words(rect.name), ((rect.x_min + rect.x_max) / 2, (rect.y_min + rect.y_max) / 2),
-                        ha="center", va="center", fontsize="small", color="dimgray", zorder=2)
-        drawn["obstacles"].append(patch)
+    drawn["obstacles"] = draw_obstacles(ax, plan.obstacles)
     colours = [f"C{i % 10}" for i in range(plan.moves)]
     start = plan.route.legs[0]
     sx, sy, sh = start.poses(np.array([start.shape.x_start]))

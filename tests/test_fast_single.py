@@ -129,3 +129,46 @@ def test_gentle_quintic_transfers_take_the_newton_route_with_the_bisections_bits
     vouched = ~np.isnan(newton)
     assert vouched.mean() > 0.9 and vouched[-1]
     assert np.array_equal(_bits(newton[vouched]), _bits(QUINTIC._k1_by_bisection(t[vouched])))
+
+
+def test_golden_sections_looking_ahead_take_the_same_steps_bit_for_bit():
+    """The lookahead evaluates each tree of k steps in one call; the points, values and answer are unchanged,
+    with ties, NaN, flat stretches and any number of steps (including fewer than k)."""
+    from ffplan.minimise import golden_minimise
+
+    rng = np.random.default_rng(11)
+    for trial in range(150):
+        n = int(rng.integers(1, 12))
+        centre, wobble = rng.normal(size=n), rng.uniform(0.5, 9.0, n)
+
+        def func(u, trial=trial, centre=centre, wobble=wobble):
+            col = (slice(None),) + (None,) * (u.ndim - 1)
+            value = np.sin(wobble[col] * u) + (u - centre[col]) ** 2
+            if trial % 5 == 0:
+                value = np.round(value, 2)  # flat stretches: ties decide the steps
+            if trial % 7 == 0:
+                value = np.where(np.abs(u - 0.2) < 0.05, np.nan, value)
+            return value
+
+        lo = rng.uniform(-1.0, 0.0, n)
+        hi = lo + rng.uniform(0.0, 2.0, n)
+        steps = int(rng.integers(0, 35))
+        plain = golden_minimise(func, lo, hi, steps)
+        for depth in (1, 2, 3, 4, 5):
+            ahead = golden_minimise(func, lo, hi, steps, lookahead=depth)
+            for a, b in zip(plain, ahead):
+                assert np.array_equal(_bits(a), _bits(b)), (trial, depth)
+
+
+def test_the_clearance_search_looking_ahead_keeps_every_answer(monkeypatch):
+    from ffplan.manoeuvres.parking import rows as rows_module
+
+    car = resolve_vehicle("car")
+    cases = [dict(gap=g, clearance=c) for g in (5.6, 6.2, 7.5) for c in (0.0, 0.05)]
+    ahead = [plan_park(car, **case).as_dict() for case in cases]
+    ahead += [plan_moveoff(car, space_ahead=s, curve="auto").as_dict() for s in (1.2, 1.8)]
+    monkeypatch.setattr(rows_module, "lookahead_depth", lambda size: 0)
+    limits_module._CACHE.clear()
+    plain = [plan_park(car, **case).as_dict() for case in cases]
+    plain += [plan_moveoff(car, space_ahead=s, curve="auto").as_dict() for s in (1.2, 1.8)]
+    assert repr(ahead) == repr(plain)

@@ -20,7 +20,7 @@ from ffplan.manoeuvres.parking.limits import (
     limits_arrays,
 )
 from ffplan.manoeuvres.parking.reasons import _beside_words, _digits, _kerb_words, _m, _steer_reason
-from ffplan.minimise import golden_minimise
+from ffplan.minimise import golden_minimise, lookahead_depth
 
 FloatArray = NDArray[np.float64]
 
@@ -87,6 +87,19 @@ def _clearance_rows(geometry: TransferGeometry, boxes: FloatArray, samples: int 
                                                     bounds[..., 2], bounds[..., 3], ndim=u.ndim)
         return body(x, y, -cos, -sin)  # the front points against the travel: θ + π
 
+    def searched(t: FloatArray) -> FloatArray:
+        """The distance at u of shape (R, K), or (R, K, m) when the golden sections look ahead."""
+        if t.ndim == 2:
+            return distance(t, boxes)
+        body = bodies.get(4)  # the grid's poses are (R, M, K); these (R, K, m): kept under another key
+        if body is None:
+            col = (slice(None), None, None)
+            bounds = boxes[:, :, None, :]
+            body = bodies[4] = BodyBoxDistance(front[col], rear[col], half[col], bounds[..., 0], bounds[..., 1],
+                                               bounds[..., 2], bounds[..., 3], ndim=3)
+        x, y, cos, sin = geometry.pose(t)
+        return body(x, y, -cos, -sin)
+
     present = distinct(geometry.codes)
     if present.size > 1 and geometry.rows > _GROUP_ROWS:  # one curve at a time: see limits_arrays
         values = np.empty(boxes.shape[:2])
@@ -100,8 +113,8 @@ def _clearance_rows(geometry: TransferGeometry, boxes: FloatArray, samples: int 
     u = np.broadcast_to(grid[None, :, None], (R, samples, K))
     values = distance(u, boxes[:, None, :, :])  # (R, M, K)
     first = np.argmin(values, axis=1)  # (R, K)
-    u_best, v_best = golden_minimise(lambda t: distance(t, boxes), grid[np.maximum(first - 1, 0)],
-                                     grid[np.minimum(first + 1, samples - 1)], iterations)
+    u_best, v_best = golden_minimise(searched, grid[np.maximum(first - 1, 0)],
+                                     grid[np.minimum(first + 1, samples - 1)], iterations, lookahead_depth(first.size))
     r, k = np.arange(R)[:, None], np.arange(K)[None, :]
     sampled = values[r, first, k]
     u_best = np.where(sampled < v_best, grid[first], u_best)

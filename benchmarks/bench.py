@@ -485,7 +485,7 @@ def speed(args: argparse.Namespace) -> None:
         # the batch's own share: the whole run less its start-up (a run of one row) and the X_min arithmetic
         one = root / "one.csv"
         one.write_text("command,vehicle,curve,offset\nxmin,car,quintic,2.4\n")
-        t_start = statistics.median(wall([*exe, "batch", str(one), "--jobs", "1", "-o", str(out)], tmp)
+        t_start = statistics.median(wall([*exe, "batch", str(one), "--jobs", "1", "-o", str(root / "one-out.csv")], tmp)
                                     for _ in range(max(3, repeat // 2)))
         from ffplan.profiles import resolve_vehicle as _resolve
         cars = [_resolve(n) for n in ("car", "truck", "robot")]
@@ -499,14 +499,34 @@ def speed(args: argparse.Namespace) -> None:
               f"{t_start:.2f} s - X_min {t_math:.3f} s) = {own / t_bare:.2f} x bare csv streaming of the same "
               f"{columns} columns {'ok' if own / t_bare <= 2 else 'MISSED'} (<= 2)")
 
-        # a park row in batch, per core: ffplan batch --jobs 1 of distinct park rows, start-up subtracted
+        # the floor under the rows/s target: the start-up, and the float repr of each column's distinct
+        # results, which the frozen output format needs (the shortest repr of each float, as Python writes it)
+        with out.open(newline="") as f:
+            table = list(csv.reader(f))
+        header, body = table[0], table[1:]
+        first_result = header.index("status")
+        distinct: list[float] = []
+        for k in range(first_result, len(header)):
+            cells = {row[k] for row in body if row[k]}
+            try:
+                distinct.extend(float(c) for c in cells if not c.isalpha())
+            except ValueError:  # a text column
+                continue
+        t_repr = statistics.median(timeit_once(lambda: list(map(float.__repr__, distinct))) for _ in range(5))
+        floor = t_start + t_repr
+        print(f"floor: start-up {t_start:.2f} s + repr of the {len(distinct):,} distinct result floats "
+              f"{t_repr:.2f} s = {floor:.2f} s = {100_000 / floor:,.0f} rows/s at most, before reading, "
+              f"X_min, validating and joining anything")
+
+        # a park row in batch, per core: ffplan batch --jobs 1 of distinct one-move park rows (max_moves 1: the
+        # vectorised row engine, as park_rows above; a multi-move row costs ~0.1 s), start-up subtracted
         park_jobs = root / "park.csv"
         with park_jobs.open("w", newline="") as f:
             w = csv.writer(f)
-            w.writerow(["command", "vehicle", "gap", "offset", "clearance"])
+            w.writerow(["command", "vehicle", "gap", "offset", "clearance", "max_moves"])
             for _ in range(20_000):
                 w.writerow(["park", "car", f"{pyrng.uniform(4.5, 9.0):.6f}", f"{pyrng.uniform(1.5, 3.0):.6f}",
-                            f"{pyrng.uniform(0.0, 0.2):.6f}"])
+                            f"{pyrng.uniform(0.0, 0.2):.6f}", "1"])
         t_park = statistics.median(wall([*exe, "batch", str(park_jobs), "--jobs", "1", "-o", str(out)], tmp)
                                    for _ in range(3))
         per_row = (t_park - t_start) / 20_000

@@ -172,3 +172,22 @@ def test_the_clearance_search_looking_ahead_keeps_every_answer(monkeypatch):
     plain = [plan_park(car, **case).as_dict() for case in cases]
     plain += [plan_moveoff(car, space_ahead=s, curve="auto").as_dict() for s in (1.2, 1.8)]
     assert repr(ahead) == repr(plain)
+
+
+def test_searches_along_a_leg_looking_ahead_keep_every_answer(monkeypatch):
+    """minimize_along (lane change, overtake, shift, connect) with and without the lookahead: the same plans."""
+    import ffplan
+    from ffplan import minimise
+
+    def answers():
+        return repr([
+            ffplan.lanechange("car", speed=25.0).as_dict(),
+            ffplan.lanechange("truck", speed=12.0, curve="cosine").as_dict(),
+            ffplan.overtake("car", obstacle_length=4.5).as_dict(),
+            ffplan.shift("car", offset=0.5, space_ahead=1.0, space_behind=1.0).as_dict(),
+            ffplan.connect("car", start=(0.0, 0.0, 0.0), goal=(6.0, 2.0, 0.0)).as_dict(),
+        ])
+
+    ahead = answers()
+    monkeypatch.setattr(minimise, "lookahead_depth", lambda size: 0)
+    assert answers() == ahead

@@ -140,8 +140,9 @@ def minimize_along(
     grid = np.linspace(lo, hi, samples)
     values = func(grid)
     i = int(np.argmin(values))
-    t, v = golden_minimise(func, np.array([grid[max(i - 1, 0)]]), np.array([grid[min(i + 1, samples - 1)]]),
-                           iterations)
+    # one element: the lookahead's points (1, m) are passed to func as one row of m parameters
+    t, v = golden_minimise(lambda u: func(u.reshape(-1)).reshape(u.shape), np.array([grid[max(i - 1, 0)]]),
+                           np.array([grid[min(i + 1, samples - 1)]]), iterations, lookahead_depth(1))
     if float(values[i]) <= float(v[0]):
         return float(grid[i]), float(values[i])
     return float(t[0]), float(v[0])

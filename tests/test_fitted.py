@@ -174,3 +174,34 @@ def test_the_fit_without_a_gradient_bound_is_deterministic():
     fitting._fit.cache_clear()
     second = fitting.fitted_for(robot, clearance=0.05, sigma=math.inf)
     assert first is not second and first.curve.ramp == second.curve.ramp and first.length == second.length
+
+
+def test_the_curves_picture_shows_what_smoothness_costs_and_which_curves_steer_at_standstill():
+    """The gap panel: a dashed outline up to gap_at_sigma where the bound σ lengthens a curve (the quintic at
+    30 °/m), hatched bars for the curves that steer at standstill, and a legend naming both."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from ffplan.curve_report import compare_curves
+    from ffplan.plotting.curves import plot_curve_comparison
+
+    car = resolve_vehicle("car")
+    rows = compare_curves(car, offset=car.offset, clearance=0.05, kerb=None, sigma=None)
+    figure = plot_curve_comparison(rows, car, car.offset, 0.05, "30 °/m")
+    gaps = figure.axes[2]
+    by_name = {row.curve.name: row for row in rows}
+    filled = [p for p in gaps.patches if p.get_fill()]
+    outlines = [p for p in gaps.patches if not p.get_fill()]
+    assert [bool(p.get_hatch()) for p in filled] == [row.standstill_phases > 0 for row in rows]
+    assert [p.get_height() for p in filled] == pytest.approx([row.gap_min for row in rows])
+    quintic = by_name["quintic"]
+    assert quintic.gap_at_sigma > quintic.gap_min + 0.5  # its 95 °/m peak gradient needs a much longer transfer
+    lengthened = [row for row in rows if row.gap_at_sigma > row.gap_min + 1e-3]
+    assert len(outlines) == len(lengthened) >= 1
+    for patch, row in zip(outlines, lengthened):
+        assert patch.get_y() == pytest.approx(row.gap_min)
+        assert patch.get_y() + patch.get_height() == pytest.approx(row.gap_at_sigma)
+    labels = [t.get_text() for t in gaps.get_legend().get_texts()]
+    assert "steers at standstill" in labels
+    assert "lengthened until |dφ/ds| ≤ σ = 30 °/m" in labels
+    assert gaps.get_ylim()[1] >= max(row.gap_at_sigma for row in rows)

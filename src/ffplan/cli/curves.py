@@ -54,7 +54,8 @@ def curves(
         from ffplan import plotting
         from ffplan.plotting.curves import plot_curve_comparison
 
-        plotting.save_figure(plot_curve_comparison(rows, car, car.offset, clearance), png)
+        sigma_label = "none" if sigma is not None and math.isinf(sigma) else f"{max_steer_gradient or 30:g} °/m"
+        plotting.save_figure(plot_curve_comparison(rows, car, car.offset, clearance, sigma_label), png)
     if json:
         from ffplan.output import dumps_json
 

@@ -505,13 +505,13 @@ def speed(args: argparse.Namespace) -> None:
             table = list(csv.reader(f))
         header, body = table[0], table[1:]
         first_result = header.index("status")
+        from ffplan.batch.core import result_types
+
         distinct: list[float] = []
+        types = result_types()
         for k in range(first_result, len(header)):
-            cells = {row[k] for row in body if row[k]}
-            try:
-                distinct.extend(float(c) for c in cells if not c.isalpha())
-            except ValueError:  # a text column
-                continue
+            if types.get(header[k]) == "float":  # the columns written as float repr
+                distinct.extend(float(c) for c in {row[k] for row in body if row[k]})
         t_repr = statistics.median(timeit_once(lambda: list(map(float.__repr__, distinct))) for _ in range(5))
         floor = t_start + t_repr
         print(f"floor: start-up {t_start:.2f} s + repr of the {len(distinct):,} distinct result floats "

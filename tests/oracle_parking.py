@@ -175,6 +175,12 @@ def path(curve: object, X: float, Y: float, x: np.ndarray | float) -> tuple[np.n
     elif name == "cubic":
         f = Y * u**2 * (3.0 - 2.0 * u)
         df = (Y / X) * 6.0 * u * (1.0 - u)
+    elif name == "fitted" and getattr(curve, "profile", None) is not None:
+        w_k, g_k, g1_k = _profile_shape(tuple(curve.profile))
+        w = np.where(u > 0.5, 1.0 - u, u)
+        half_g, half_g1 = np.interp(w, w_k, g_k), np.interp(w, w_k, g1_k)
+        f = Y * np.where(u > 0.5, 1.0 - half_g, half_g)
+        df = (Y / X) * half_g1
     elif name == "fitted" and getattr(curve, "ramp", None) is not None:
         g, g1 = _ramp_shape(tuple(curve.ramp))
         w = np.where(u > 0.5, 1.0 - u, u)
@@ -217,6 +223,41 @@ def _ramp_shape(ramp: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray]:
     g1 = np.concatenate([[0.0], np.cumsum(0.5 * step * (h[1:] + h[:-1]))])
     g = np.concatenate([[0.0], np.cumsum(0.5 * step * (g1[1:] + g1[:-1]))])
     return 0.5 * g / g[-1], 0.5 * g1 / g[-1]
+
+
+def _profile_half(phi_h: float, sigma: float, L: float, h: float, n: int = 20001):
+    """x, y, θ along the first half of a steering profile: φ = σs up to φ*, held for h, back to 0 at slope −σ.
+
+    The kinematics of the rear-axle midpoint (θ' = tan φ / L, x' = cos θ, y' = sin θ) by the trapezoidal rule
+    on n points per piece.
+    """
+    s1 = phi_h / sigma
+    s = np.concatenate([np.linspace(0.0, s1, n), s1 + np.linspace(0.0, h, n)[1:], s1 + h + np.linspace(0.0, s1, n)[1:]])
+    phi = np.interp(s, [0.0, s1, s1 + h, 2.0 * s1 + h], [0.0, phi_h, phi_h, 0.0])
+    ds = np.diff(s)
+    k = np.tan(phi) / L
+    theta = np.concatenate([[0.0], np.cumsum(0.5 * ds * (k[1:] + k[:-1]))])
+    x = np.concatenate([[0.0], np.cumsum(0.5 * ds * (np.cos(theta[1:]) + np.cos(theta[:-1])))])
+    y = np.concatenate([[0.0], np.cumsum(0.5 * ds * (np.sin(theta[1:]) + np.sin(theta[:-1])))])
+    return x, y, theta
+
+
+def _profile_shape(profile: tuple[float, ...]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(u, g, g') on the first half of a steering-profile member, from its kinematics integrated here.
+
+    ``profile`` = (φ*, σ, L, Y): the hold length is the root that puts the inflection at y = Y/2
+    (brentq on the integrated path); u = x/X with X twice the inflection's x, g = y/Y, g' = tan θ·X/Y.
+    """
+    phi_h, sigma, L, Y = profile
+    hi = 1.0
+    while _profile_half(phi_h, sigma, L, hi, 2001)[1][-1] < 0.5 * Y:
+        hi *= 2.0
+    h = brentq(lambda v: _profile_half(phi_h, sigma, L, v, 2001)[1][-1] - 0.5 * Y, 0.0, hi, xtol=1e-13)
+    h = brentq(lambda v: _profile_half(phi_h, sigma, L, v)[1][-1] - 0.5 * Y, max(h - 1e-3, 0.0), h + 1e-3,
+               xtol=1e-13) if h > 1e-3 else h
+    x, y, theta = _profile_half(phi_h, sigma, L, h)
+    X = 2.0 * x[-1]
+    return x / X, y / Y, np.tan(theta) * X / Y
 
 
 def _body_frame(dims: object) -> np.ndarray:

@@ -18,8 +18,13 @@ terms that keep y, y', y'' at both ends). For coefficients c:
 
 The parameters minimise that gap (Nelder-Mead as scipy.optimize's, step
 for step, a fixed number of evaluations from fixed starts: deterministic). With a finite σ the
-polynomial members are searched from the quintic (c = 0) and the ramp members
-from wide ramps; with σ = inf only the ramp members, from short ramps (each
+polynomial members are searched from the quintic (c = 0), the ramp members
+from wide ramps (where σ exceeds the quintic's own peak gradient) and the
+steering-profile members over their hold angle φ* (a grid, then golden
+sections: :func:`_profile_candidates`; their steering ramps at σ·(1 − 2e-3),
+room for the Hermite pieces' error, and their length is sought next to the
+length they were built for: :func:`_profile_length`); with σ = inf only the
+ramp members, from short ramps (each
 ramp at least :data:`_MIN_RAMP` of X: the steering rises from straight over
 at least 1 % of the transfer). The answer is never worse than the quintic
 under the same bounds: the quintic is a candidate and is kept if nothing
@@ -91,6 +96,26 @@ def _bounded_ratio(g1, g2, g3, offset, wheelbase, max_steer, sigma):
     Both peaks grow with r: candidates on a geometric grid bracket the largest
     feasible r, and the bracket is gridded again (5 passes: ~1e-9 relative).
     """
+    ok = _ratio_test(g1, g2, g3, offset, wheelbase, max_steer, sigma)
+    lo, hi = 1e-4, 50.0
+    for _ in range(_PASSES):
+        r = _geomspace(lo, hi)
+        good = ok(r)
+        if good.all():
+            return float(r[-1])
+        first_bad = int(np.argmin(good))
+        if first_bad == 0:
+            return float(r[0])
+        lo, hi = float(r[first_bad - 1]), float(r[first_bad])
+    return lo
+
+
+def _ratio_test(g1, g2, g3, offset, wheelbase, max_steer, sigma):
+    """ok(r) -> bool array: max |φ| ≤ φmax and max |dφ/ds| ≤ σ over the samples at each slope ratio r (ascending).
+
+    For ascending r the answer is read up to its first False only: the gradient is computed only
+    for the rows within the steering bound up to the first failure.
+    """
     t = offset * math.tan(max_steer) / wheelbase
     g1, g2, g3 = g1[None, :], np.abs(g2)[None, :], g3[None, :]
     g1sq, g1g2sq = g1 * g1, g1 * g2 * g2
@@ -112,17 +137,69 @@ def _bounded_ratio(g1, g2, g3, offset, wheelbase, max_steer, sigma):
             fine[rows] = (wheelbase * dk / (1.0 + (wheelbase * kappa) ** 2)).max(axis=1) <= sigma
         return fine
 
-    lo, hi = 1e-4, 50.0
-    for _ in range(_PASSES):
-        r = _geomspace(lo, hi)
-        good = ok(r)
-        if good.all():
-            return float(r[-1])
-        first_bad = int(np.argmin(good))
-        if first_bad == 0:
-            return float(r[0])
-        lo, hi = float(r[first_bad - 1]), float(r[first_bad])
-    return lo
+    return ok
+
+
+#: A steering-profile member's length is sought within this fraction below the length it was built for.
+_PROFILE_SPAN = 0.01
+#: Bisection steps of that length: exact (relative bracket 0.01 / 2**36 ~ 1.5e-13) and during the search
+#: (0.01 / 2**24 ~ 6e-10, far below the search grid's own error).
+_PROFILE_BISECTIONS, _PROFILE_SEARCH_BISECTIONS = 36, 24
+#: Where the built length itself misses a bound, lengths up to (1 + _PROFILE_SPAN)·X_b in this many steps.
+_PROFILE_STEPS_UP = 4
+
+
+def _profile_length(curve, offset: float, feasible, bisections: int = _PROFILE_BISECTIONS) -> float | None:
+    """The shortest X next to X_b with ``feasible(X)``, X_b = Y/r_b the length ``curve`` was built for, m.
+
+    A steering-profile member's bounds need not be monotone in X: stretched
+    past X_b, a member with a short hold can exceed σ again at the top of its
+    ramp, and on a steep transfer (headings above 54.7°, where
+    (1 + y'²)^{-3/2} grows faster than y'' falls) its peak steering can grow
+    again. Its length is therefore sought next to X_b, where its steering
+    ramps at σ·(1 − margin) and peaks at φ* ≤ φmax: the shortest feasible X in
+    [(1 − _PROFILE_SPAN)·X_b, X_b] by bisection (the gradient at the start of
+    the first ramp falls as X grows); where X_b misses a bound, the first
+    feasible of a few lengths up to (1 + _PROFILE_SPAN)·X_b, then bisection
+    below it. None where none is feasible (the caller takes the general route).
+
+    Parameters
+    ----------
+    curve : Fitted
+        A steering-profile member.
+    offset : float
+        Y, m.
+    feasible : callable
+        feasible(X) -> bool: both bounds hold at length X, m.
+    """
+    built = abs(offset) / curve.profile_ratio
+    if feasible(built):
+        lo, hi = (1.0 - _PROFILE_SPAN) * built, built
+        if feasible(lo):
+            return lo
+    else:  # the first feasible of a few lengths above it (the pieces' error beyond the margin)
+        lo = built
+        for k in range(1, _PROFILE_STEPS_UP + 1):
+            hi = built * (1.0 + _PROFILE_SPAN * k / _PROFILE_STEPS_UP)
+            if feasible(hi):
+                break
+            lo = hi
+        else:
+            return None
+    for _ in range(bisections):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if feasible(mid) else (mid, hi)
+    return hi
+
+
+def _search_length(curve, g1, g2, g3, offset, wheelbase, max_steer, sigma) -> float:
+    """X, m, meeting both bounds on the samples g1, g2, g3 of ``curve`` (the search's length)."""
+    if getattr(curve, "profile", None) is not None:
+        ok = _ratio_test(g1, g2, g3, offset, wheelbase, max_steer, sigma)
+        X = _profile_length(curve, offset, lambda x: bool(ok(np.array([offset / x]))[0]), _PROFILE_SEARCH_BISECTIONS)
+        if X is not None:
+            return X
+    return offset / _bounded_ratio(g1, g2, g3, offset, wheelbase, max_steer, sigma)
 
 
 #: 0, 1, ..., _CANDIDATES - 1, for :func:`_geomspace`.
@@ -145,6 +222,9 @@ def _search_grid(curve) -> np.ndarray:
     points = getattr(curve, "breakpoints", ())
     if not points:
         return _GRID
+    if getattr(curve, "profile", None) is not None:  # a steering-profile member: 9 points across each piece
+        half = curve.piece_grid(9)
+        return np.unique(np.concatenate([_GRID, half, 1.0 - half]))
     a, m = points[0], points[1]
     extra = np.concatenate([a * _DENSE, m + (0.5 - m) * _DENSE])
     extra = np.concatenate([extra, 1.0 - extra])
@@ -179,16 +259,29 @@ def peak_steer_gradient(curve, length: float, offset: float, wheelbase: float, s
 
 
 def steer_bounds_length(curve, offset: float, wheelbase: float, max_steer: float, sigma: float) -> float:
-    """The shortest X meeting |φ| ≤ φmax (numeric X_min, eq. 19) and |dφ/ds| ≤ σ (bisection on the exact peak)."""
+    """The shortest X meeting |φ| ≤ φmax (numeric X_min, eq. 19) and |dφ/ds| ≤ σ (bisection on the exact peak).
+
+    A steering-profile member's X is sought next to the length it was built for (:func:`_profile_length`),
+    with both peaks evaluated at each trial length.
+    """
     from ffplan.steering import x_min_array
 
     from scipy.optimize import brentq
 
-    x_steer = float(x_min_array(curve, wheelbase, offset, max_steer)[0])
-
     def excess(length: float) -> float:
         return peak_steer_gradient(curve, length, offset, wheelbase)[0] - sigma
 
+    if getattr(curve, "profile", None) is not None and math.isfinite(sigma):
+        limit = abs(offset) * math.tan(max_steer) / wheelbase  # Y·|κ| at φmax
+
+        def steer_ok(length: float) -> bool:  # the peak steering at this length (eq. 19), not X_min's root
+            r = np.array([abs(offset) / length])
+            return float(curve.scaled_curvature(curve.numeric_peak_u(r), r)[0]) <= limit
+
+        X = _profile_length(curve, offset, lambda x: steer_ok(x) and excess(x) <= 0.0)
+        if X is not None:
+            return X
+    x_steer = float(x_min_array(curve, wheelbase, offset, max_steer)[0])
     if not math.isfinite(sigma) or excess(x_steer) <= 0.0:
         return x_steer
     hi = 2.0 * x_steer
@@ -240,7 +333,7 @@ def _fit(key: tuple[float, ...]) -> FitResult:
         g1, g2, g3 = curve.g1(grid), curve.g2(grid), curve.g3(grid)
         if np.any(g1 < 0.0):  # not monotone: the transfer would wander back
             return math.inf, math.nan, curve
-        X = Y / _bounded_ratio(g1, g2, g3, Y, L, phi, sigma)
+        X = _search_length(curve, g1, g2, g3, Y, L, phi, sigma)
         # the contacts of every pose of a dense grid, in closed form (the search's gap; exact at the end)
         car1, car2, y_top, _ = TransferGeometry(curve, X, Y, L, TF, TB, W, Wp)._profiles(_POSES[None, :], clearance)
         gap = float(car2.max() - car1.min())
@@ -273,10 +366,92 @@ def _fit(key: tuple[float, ...]) -> FitResult:
         x, fun = _nelder_mead(ramp_gap, _ramp_simplex(p0), _RAMP_EVALUATIONS, xatol=1e-7, fatol=1e-8)
         if math.isfinite(fun):
             candidates.append((fun, Fitted(sigma=sigma, ramp=_ramp_params(x))))
+    exact: dict[Fitted, float] = {}
+    if math.isfinite(sigma):  # the steering-profile members: the steering ramped at σ all along its ramps
+        for found in _profile_candidates(lambda member: gap_of(member)[0], L, Y, phi, sigma):
+            # kept where the exact length is the search's (both sought next to the built length: a safeguard
+            # against a bound the search's samples missed)
+            searched = gap_of(found[1])[1]
+            exact[found[1]] = steer_bounds_length(found[1], Y, L, phi, sigma)
+            if abs(exact[found[1]] / searched - 1.0) <= _PROFILE_AGREE:
+                candidates.append(found)
     # the exact length and the search's gap of each candidate; the shortest gap wins (ties: the first)
     best_gap, fitted = min(candidates, key=lambda item: item[0])
-    X = steer_bounds_length(fitted, Y, L, phi, sigma) * (1.0 + 1e-12)
+    X = exact[fitted] if fitted in exact else steer_bounds_length(fitted, Y, L, phi, sigma)
+    X *= 1.0 + 1e-12
     return FitResult(fitted, X, best_gap, quintic_gap, evaluations)
+
+
+#: The steering-profile members ramp at σ·(1 − this): room for the Hermite pieces' error in dφ/ds
+#: (~1e-3 relative), so that the member meets σ at the length it was built for.
+_PROFILE_MARGIN = 2e-3
+#: How far (relative) the exact length of a steering-profile member may lie from the search's.
+_PROFILE_AGREE = 1e-4
+#: Hold angles tried on the steering-profile members' first pass (fractions of the largest that fits),
+#: and golden-section steps around the best of them.
+_PROFILE_FRACTIONS, _PROFILE_STEPS = np.linspace(0.5, 1.0, 9), 18
+
+
+def _profile_candidates(gap, wheelbase: float, offset: float, max_steer: float,
+                        sigma: float) -> list[tuple[float, Fitted]]:
+    """The steering-profile member (:class:`ffplan.curves.fitted._SteeringShape`) with the smallest ``gap``.
+
+    One parameter, the hold angle φ* ∈ (0, φ_top]: φ_top is φmax, or below it
+    the largest φ* whose ramps at σ alone do not pass the middle of the offset
+    (bisection). ``gap(member) -> float`` is tried at the fractions
+    :data:`_PROFILE_FRACTIONS` of φ_top, then refined by golden sections
+    between the best one's neighbours; a fixed sequence of evaluations
+    (deterministic). Returns ``[(gap, member)]``, or ``[]`` where no φ* fits.
+    """
+    from ffplan.curves.fitted import steering_profile_path
+
+    ramp_rate = sigma * (1.0 - _PROFILE_MARGIN)
+
+    def fits(phi_h: float) -> bool:
+        return steering_profile_path(phi_h, ramp_rate, wheelbase, offset) is not None
+
+    top = float(max_steer)
+    if not fits(top):
+        lo, hi = 0.0, top
+        for _ in range(48):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if mid > 0.0 and fits(mid) else (lo, mid)
+        top = lo
+        if top <= 0.0:
+            return []
+
+    def member(phi_h: float) -> Fitted:
+        return Fitted(sigma=sigma, profile=(phi_h, ramp_rate, wheelbase, offset))
+
+    def value(phi_h: float) -> float:
+        try:
+            return gap(member(phi_h))
+        except ValueError:
+            return math.inf
+
+    angles = top * _PROFILE_FRACTIONS
+    values = [value(a) for a in angles]
+    i = int(np.argmin(values))
+    best_angle, best = float(angles[i]), values[i]
+    lo, hi = float(angles[max(i - 1, 0)]), float(angles[min(i + 1, angles.size - 1)])
+    ratio = 0.5 * (math.sqrt(5.0) - 1.0)
+    a, b = hi - ratio * (hi - lo), lo + ratio * (hi - lo)
+    fa, fb = value(a), value(b)
+    for _ in range(_PROFILE_STEPS):
+        if fa <= fb:
+            hi, b, fb = b, a, fa
+            a = hi - ratio * (hi - lo)
+            fa = value(a)
+        else:
+            lo, a, fa = a, b, fb
+            b = lo + ratio * (hi - lo)
+            fb = value(b)
+    for angle, f in ((a, fa), (b, fb)):
+        if f < best:
+            best_angle, best = angle, f
+    if not math.isfinite(best):
+        return []
+    return [(best, member(best_angle))]
 
 
 class _Exhausted(Exception):
@@ -467,7 +642,8 @@ def grid_length(curve, *, wheelbase: float, offset: float, max_steer: float, sig
     if np.any(g1 < 0.0):
         return math.inf
     Y = abs(float(offset))
-    return Y / _bounded_ratio(g1, curve.g2(grid), curve.g3(grid), Y, float(wheelbase), float(max_steer), float(sigma))
+    return _search_length(curve, g1, curve.g2(grid), curve.g3(grid), Y, float(wheelbase), float(max_steer),
+                          float(sigma))
 
 
 def fit_transfer(*, wheelbase: float, offset: float, max_steer: float, sigma: float = math.inf) -> Fitted:

@@ -52,6 +52,8 @@ def _format_of(path: str | None, given: Optional[Format]) -> str:
 
 def _open_source(file: str):
     """(text stream, raw binary stream or None, size in bytes or None, name)."""
+    if file == "":
+        raise InputError("argument FILE: an empty path; give a file name, or '-' for standard input")
     if file == "-":
         return io.TextIOWrapper(sys.stdin.buffer, encoding="utf-8-sig", newline=""), None, None, "<stdin>"
     path = Path(file)
@@ -80,6 +82,8 @@ def _output_file(output: str):
     """The atomic writer of ``-o FILE``, or one line saying why FILE cannot be written (exit 2)."""
     from ffplan.output import atomic_writer
 
+    if output == "":
+        raise InputError("option --output: an empty path; give a file name, or '-' for standard output")
     target = Path(output)
     if target.is_dir():
         raise InputError(f"option --output: '{output}' is a directory")
@@ -159,7 +163,7 @@ def batch(
     """Answer many planning jobs: one row per job, with a `command` column and option columns.
 
     command is any planning command: xmin, park, moveoff, lanechange, overtake,
-    shift, connect (case does not matter).
+    shift, connect, turn, gaps (case does not matter).
 
     Columns are named after the command's long options with '-' as '_'
     (vehicle, curve, offset, gap, clearance, max_steer, parked_vehicle, ...);

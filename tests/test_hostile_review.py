@@ -33,3 +33,81 @@ def test_batch_help_lists_every_batch_command(ffplan):
     text = " ".join(ffplan("batch", "--help").out.split())
     listed = text.split("command is any planning command:")[1].split("(case")[0]
     assert {name.strip(" ,") for name in listed.split()} == set(COMMANDS)
+
+
+# --- the library: bad arguments are a FieldError (a ValueError) naming the argument, at the call --------------
+
+@pytest.mark.parametrize("call, name", [
+    (lambda lib: lib.park("car", gap=None), "gap"),
+    (lambda lib: lib.park("car", gap=[6.2]), "gap"),
+    (lambda lib: lib.park("car", gap=__import__("numpy").array([6.2, 7.0])), "gap"),
+    (lambda lib: lib.park("car", gap=6 + 0j), "gap"),
+    (lambda lib: lib.park("car", gap=True), "gap"),
+    (lambda lib: lib.park("car", gap="six"), "gap"),
+    (lambda lib: lib.park("car", gap=6.2, clearance="x"), "clearance"),
+    (lambda lib: lib.park("car", gap=6.2, speed=0), "speed"),
+    (lambda lib: lib.park("car", gap=6.2, accel=-1), "accel"),
+    (lambda lib: lib.park("car", gap=4.6, max_moves=True), "max_moves"),
+    (lambda lib: lib.park("car", gap=4.6, tolerance=(0.01,)), "tolerance"),
+    (lambda lib: lib.park("car", gap=4.6, tolerance="0.01,0.5"), "tolerance"),
+    (lambda lib: lib.park("car", gap=4.6, tolerance=(-1, 0.5)), "tolerance"),
+    (lambda lib: lib.park("car", gap=4.6, tolerance=(float("nan"), 0.5)), "tolerance"),
+    (lambda lib: lib.moveoff("car", space_ahead="x"), "space_ahead"),
+    (lambda lib: lib.turn("car", road_width=1e308), "road_width"),
+    (lambda lib: lib.turn("car", road_width=6, max_moves=2.0), "max_moves"),
+    (lambda lib: lib.turn("car", road_width=6, speed=float("inf")), "speed"),
+    (lambda lib: lib.overtake("car", obstacle_length="x"), "obstacle_length"),
+    (lambda lib: lib.shift("car", offset=None, space_ahead=3.0), "offset"),
+    (lambda lib: lib.lanechange("car", speed=[20]), "speed"),
+    (lambda lib: lib.x_min("car", offset=-1.0), "offset"),
+    (lambda lib: lib.x_min("car", offset=0.0), "offset"),
+    (lambda lib: lib.x_min("car", offset=[1.0, float("nan")]), "offset"),
+    (lambda lib: lib.x_min("car", offset=["a"]), "offset"),
+    (lambda lib: lib.x_min("car", max_steer_deg=[30, 95]), "max_steer_deg"),
+], ids=range(26))
+def test_a_bad_library_argument_is_a_value_error_naming_it(call, name):
+    import warnings
+
+    import ffplan as lib
+    from ffplan.errors import FieldError
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # 1e308 used to overflow with a RuntimeWarning in the turn planner
+        with pytest.raises(FieldError) as caught:
+            call(lib)
+    assert isinstance(caught.value, ValueError)
+    assert caught.value.field == name, str(caught.value)
+
+
+def test_the_library_keeps_taking_what_it_took():
+    import numpy as np
+
+    import ffplan as lib
+
+    assert lib.park("car", gap=np.float64(6.2), max_moves=np.int64(3)).feasible
+    assert lib.park("car", gap=np.array(6.2), accel=None, steer_rate_deg_s=float("inf")).feasible
+    assert lib.park("car", gap=4.6, tolerance=[0.02, 1.0]).moves == 3
+    assert lib.turn("car", road_width=8.6).moves == 1
+    assert lib.x_min("car", curve="cosine", offset=[1.2, 2.4]).round(3).tolist() == [4.116, 5.82]
+    assert lib.x_min("car", offset=np.array([], dtype=float)).shape == (0,)
+
+
+@pytest.mark.parametrize("plan", [None, "plan", 3.0])
+def test_trajectory_of_something_that_is_not_a_plan_is_a_type_error_naming_plan(plan):
+    import ffplan as lib
+
+    with pytest.raises(TypeError, match="plan: must be a plan"):
+        lib.trajectory(plan)
+
+
+@pytest.mark.parametrize("jobs, needle", [
+    (5, "jobs: must be a mapping"),
+    ([("command", ["xmin"])], "jobs: must be a mapping"),
+    ({"command": "xmin"}, "column 'command' must be a sequence"),  # was four rows: 'x', 'm', 'i', 'n'
+    ({"command": ["xmin"], "offset": 2.0}, "column 'offset' must be a sequence"),
+])
+def test_run_jobs_refuses_columns_that_are_not_columns(jobs, needle):
+    import ffplan as lib
+
+    with pytest.raises(TypeError, match=needle):
+        lib.run_jobs(jobs)

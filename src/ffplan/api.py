@@ -19,6 +19,7 @@ means none. The defaults are those of :mod:`ffplan.defaults`. A vehicle is a
 
 from __future__ import annotations
 
+import functools
 import math
 from pathlib import Path
 from typing import Any, Union
@@ -27,6 +28,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ffplan import defaults
+from ffplan.errors import FieldError
 from ffplan.vehicle import Vehicle
 
 __all__ = ["vehicle", "x_min", "park", "moveoff", "lanechange", "overtake", "shift", "connect", "turn", "trajectory"]
@@ -73,6 +75,87 @@ def vehicle(spec: VehicleLike = defaults.VEHICLE, *, vehicles_dir: Path | str | 
     return found.with_overrides(offset=offset, max_steer_deg=max_steer_deg)
 
 
+def _scalar(value: Any, name: str) -> float:
+    """One real number given as keyword ``name`` (a numpy scalar or 0-d array is one), as a float.
+
+    The manoeuvres take one case each: an array, a list, a string that is not a number, None for a
+    required value, a bool or a complex number is bad input naming ``name`` (a FieldError, a
+    ValueError), not an error from deep inside the planner.
+    """
+    from ffplan.validation import number
+
+    if isinstance(value, np.ndarray):
+        if value.ndim:
+            raise FieldError(name, f"must be one number, got an array of shape {value.shape} "
+                                   "(the manoeuvres plan one case: ffplan.run_jobs plans many)")
+        value = value.item()
+    elif isinstance(value, np.generic):
+        value = value.item()
+    return number(value, name)
+
+
+def _moves(value: Any, name: str = "max_moves") -> int:
+    """A whole number of moves >= 1 (an int or numpy integer, not a bool or a float)."""
+    from numbers import Integral
+
+    if isinstance(value, bool) or not isinstance(value, Integral) or value < 1:
+        from ffplan.validation import quote
+
+        raise FieldError(name, f"must be a whole number of moves >= 1, got {quote(value)}")
+    return int(value)
+
+
+def _tolerance(value: Any) -> tuple[float, float]:
+    """(lateral m, heading degrees), both positive and finite, as ``--tolerance LAT,DEG``."""
+    from ffplan.validation import quote
+
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 2:
+        raise FieldError("tolerance", f"must be two numbers (lateral m, heading degrees), got {quote(value)}")
+    pair = (_scalar(value[0], "tolerance"), _scalar(value[1], "tolerance"))
+    if not all(math.isfinite(v) and v > 0 for v in pair):
+        raise FieldError("tolerance", f"both tolerances must be positive finite numbers, got ({quote(value[0])}, "
+                                      f"{quote(value[1])})")
+    return pair
+
+
+def _ranges() -> dict:
+    """The ranges checked here, where the planners check a value late or not at all (the command line's)."""
+    from ffplan import validation
+
+    return {"speed": validation.SPEED, "accel": validation.ACCEL, "steer_rate_deg_s": validation.STEER_RATE_DEG_S,
+            "road_width": validation.LENGTH}
+
+
+def _checked(required: tuple[str, ...] = (), optional: tuple[str, ...] = ()):
+    """Check a facade function's numeric keywords (:func:`_scalar`), ``max_moves`` and ``tolerance``.
+
+    ``required``: must be numbers; ``optional``: numbers or None (not given). The motion limits and
+    ``road_width`` are checked against the command line's ranges (:func:`_ranges`) here, at the call,
+    rather than when ``plan.trajectory`` is first read; the other ranges are the planners' own checks.
+    """
+    def wrap(func):
+        @functools.wraps(func)
+        def checked(*args: Any, **kwargs: Any):
+            ranges = _ranges()
+            for name in (*required, *optional):
+                if name in kwargs and (name in required or kwargs[name] is not None):
+                    value = _scalar(kwargs[name], name)
+                    kwargs[name] = ranges[name].check(value, name) if name in ranges else value
+            if "max_moves" in kwargs:
+                kwargs["max_moves"] = _moves(kwargs["max_moves"])
+            if "tolerance" in kwargs:
+                kwargs["tolerance"] = _tolerance(kwargs["tolerance"])
+            return func(*args, **kwargs)
+
+        return checked
+
+    return wrap
+
+
+#: The motion limits every manoeuvre takes (numbers, or None/inf for none).
+_MOTION = ("speed", "accel", "steer_rate_deg_s")
+
+
 def _sigma(deg_per_m: float | None) -> float | None:
     """σ in rad/m from °/m checked against :data:`ffplan.validation.STEER_GRADIENT_DEG_M` (None: the default)."""
     from ffplan.validation import STEER_GRADIENT_DEG_M
@@ -89,6 +172,33 @@ def _vehicle(spec: VehicleLike, vehicles_dir: Path | str | None = None, max_stee
 def _limit(value: float | None) -> float | None:
     """A limit of the command line (inf or None: none) as the core takes it (None: none)."""
     return None if value is None or math.isinf(value) else float(value)
+
+
+def _x_min_inputs(offset: ArrayLike | None, max_steer_deg: ArrayLike | None) -> tuple:
+    """``offset`` (m) and ``max_steer_deg`` checked against the command line's ranges, element by element.
+
+    A scalar stays a scalar (a float), an array an array of floats; a value out of range (an offset of
+    0, below it or NaN, a steering limit of 90°) is a FieldError naming the argument and the first bad value.
+    """
+    from ffplan import validation
+
+    checked = []
+    for value, name, range_ in ((offset, "offset", validation.LENGTH),
+                                (max_steer_deg, "max_steer_deg", validation.STEER_LIMIT_DEG)):
+        if value is None:
+            checked.append(None)
+        elif np.ndim(value) == 0:
+            checked.append(range_.check(_scalar(value, name), name))
+        else:
+            try:
+                values = np.asarray(value, dtype=float)
+            except (TypeError, ValueError):
+                raise FieldError(name, "must be numbers (a float or an array of floats)") from None
+            good = np.isfinite(values) & (values >= range_.low) & (values <= range_.high)
+            if not good.all():
+                range_.check(float(values[~good].flat[0]), name)  # raises, naming the first bad value
+            checked.append(values)
+    return tuple(checked)
 
 
 def x_min(vehicle: VehicleLike = defaults.VEHICLE, curve: str = defaults.XMIN_CURVE, offset: ArrayLike | None = None,
@@ -120,6 +230,7 @@ def x_min(vehicle: VehicleLike = defaults.VEHICLE, curve: str = defaults.XMIN_CU
     array([4.116, 5.82 ])
     """
     car = _vehicle(vehicle, vehicles_dir)
+    offset, max_steer_deg = _x_min_inputs(offset, max_steer_deg)
     if np.ndim(offset) == 0 and np.ndim(max_steer_deg) == 0:
         from ffplan.steering import x_min_for
 
@@ -136,6 +247,8 @@ def x_min(vehicle: VehicleLike = defaults.VEHICLE, curve: str = defaults.XMIN_CU
     return np.asarray(values, dtype=float).reshape(shape)
 
 
+@_checked(("gap",), ("clearance", "kerb", "start", "offset", "length", "max_steer_deg", *_MOTION,
+                          "max_steer_gradient_deg_m"))
 def park(vehicle: VehicleLike = defaults.VEHICLE, *, gap: float, curve: str = defaults.PARK_CURVE,
          clearance: float = defaults.CLEARANCE, kerb: float | None = None, start: float | None = None,
          offset: float | None = None, length: float | None = None, parked_vehicle: VehicleLike | None = None,
@@ -202,6 +315,8 @@ def park(vehicle: VehicleLike = defaults.VEHICLE, *, gap: float, curve: str = de
                            max_steer_gradient=sigma).with_motion(speed, accel, steer_rate_deg_s)
 
 
+@_checked((), ("space_ahead", "space_behind", "clearance", "kerb", "offset", "length", "max_steer_deg", *_MOTION,
+               "max_steer_gradient_deg_m"))
 def moveoff(vehicle: VehicleLike = defaults.VEHICLE, *, space_ahead: float | None = None,
             space_behind: float | None = None, curve: str = defaults.MOVEOFF_CURVE,
             clearance: float = defaults.CLEARANCE, kerb: float | None = None, offset: float | None = None,
@@ -235,6 +350,7 @@ def moveoff(vehicle: VehicleLike = defaults.VEHICLE, *, space_ahead: float | Non
                                                                                              steer_rate_deg_s)
 
 
+@_checked(("road_width",), ("clearance", "max_steer_deg", *_MOTION))
 def turn(vehicle: VehicleLike = defaults.VEHICLE, *, road_width: float, max_moves: int = defaults.MAX_MOVES,
          clearance: float = 0.0, max_steer_deg: float | None = None, speed: float = defaults.SPEED,
          accel: float | None = defaults.ACCEL, steer_rate_deg_s: float | None = defaults.STEER_RATE_DEG_S,
@@ -258,6 +374,7 @@ def turn(vehicle: VehicleLike = defaults.VEHICLE, *, road_width: float, max_move
                                                                                            steer_rate_deg_s)
 
 
+@_checked(("speed",), ("lane_width", "max_lat_accel", "max_steer_deg", "accel", "steer_rate_deg_s"))
 def lanechange(vehicle: VehicleLike = defaults.VEHICLE, *, speed: float, lane_width: float = defaults.LANE_WIDTH,
                max_lat_accel: float | None = defaults.MAX_LAT_ACCEL,
                max_steer_deg: float = defaults.MAX_STEER_IN_MOTION_DEG, curve: str = "quintic",
@@ -283,6 +400,8 @@ def lanechange(vehicle: VehicleLike = defaults.VEHICLE, *, speed: float, lane_wi
                            curve="cosine" if curve == "triangular" else curve, accel=a, steer_rate=r)
 
 
+@_checked(("obstacle_length",), ("obstacle_width", "offset", "speed", "obstacle_speed", "max_steer_deg",
+                                     "max_lat_accel", "clearance", "gap_ahead", "accel", "steer_rate_deg_s"))
 def overtake(vehicle: VehicleLike = defaults.VEHICLE, *, obstacle_length: float, obstacle_width: float | None = None,
              offset: float = defaults.OVERTAKE_OFFSET, speed: float = defaults.OVERTAKE_SPEED,
              obstacle_speed: float = defaults.OBSTACLE_SPEED, max_steer_deg: float = defaults.MAX_STEER_IN_MOTION_DEG,
@@ -307,6 +426,7 @@ def overtake(vehicle: VehicleLike = defaults.VEHICLE, *, obstacle_length: float,
                          gap_ahead=gap_ahead, accel=a, steer_rate=r)
 
 
+@_checked(("offset", "space_ahead"), ("space_behind", "advance", "max_steer_deg", *_MOTION))
 def shift(vehicle: VehicleLike = defaults.VEHICLE, *, offset: float, space_ahead: float, space_behind: float = 0.0,
           advance: float = 0.0, curve: str = "quintic", max_steer_deg: float | None = None,
           speed: float = defaults.SPEED, accel: float | None = defaults.ACCEL,
@@ -338,6 +458,7 @@ def _configuration(value: Any, name: str):
     return Configuration.parse(",".join(str(float(v)) for v in value), name)
 
 
+@_checked((), ("max_steer_deg", *_MOTION))
 def connect(vehicle: VehicleLike = defaults.VEHICLE, *, start: Any, goal: Any, curve: str = "auto",
             reverse: bool = False, max_steer_deg: float | None = None, speed: float = defaults.SPEED,
             accel: float | None = defaults.ACCEL, steer_rate_deg_s: float | None = defaults.STEER_RATE_DEG_S,
@@ -377,6 +498,9 @@ def trajectory(plan: Any, *, speed: float | None = None, accel: float | None = d
     >>> round(trajectory(plan, speed=0.5).duration, 2) > round(plan.trajectory.duration, 2)
     True
     """
+    if not hasattr(plan, "route") or not hasattr(plan, "vehicle"):
+        raise TypeError(f"plan: must be a plan of ffplan.park, ffplan.turn, ... (with a route), "
+                        f"got {type(plan).__name__}")
     if speed is None and accel == defaults.ACCEL and steer_rate_deg_s == defaults.STEER_RATE_DEG_S:
         return plan.trajectory
     if hasattr(plan, "with_motion"):

@@ -367,6 +367,24 @@ def _filled(cells: Sequence[object]) -> np.ndarray:
     return np.array([j for j, raw in enumerate(cells) if not is_empty(raw)], dtype=np.intp)
 
 
+def _check_columns(jobs: object) -> None:
+    """TypeError naming what is wrong unless ``jobs`` maps column names to sequences of cells.
+
+    A string is a sequence of characters: ``{"command": "xmin"}`` would be four rows, so a column given
+    as one value (a string, a number) is refused, naming the column.
+    """
+    if not isinstance(jobs, Mapping):
+        raise TypeError(f"jobs: must be a mapping of column name to cells (a dict of lists), got {type(jobs).__name__}")
+    for name, cells in jobs.items():
+        if isinstance(cells, np.ndarray):
+            bad = cells.ndim != 1
+        else:
+            bad = isinstance(cells, (str, bytes)) or not hasattr(cells, "__len__")
+        if bad:
+            raise TypeError(f"jobs: column {name!r} must be a sequence of cells, one per row (a list), "
+                            f"got {type(cells).__name__}")
+
+
 def run_jobs(
     jobs: Mapping[str, Sequence[object]],
     *,
@@ -407,6 +425,7 @@ def run_jobs(
     parsed once per distinct text, numbers in one pass (:func:`~ffplan.batch.registry.plain_numbers`),
     and only the cells that fail are looked at one by one, for their messages.
     """
+    _check_columns(jobs)
     resolver = resolver or VehicleResolver(vehicles_dir)
     lengths = {len(v) for v in jobs.values()}
     if len(lengths) > 1:

@@ -111,3 +111,27 @@ def test_run_jobs_refuses_columns_that_are_not_columns(jobs, needle):
 
     with pytest.raises(TypeError, match=needle):
         lib.run_jobs(jobs)
+
+
+# --- contradictory options: --max-moves N > 1 with an option under which one move only is planned -------------
+
+@pytest.mark.parametrize("args, clash", [
+    (("park", "--gap", "4.6", "--curve", "quintic", "--max-moves", "5"), "--curve quintic"),
+    (("park", "--gap", "4.6", "--max-moves", "3", "--start", "1.0"), "--start 1.0"),
+    (("park", "--gap", "4.6", "--length", "7", "--max-moves", "2"), "--length 7.0"),
+    (("moveoff", "--space-ahead", "1", "--space-behind", "0.3", "--length", "7", "--max-moves", "4"), "--length 7.0"),
+])
+def test_max_moves_with_an_option_that_plans_one_move_is_bad_input_naming_both(ffplan, args, clash):
+    # it was exit 1 "gap 4.60 m is 0.93 m short of the 5.53 m the quintic curve needs": --max-moves silently unused
+    run = ffplan(*args)
+    assert_input_error(run, "option --max-moves", "one move", clash, "drop --max-moves")
+
+
+@pytest.mark.parametrize("args, code", [
+    (("park", "--gap", "4.6", "--curve", "quintic"), 1),  # the default --max-moves: the one-move answer, as ever
+    (("park", "--gap", "4.6", "--curve", "quintic", "--max-moves", "1"), 1),
+    (("park", "--gap", "4.6", "--curve", "auto", "--max-moves", "5"), 0),
+    (("moveoff", "--space-ahead", "1", "--space-behind", "0.3", "--max-moves", "4"), 0),
+])
+def test_max_moves_alone_or_with_one_move_options_answers_as_before(ffplan, args, code):
+    assert ffplan(*args).code == code

@@ -159,7 +159,22 @@ def _park_title(plan: Any) -> str:
             f"start Δx1 = {plan.start_offset:.2f} m — {verdict}")
 
 
+def _one_move_only(ctx: typer.Context, max_moves: int, given: dict[str, object], rule: str) -> None:
+    """Exit 2 when ``--max-moves N`` (N > 1, given on the command line) meets an option under which one move
+    only is planned (``given``: the option as written → its value, None when not given): the two contradict."""
+    source = ctx.get_parameter_source("max_moves")
+    if max_moves <= 1 or source is None or source.name != "COMMANDLINE":
+        return
+    clash = [f"{option} {value}" for option, value in given.items() if value is not None]
+    if clash:
+        from ffplan.errors import OptionError
+
+        raise OptionError("--max-moves", f"several moves are planned only {rule}; with {clash[0]} one move is "
+                                         f"planned: drop --max-moves {max_moves} or {clash[0].split()[0]}")
+
+
 def park(
+    ctx: typer.Context,
     gap: Annotated[float, typer.Option("--gap", "-g", metavar="G", callback=positive_length,
                                        help="Length of the space Δx2, from car 1's rear to car 2's front, m.")],
     vehicle: VehicleOpt = defaults.VEHICLE,
@@ -203,6 +218,8 @@ def park(
     from ffplan.cli.tight import parse_tolerance
     from ffplan.manoeuvres.moves import plan_park_moves
 
+    _one_move_only(ctx, max_moves, {"--curve": None if curve.value == "auto" else curve.value, "--start": start,
+                                    "--length": length}, "with --curve auto and without --start or --length")
     car, parked, offset = _vehicles(vehicle, parked_vehicle, vehicles_dir, offset, max_steer)
     plan = plan_park_moves(car, gap, curve=curve.value, offset=offset, start=start, length=length,
                            clearance=clearance, kerb=kerb, parked=parked, max_moves=max_moves,
@@ -254,6 +271,7 @@ MoveOffCurve = curve_enum("MoveOffCurve", last=("auto",))
 
 
 def moveoff(
+    ctx: typer.Context,
     vehicle: VehicleOpt = defaults.VEHICLE,
     space_ahead: Annotated[Optional[float], typer.Option("--space-ahead", metavar="D", callback=positive_length,
                                                          help="Space from the vehicle's front to the rear of the car ahead, m (default: report the space needed).")] = None,
@@ -295,6 +313,7 @@ def moveoff(
     from ffplan.cli.tight import parse_tolerance
     from ffplan.manoeuvres.moves import plan_moveoff_moves
 
+    _one_move_only(ctx, max_moves, {"--length": length}, "without --length")
     car, parked, offset = _vehicles(vehicle, parked_vehicle, vehicles_dir, offset, max_steer)
     plan = plan_moveoff_moves(car, space_ahead=space_ahead, space_behind=space_behind, curve=curve.value,
                               offset=offset, length=length, clearance=clearance, kerb=kerb, parked=parked,

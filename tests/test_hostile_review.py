@@ -135,3 +135,42 @@ def test_max_moves_with_an_option_that_plans_one_move_is_bad_input_naming_both(f
 ])
 def test_max_moves_alone_or_with_one_move_options_answers_as_before(ffplan, args, code):
     assert ffplan(*args).code == code
+
+
+# --- gaps: a row is a gap that park parks in, or none -----------------------------------------------------------
+
+@pytest.mark.parametrize("args", [("--kerb", "0"), ("--clearance", "1")], ids=["kerb at the parked line", "clearance"])
+def test_gaps_reports_no_gap_where_park_parks_at_none(ffplan, args):
+    # a kerb at the parked line leaves no room for the 5 cm clearance at the end; a 1 m clearance cannot be kept
+    # beside car 1 at the car's offset (2.4 - 1.6 = 0.8 m): park refuses every gap, so gaps must not list one
+    # (it listed 5.370 m and 10.059 m for every move count)
+    import json
+
+    for gap in ("5.5", "12", "30"):
+        park = ffplan("park", "--gap", gap, *args, "--json")
+        assert park.code == 1, (gap, park.out[:300])
+    run = ffplan("gaps", "--max-moves", "3", *args, "--json")
+    assert run.code == 0, run.err
+    answer = json.loads(run.out)
+    assert [r["gap_min"] for r in answer["rows"]] == [None, None, None]
+    assert answer["gap_min"] is None and answer["paper_curve"] is None and answer["paper_curve_gap_min"] is None
+    table = ffplan("gaps", "--max-moves", "2", *args)
+    assert table.code == 0 and "none parks here" in " ".join(table.out.split())
+
+
+def test_park_says_why_no_gap_parks_rather_than_naming_a_one_move_gap_that_does_not(ffplan):
+    run = ffplan("park", "--gap", "4.9", "--kerb", "0")
+    assert run.code == 1
+    assert run.err_lines[0].startswith("ffplan: infeasible: no gap parks in 1 to 15 moves here")
+    assert "the kerb must be at least" in run.err
+    assert "up to the one-move gap" not in run.err
+
+
+def test_gaps_rows_still_agree_with_park_where_the_kerb_allows_a_park(ffplan):
+    import json
+
+    answer = json.loads(ffplan("gaps", "--max-moves", "2", "--kerb", "0.1", "--json").out)
+    first = answer["rows"][0]["gap_min"]
+    assert first is not None and first > answer["one_move_limit"]
+    assert ffplan("park", "--gap", f"{first + 0.01}", "--kerb", "0.1").code == 0
+    assert ffplan("park", "--gap", f"{first - 0.01}", "--kerb", "0.1").code == 1

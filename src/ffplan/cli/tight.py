@@ -126,7 +126,8 @@ def gaps(
         f"Smallest gaps for {car.name} (clearance {clearance:g} m)", ["moves", "gap_min [m]", "gap / length",
                                                                       "driven [m]"], body,
         caption=f"One-move limit (arcs of R_min) {limit:.3f} m; fitted curves in one move "
-                f"({answer['paper_curve'] or 'none'}, --max-moves 1) {answer['paper_curve_gap_min']:.3f} m; "
+                + (f"({answer['paper_curve']}, --max-moves 1) {answer['paper_curve_gap_min']:.3f} m; "
+                   if answer["paper_curve"] else "(--max-moves 1): none parks here, at any gap; ") +
                 f"vehicle length {car.length:.3f} m (the limit as the moves grow, not attained)."))
 
 

@@ -80,11 +80,16 @@ def plan_park_moves(vehicle: Vehicle, gap: float, *, max_moves: int = DEFAULT_MA
     if not escape.feasible:
         need = smallest_gap(vehicle, max_moves, offset=offset, clearance=clearance, kerb=kerb, parked=parked,
                             low=gap, high=float(one.gap_min) + 1e-6, tol=1e-3)
-        reason = (f"gap {gap:.3f} m is too short for 1 to {max_moves} moves "
-                  f"(tried {_count(max_moves, 'move')}; " + (
-                      f"the smallest gap with {_count(max_moves, 'move')} is {need:.3f} m)" if math.isfinite(need) else
-                      f"no gap up to the one-move gap {float(one.gap_min):.3f} m parks in {_count(max_moves, 'move')} "
-                      "here: see the kerb and the clearance)"))
+        longer = None if math.isfinite(need) else plan_park(vehicle, float(one.gap_min) + 1.0, **options)
+        if longer is not None and not longer.feasible:  # nor one move at any gap: say why, not "up to 5.37 m"
+            reason = (f"no gap parks in 1 to {max_moves} moves here (tried {_count(max_moves, 'move')}); one move "
+                      f"at any gap: {longer.reason}")
+        else:
+            reason = (f"gap {gap:.3f} m is too short for 1 to {max_moves} moves "
+                      f"(tried {_count(max_moves, 'move')}; " + (
+                          f"the smallest gap with {_count(max_moves, 'move')} is {need:.3f} m)" if math.isfinite(need)
+                          else f"no gap up to the one-move gap {float(one.gap_min):.3f} m parks in "
+                               f"{_count(max_moves, 'move')} here: see the kerb and the clearance)"))
         return _extend(_plan_class("MultiMoveParkPlan"), one, dict(reason=reason), multi=None, max_moves=max_moves,
                        multi_move_gap_min=None if math.isinf(need) else need)
     multi = build_plan(vehicle, parked, escape, gap=gap, offset=offset, clearance=clearance, kerb=kerb,

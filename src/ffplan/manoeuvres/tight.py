@@ -1005,6 +1005,9 @@ def _gap_table(vehicle: Vehicle, max_moves: int, *, clearance: float, kerb: floa
     parked = vehicle if parked is None else parked
     offset = vehicle.offset if offset is None else offset
     one = plan_park(vehicle, 100.0, offset=offset, clearance=clearance, kerb=kerb, parked=parked)
+    if float(one.gap_min) >= 100.0:  # a vehicle that needs more: its one-move answer at a gap it fits
+        one = plan_park(vehicle, float(one.gap_min) + 1.0, offset=offset, clearance=clearance, kerb=kerb,
+                        parked=parked)
     limit = float(one_move_gap(vehicle.wheelbase, vehicle.front_overhang, vehicle.rear_overhang, vehicle.width,
                                vehicle.max_steer, parked.width, clearance))
     # one escape per gap tried, with the most moves: it tells every move count at once (an escape that
@@ -1023,9 +1026,12 @@ def _gap_table(vehicle: Vehicle, max_moves: int, *, clearance: float, kerb: floa
     floor = vehicle.length + 2 * clearance
     # one move: the smaller of the fitted curves' gap_min and the full-lock escape's one-move gap, which
     # cannot beat the limit and for the usual vehicles reaches it (a probe 1 µm above it settles that)
-    paper = float(one.gap_min)
+    # the fitted curves' gap_min is a gap only where they park at all: at a gap longer than it they may still not
+    # (the kerb too close for their swing, a clearance the offset cannot keep beside car 1): then no gap is theirs
+    fitted_parks = bool(one.feasible)
+    paper = float(one.gap_min) if fitted_parks else math.inf
     first = paper
-    first_driven = float(one.route.length) if one.route is not None else math.nan
+    first_driven = float(one.route.length) if one.route is not None and fitted_parks else math.nan
     top = paper if math.isfinite(paper) else limit + 1.0
     probe = limit + 1e-6
     if probe < top and needed(probe) <= 1:
@@ -1050,7 +1056,7 @@ def _gap_table(vehicle: Vehicle, max_moves: int, *, clearance: float, kerb: floa
     for n in range(2, max_moves + 1):
         fits = [g for g in escapes if needed(g) <= n and g <= high + tol]
         hi = min(fits) if fits else high + tol
-        if not fits and needed(hi) > n:
+        if not fits and (not math.isfinite(hi) or needed(hi) > n):
             g = math.inf
         else:
             lo = max([g for g in escapes if needed(g) > n and g < hi] + [floor])
@@ -1072,11 +1078,14 @@ def _gap_table(vehicle: Vehicle, max_moves: int, *, clearance: float, kerb: floa
         g = min(g, high)
         step = high - g if math.isfinite(g) and g < high else None
         escape = escapes.get(g)
-        if escape is None or not escape.feasible or escape.moves > n:
+        if math.isfinite(g) and (escape is None or not escape.feasible or escape.moves > n):
             escape = plan_escape(vehicle, g, offset=offset, clearance=clearance, kerb=kerb, parked=parked,
                                  max_moves=n)
-        rows.append({"moves": n, "gap_min": g, "ratio_to_length": g / vehicle.length,
-                     "driven_distance": escape.driven if escape.feasible else float(one.route.length)})
+        if escape is not None and escape.feasible:
+            driven = escape.driven
+        else:
+            driven = first_driven if g == first else math.nan
+        rows.append({"moves": n, "gap_min": g, "ratio_to_length": g / vehicle.length, "driven_distance": driven})
         high = g
     return rows, limit, one
 
@@ -1091,11 +1100,13 @@ def gaps_answer(vehicle: Vehicle, max_moves: int, *, clearance: float = 0.05, ke
     ``rows``: one object per move count 1..max_moves (row 1: the smallest one-move gap of ``park`` with its
     default moves, full-lock arcs and a straight); ``paper_curve`` and ``paper_curve_gap_min`` (m): the fitted
     curve (eq. 14, 16, 17) that parks in the shortest gap in one move, and that gap (``park --max-moves 1``).
+    A gap no plan reaches (none of the curves parks at any gap: a kerb closer than their swing, a clearance
+    the offset cannot keep beside car 1) is ``inf`` (null in the JSON), and ``paper_curve`` None.
     """
     rows, limit, one = _gap_table(vehicle, max_moves, clearance=clearance, kerb=kerb, parked=parked, offset=None)
     last = rows[-1]
     return {"vehicle": vehicle.name, "clearance": clearance, "kerb": kerb, "max_moves": max_moves,
             "moves": last["moves"], "gap_min": last["gap_min"], "ratio_to_length": last["ratio_to_length"],
             "driven_distance": last["driven_distance"], "one_move_limit": limit, "vehicle_length": vehicle.length,
-            "rows": rows, "paper_curve": one.curve.name if one.curve is not None else None,
-            "paper_curve_gap_min": float(one.gap_min)}
+            "rows": rows, "paper_curve": one.curve.name if one.curve is not None and one.feasible else None,
+            "paper_curve_gap_min": float(one.gap_min) if one.feasible else math.inf}

@@ -174,3 +174,21 @@ def test_gaps_rows_still_agree_with_park_where_the_kerb_allows_a_park(ffplan):
     assert first is not None and first > answer["one_move_limit"]
     assert ffplan("park", "--gap", f"{first + 0.01}", "--kerb", "0.1").code == 0
     assert ffplan("park", "--gap", f"{first - 0.01}", "--kerb", "0.1").code == 1
+
+
+def test_curves_marks_the_curves_that_park_at_no_gap(ffplan):
+    import json
+
+    answer = json.loads(ffplan("curves", "--kerb", "0", "--json").out)
+    assert not any(r["feasible"] for r in answer)  # as park --kerb 0 --curve C refuses every gap
+    assert ffplan("park", "--gap", "30", "--kerb", "0", "--curve", "arcs").code == 1
+    run = ffplan("curves", "--kerb", "0")
+    assert run.code == 0
+    text = " ".join(run.out.split())
+    assert text.count("✗") == len(answer) + 1 and "parks at no gap here" in text
+
+
+def test_curves_table_of_a_usable_park_has_no_marks_and_no_negative_zero(ffplan):
+    run = ffplan("curves")
+    assert run.code == 0
+    assert "✗" not in run.out and "-0.0" not in run.out  # arcs is at the limit: -2e-13 % printed as -0.0

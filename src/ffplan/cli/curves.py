@@ -67,8 +67,8 @@ def curves(
         [
             r.curve.name,
             fmt(r.length),
-            fmt(r.gap_min),
-            f"{r.above_limit_percent:+.1f}",
+            fmt(r.gap_min) + ("" if r.feasible else " ✗"),
+            f"{r.above_limit_percent + 0.0 if abs(r.above_limit_percent) >= 0.05 else 0.0:+.1f}",  # no "-0.0"
             f"{r.peak_steer_deg:.1f}",
             f"{r.peak_steer_gradient_deg_m:.0f}",
             str(r.standstill_phases),
@@ -81,5 +81,9 @@ def curves(
     title = (f"Curves for {car.name}: Y = {car.offset:g} m, clearance {clearance:g} m, one-move limit "
              f"{rows[0].one_move_limit:.3f} m, σ = {bound}" if rows else f"Curves for {car.name}")
     out = console()
+    refused = [r.curve.name for r in rows if not r.feasible]
+    caption = (f"✗ parks at no gap here (the kerb or the clearance; see park --curve {refused[0]}): "
+               + ", ".join(refused) if refused else None)
     out.print(table(title, ["curve", "X", "gap_min", "% above limit", "φ peak [°]", "|dφ/ds| peak [°/m]",
-                            "standstill phases", "continuous in motion", "park time [s]", "gap at σ"], body))
+                            "standstill phases", "continuous in motion", "park time [s]", "gap at σ"], body,
+                    caption=caption))

@@ -192,3 +192,37 @@ def test_curves_table_of_a_usable_park_has_no_marks_and_no_negative_zero(ffplan)
     run = ffplan("curves")
     assert run.code == 0
     assert "✗" not in run.out and "-0.0" not in run.out  # arcs is at the limit: -2e-13 % printed as -0.0
+
+
+# --- vehicles import: the output never replaces the file it reads ------------------------------------------------
+
+AUTOWARE = """/**:
+  ros__parameters:
+    wheel_base: 2.79
+    wheel_tread: 1.64
+    front_overhang: 1.0
+    rear_overhang: 1.1
+    left_overhang: 0.128
+    right_overhang: 0.128
+    max_steer_angle: 0.70
+"""
+
+
+@pytest.mark.parametrize("spelling", ["same", "dot", "link"])
+def test_vehicles_import_onto_its_own_input_is_refused_and_the_input_kept(ffplan, tmp_path, spelling):
+    source = tmp_path / "aw.yaml"
+    source.write_text(AUTOWARE, encoding="utf-8")
+    (tmp_path / "link.yaml").symlink_to(source)
+    given = {"same": "aw.yaml", "dot": "./aw.yaml", "link": "link.yaml"}[spelling]
+    run = ffplan("vehicles", "import", given, "-o", "aw.yaml" if spelling == "link" else given)
+    assert_input_error(run, "option --output", "is the input file", "another file")
+    assert source.read_text(encoding="utf-8") == AUTOWARE  # it was replaced by the ffplan profile
+
+
+def test_vehicles_import_to_dash_writes_stdout_named_after_the_input(ffplan, tmp_path):
+    (tmp_path / "aw.yaml").write_text(AUTOWARE, encoding="utf-8")
+    run = ffplan("vehicles", "import", "aw.yaml", "-o", "-")
+    assert run.code == 0, run.err  # it was "the profile's name ... got '-'"
+    assert "name: aw" in run.out
+    assert ffplan("vehicles", "import", "aw.yaml", "-o", "aw2.yaml").code == 0
+    assert "name: aw2" in (tmp_path / "aw2.yaml").read_text(encoding="utf-8")

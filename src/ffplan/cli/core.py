@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 
 from enum import Enum
 from pathlib import Path
@@ -354,8 +355,13 @@ def vehicles_import(
 
     if not file.is_file():
         raise fail(f"argument FILE: no such file '{file}'")
+    if output is not None and str(output) != "-" and output.exists() and os.path.samefile(file, output):
+        from ffplan.validation import show_path
+
+        raise OptionError("--output", f"{show_path(output)} is the input file {show_path(file)}; the profile would "
+                                      "replace it: write it to another file")
     option, note = "--name", None
-    if name is None and output is not None:  # a profile is found by its file name: <name>.yaml
+    if name is None and output is not None and str(output) != "-":  # a profile is found by its file name: <name>.yaml
         name, option, note = output.stem, "--output", "from the --output file name (profiles are found as <name>.yaml)"
     try:
         car, imported = import_file(file, name=name, name_note=note)

@@ -226,3 +226,29 @@ def test_vehicles_import_to_dash_writes_stdout_named_after_the_input(ffplan, tmp
     assert "name: aw" in run.out
     assert ffplan("vehicles", "import", "aw.yaml", "-o", "aw2.yaml").code == 0
     assert "name: aw2" in (tmp_path / "aw2.yaml").read_text(encoding="utf-8")
+
+
+# --- no output replaces the vehicle profile the run reads ---------------------------------------------------------
+
+@pytest.mark.parametrize("args", [
+    ("park", "--gap", "6.2", "--vehicle", "my.yaml", "--csv", "my.yaml"),
+    ("park", "--gap", "6.2", "--vehicle", "my.yaml", "--trajectory", "./my.yaml"),
+    ("park", "--gap", "6.2", "--vehicle", "my.yaml", "--csv", "link.csv"),
+    ("path", "--vehicle", "my.yaml", "-o", "my.yaml"),
+    ("turn", "--road-width", "9", "--vehicle", "my.yaml", "--csv", "my.yaml"),
+    ("batch", "jobs.csv", "-o", "my.yaml", "--jobs", "1"),
+], ids=["park --csv", "park --trajectory", "a link to it", "path -o", "turn --csv", "batch -o (a row's vehicle)"])
+def test_an_output_onto_the_vehicle_profile_read_is_refused_and_the_profile_kept(ffplan, tmp_path, args):
+    from pathlib import Path
+
+    profile = (Path(__file__).parents[1] / "vehicles" / "car.yaml").read_text(encoding="utf-8")
+    (tmp_path / "my.yaml").write_text(profile.replace("name: car", "name: my"), encoding="utf-8")
+    (tmp_path / "link.csv").symlink_to(tmp_path / "my.yaml")
+    (tmp_path / "jobs.csv").write_text("command,vehicle\nxmin,my.yaml\n", encoding="utf-8")
+    before = (tmp_path / "my.yaml").read_bytes()
+    run = ffplan(*args)
+    assert_input_error(run, "cannot write", "vehicle profile", "another file")
+    assert (tmp_path / "my.yaml").read_bytes() == before  # it was replaced by the CSV
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["jobs.csv", "link.csv", "my.yaml"]  # no temporary left
+    assert ffplan("park", "--gap", "6.2", "--vehicle", "my.yaml", "--csv", "out.csv").code == 0
+    assert ffplan("batch", "jobs.csv", "-o", "answers.csv", "--jobs", "1").code == 0

@@ -108,6 +108,7 @@ def atomic_writer(path: Path | str, mode: str = "w", newline: str | None = None)
         raise _write_error(given, exc) from None
     if st is not None and stat.S_ISDIR(st.st_mode):
         raise InputError(f"cannot write {show_path(given)}: it is a directory")
+    _refuse_profile(given, st)
     if st is not None and not stat.S_ISREG(st.st_mode):
         with _direct_writer(target, mode, newline) as handle:
             yield handle
@@ -133,6 +134,7 @@ def atomic_writer(path: Path | str, mode: str = "w", newline: str | None = None)
             handle = os.fdopen(fd, mode, encoding="utf-8", newline=newline)
         with handle:
             yield handle
+            _refuse_profile(given, st)  # a profile read while the output was written (a batch row's vehicle)
             handle.flush()
             os.fsync(handle.fileno())
             os.fchmod(handle.fileno(), _file_mode(target))
@@ -149,6 +151,19 @@ def atomic_writer(path: Path | str, mode: str = "w", newline: str | None = None)
             with contextlib.suppress(OSError):
                 os.unlink(tmp_name)
         raise
+
+
+def _refuse_profile(given: Path, st: os.stat_result | None) -> None:
+    """InputError when the regular file ``st`` (the output's target) is a vehicle profile this run read."""
+    profiles = sys.modules.get("ffplan.profiles")
+    if profiles is None or st is None or not stat.S_ISREG(st.st_mode):
+        return
+    read = profiles.read_profile(st.st_dev, st.st_ino)
+    if read is not None:
+        from ffplan.validation import show_path
+
+        raise InputError(f"cannot write {show_path(given)}: it is the vehicle profile {show_path(read)} this run "
+                         "reads; write the output to another file")
 
 
 def _anonymous_file(directory: Path) -> int | None:

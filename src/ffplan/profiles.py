@@ -302,6 +302,21 @@ def _load_cached(path: str, _mtime_ns: int, _size: int, label: str) -> Vehicle:
     return vehicle
 
 
+#: The profile files read in this process, (device, inode) → path, so that no output replaces one
+#: (:func:`ffplan.output.atomic_writer` asks :func:`read_profile`); the command line forgets them per run.
+_READ: dict[tuple[int, int], Path] = {}
+
+
+def read_profile(st_dev: int, st_ino: int) -> Path | None:
+    """The profile file read here that is the file (st_dev, st_ino), if any."""
+    return _READ.get((st_dev, st_ino))
+
+
+def forget_reads() -> None:
+    """Forget the profile files read so far (a new command line run in the same process)."""
+    _READ.clear()
+
+
 def load_profile(path: Path | str, *, label: str = "file") -> Vehicle:
     """Read and validate one profile file (cached on path and modification time)."""
     path = Path(path)
@@ -313,6 +328,8 @@ def load_profile(path: Path | str, *, label: str = "file") -> Vehicle:
         raise ProfileError(path, None, f"cannot be read ({exc})") from None
     if not path.is_file():
         raise ProfileError(path, None, "is not a file")
+    if len(_READ) < 1024:  # a batch of many profiles keeps the first thousand: outputs are checked against them
+        _READ.setdefault((stat.st_dev, stat.st_ino), path)
     return _load_cached(str(path), stat.st_mtime_ns, stat.st_size, label)
 
 

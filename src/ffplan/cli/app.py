@@ -289,6 +289,9 @@ def main(argv: Sequence[str] | None = None) -> None:
     output = sys.modules.get("ffplan.output")  # a run in-process after another: stdout carries no data yet
     if output is not None:
         output.forget_data_stdout()
+    profiles = sys.modules.get("ffplan.profiles")  # nor has it read a profile yet
+    if profiles is not None:
+        profiles.forget_reads()
     try:
         if command is None:
             sys.stdout.write(help_text + "\n")  # typer's help ends with click's echo of an empty line too

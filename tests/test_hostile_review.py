@@ -252,3 +252,22 @@ def test_an_output_onto_the_vehicle_profile_read_is_refused_and_the_profile_kept
     assert sorted(p.name for p in tmp_path.iterdir()) == ["jobs.csv", "link.csv", "my.yaml"]  # no temporary left
     assert ffplan("park", "--gap", "6.2", "--vehicle", "my.yaml", "--csv", "out.csv").code == 0
     assert ffplan("batch", "jobs.csv", "-o", "answers.csv", "--jobs", "1").code == 0
+
+
+@pytest.mark.parametrize("offset", ["0.3", "1.64"])
+def test_curves_at_an_offset_that_starts_inside_the_clearance_park_nowhere_as_park_says(ffplan, offset):
+    import json
+
+    # the car beside 1.6 m wide parked cars with a 5 cm clearance needs Y >= 1.65 m: park refuses every gap
+    assert ffplan("park", "--gap", "30", "--offset", offset, "--curve", "quintic", "--max-moves", "1").code == 1
+    answer = json.loads(ffplan("curves", "--offset", offset, "--json").out)
+    assert [r["feasible"] for r in answer] == [False] * len(answer)  # they were all true
+    assert all(r["feasible"] for r in json.loads(ffplan("curves", "--offset", "1.65", "--json").out))
+
+
+def test_curves_says_which_curve_it_leaves_out_and_why(ffplan):
+    run = ffplan("curves", "--offset", "6")
+    assert run.code == 0
+    text = " ".join(run.out.split())
+    assert "not shown: arcs" in text and "2·R_min = 5.720 m" in text  # the arcs row vanished without a word
+    assert "not shown" not in " ".join(ffplan("curves").out.split())

@@ -105,6 +105,7 @@ def compare_curves(vehicle: Vehicle, *, offset: float | None = None, clearance: 
             park_time=trajectory.duration,
             length_at_sigma=x_sigma,
             gap_at_sigma=gap_sigma,
-            feasible=lim.feasible_somewhere,
+            # as park: the pose in the road must be clear of the parked line too (Y - Wp >= c)
+            feasible=lim.feasible_somewhere and offset - (parked or vehicle).width >= clearance - 1e-9,
         ))
     return rows

@@ -81,9 +81,17 @@ def curves(
     title = (f"Curves for {car.name}: Y = {car.offset:g} m, clearance {clearance:g} m, one-move limit "
              f"{rows[0].one_move_limit:.3f} m, σ = {bound}" if rows else f"Curves for {car.name}")
     out = console()
+    from ffplan.curves import CURVES
+
     refused = [r.curve.name for r in rows if not r.feasible]
-    caption = (f"✗ parks at no gap here (the kerb or the clearance; see park --curve {refused[0]}): "
-               + ", ".join(refused) if refused else None)
+    notes = [f"✗ parks at no gap here (the kerb, the clearance or the offset; see park --curve {refused[0]}): "
+             + ", ".join(refused)] if refused else []
+    shown = {r.curve.name for r in rows} | {"fitted"}  # the fitted row carries its fitted shape's name
+    missing = [name for name in CURVES if name not in shown]
+    if missing:
+        why = f"; two arcs need Y below 2·R_min = {2 * car.r_min:.3f} m" if "arcs" in missing else ""
+        notes.append(f"not shown: {', '.join(missing)} (no transfer of that family at Y = {car.offset:g} m{why})")
+    caption = "; ".join(notes) if notes else None
     out.print(table(title, ["curve", "X", "gap_min", "% above limit", "φ peak [°]", "|dφ/ds| peak [°/m]",
                             "standstill phases", "continuous in motion", "park time [s]", "gap at σ"], body,
                     caption=caption))

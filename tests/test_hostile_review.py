@@ -271,3 +271,30 @@ def test_curves_says_which_curve_it_leaves_out_and_why(ffplan):
     text = " ".join(run.out.split())
     assert "not shown: arcs" in text and "2·R_min = 5.720 m" in text  # the arcs row vanished without a word
     assert "not shown" not in " ".join(ffplan("curves").out.split())
+
+
+# --- moveoff: more room behind never makes the way out harder ----------------------------------------------------
+
+@pytest.mark.parametrize("vehicle, ahead", [("car", 0.5), ("robot", 0.8), ("truck", 0.5)])
+def test_moveoff_never_needs_more_moves_with_more_room_behind(vehicle, ahead):
+    import ffplan as lib
+    from oracle_parking import box_corners, convex_signed_distance
+    from test_tight import _body, _integrate
+
+    car = lib.vehicle(vehicle)
+    dims = {"L": car.wheelbase, "TF": car.front_overhang, "TB": car.rear_overhang, "W": car.width}
+    moves = []
+    for behind in (1.0, 1.5, 2.0, 3.0, 5.0, 20.0, 1000.0):
+        d = lib.moveoff(vehicle, space_ahead=ahead, space_behind=behind).as_dict()
+        moves.append((d["moves"] or 1) if d["feasible"] else 99)
+        if not d["feasible"] or d["moves"] is None:
+            continue
+        assert d["final_lateral_error"] <= 0.01 and d["final_heading_error_deg"] <= 0.5
+        boxes = [box_corners(o["x_min"], o["x_max"], o["y_min"], o["y_max"]) for o in d["obstacles"]]
+        for leg in d["legs"]:  # the tests' own integration and polygon oracle, against the real car behind
+            poses = _integrate(leg["start"], leg["gear"], leg["start"]["steer_deg"], leg["length"], car.wheelbase,
+                               max(20, int(leg["length"] / 0.005)))
+            body = _body(dims, poses)
+            assert min(float(convex_signed_distance(body, box).min()) for box in boxes) >= 0.05 - 1e-6
+    # it was [2, 2, 2, 99, 99, 99, 99] for the car: "no way out within 15 moves" from 3 m behind on
+    assert moves == sorted(moves, reverse=True) and moves[-1] <= 2, moves

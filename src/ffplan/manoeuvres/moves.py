@@ -249,6 +249,14 @@ def plan_moveoff_moves(vehicle: Vehicle, *, space_ahead: float | None = None, sp
     gap = car1_at + vehicle.rear_overhang + space_behind
     escape = plan_escape(vehicle, gap, offset=offset, clearance=clearance, kerb=kerb, parked=parked,
                          max_moves=max_moves, car1_at=car1_at)
+    # More room behind never makes the exit harder: a way out past a nearer car behind keeps its clearance to
+    # the real one. The full-lock moves reverse until a contact, so with much room behind they turn on to the
+    # heading limit and fail (1.5 m behind: 2 moves, 3 m: none); a nearer car behind, imagined, stops them.
+    behind = space_behind / 2.0
+    while not escape.feasible and behind >= 0.01:
+        escape = plan_escape(vehicle, car1_at + vehicle.rear_overhang + behind, offset=offset, clearance=clearance,
+                             kerb=kerb, parked=parked, max_moves=max_moves, car1_at=car1_at)
+        behind /= 2.0
     if not escape.feasible:
         reason = (f"no way out within {max_moves} moves (tried 1 to {max_moves} moves; "
                   f"{space_ahead:.3f} m ahead and {space_behind:.3f} m behind)")

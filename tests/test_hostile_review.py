@@ -298,3 +298,16 @@ def test_moveoff_never_needs_more_moves_with_more_room_behind(vehicle, ahead):
             assert min(float(convex_signed_distance(body, box).min()) for box in boxes) >= 0.05 - 1e-6
     # it was [2, 2, 2, 99, 99, 99, 99] for the car: "no way out within 15 moves" from 3 m behind on
     assert moves == sorted(moves, reverse=True) and moves[-1] <= 2, moves
+
+
+def test_a_json_line_naming_a_column_twice_is_an_error_row_not_the_last_value(ffplan, tmp_path):
+    import json
+
+    # as a CSV header naming a column twice, or a profile naming a field twice, is refused
+    (tmp_path / "jobs.jsonl").write_text('{"command": "xmin", "offset": 2, "offset": 3}\n{"command": "xmin"}\n',
+                                         encoding="utf-8")
+    run = ffplan("batch", "jobs.jsonl", "-f", "jsonl", "--jobs", "1")
+    assert run.code == 1
+    rows = [json.loads(line) for line in run.out.splitlines()]
+    assert [r["status"] for r in rows] == ["error", "ok"]  # the first was answered with offset 3
+    assert rows[0]["error"] == "row 1 (line 1): not a usable JSON line (column 'offset' given twice)"

@@ -419,11 +419,25 @@ def _long_cell(cells, names) -> str | None:
     return None
 
 
+class _DuplicateKey(ValueError):
+    """A JSON object names a key twice (which value was meant? A CSV header naming a column twice is refused too)."""
+
+
+def _object(pairs: list[tuple[str, object]]) -> dict[str, object]:
+    """A JSON object from its pairs, refusing a key given twice (json.loads would keep the last silently)."""
+    value = dict(pairs)
+    if len(value) != len(pairs):
+        seen: set[str] = set()
+        twice = next(key for key, _ in pairs if key in seen or seen.add(key))
+        raise _DuplicateKey(f"column {twice[:100]!r} given twice")
+    return value
+
+
 def _parse_json(text: str) -> tuple[object, str | None]:
     """A JSON Lines line as a value, or ({}, why it is not one)."""
     try:
-        return json.loads(text, parse_int=_json_int), None
-    except _TooManyDigits as exc:
+        return json.loads(text, parse_int=_json_int, object_pairs_hook=_object), None
+    except (_TooManyDigits, _DuplicateKey) as exc:
         return {}, f"not a usable JSON line ({exc})"
     except RecursionError:
         return {}, "not a usable JSON line (nested too deeply)"

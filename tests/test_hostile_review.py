@@ -311,3 +311,26 @@ def test_a_json_line_naming_a_column_twice_is_an_error_row_not_the_last_value(ff
     rows = [json.loads(line) for line in run.out.splitlines()]
     assert [r["status"] for r in rows] == ["error", "ok"]  # the first was answered with offset 3
     assert rows[0]["error"] == "row 1 (line 1): not a usable JSON line (column 'offset' given twice)"
+
+
+# --- ffplan.gaps: the facade has every planning answer of the command line ----------------------------------------
+
+def test_the_facade_answers_gaps_as_the_command_does(ffplan):
+    import json
+
+    import ffplan as lib
+
+    assert "gaps" in dir(lib) and "gaps" in lib.__all__  # ffplan.gaps was an AttributeError
+    assert lib.gaps("car", max_moves=3, kerb=0.2) == json.loads(ffplan("gaps", "--max-moves", "3", "--kerb", "0.2",
+                                                                         "--json").out)
+
+
+@pytest.mark.parametrize("kwargs, name", [({"max_moves": 31}, "max_moves"), ({"max_moves": 2.0}, "max_moves"),
+                                          ({"clearance": -1}, "clearance"), ({"kerb": "x"}, "kerb")])
+def test_gaps_names_a_bad_argument(kwargs, name):
+    import ffplan as lib
+    from ffplan.errors import FieldError
+
+    with pytest.raises(FieldError) as caught:
+        lib.gaps("car", **kwargs)
+    assert caught.value.field == name

@@ -14,6 +14,7 @@ and defaults (:mod:`ffplan.defaults`):
   :func:`shift`, :func:`connect`, :func:`turn`: the manoeuvres, each returning a plan with
   ``feasible``, ``reason``, ``route``, ``trajectory``, ``as_dict()`` (the
   command's ``--json``) and ``plot(ax=None)``;
+* :func:`gaps`: the smallest gap for 1, 2, ... moves (``ffplan gaps --json``);
 * :func:`trajectory`: a plan's trajectory with other limits;
 * :func:`run_jobs`: many jobs as columns (``ffplan batch``);
 * the exceptions :class:`FfplanError` ⊃ :class:`InputError` ⊃
@@ -42,6 +43,7 @@ _LAZY = {
     "vehicle": "ffplan.api",
     "x_min": "ffplan.api",
     "trajectory": "ffplan.api",
+    "gaps": "ffplan.api",
     "Vehicle": "ffplan.vehicle",
     "run_jobs": "ffplan.batch",
     "FfplanError": "ffplan.errors",

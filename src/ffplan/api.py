@@ -31,7 +31,8 @@ from ffplan import defaults
 from ffplan.errors import FieldError
 from ffplan.vehicle import Vehicle
 
-__all__ = ["vehicle", "x_min", "park", "moveoff", "lanechange", "overtake", "shift", "connect", "turn", "trajectory"]
+__all__ = ["vehicle", "x_min", "park", "moveoff", "lanechange", "overtake", "shift", "connect", "turn", "gaps",
+           "trajectory"]
 
 #: What a vehicle argument may be: a Vehicle, a built-in profile name or a profile file.
 VehicleLike = Union[Vehicle, str, Path]
@@ -372,6 +373,46 @@ def turn(vehicle: VehicleLike = defaults.VEHICLE, *, road_width: float, max_move
     car = _vehicle(vehicle, vehicles_dir, max_steer_deg)
     return plan_turn(car, road_width, clearance=clearance, max_moves=max_moves).with_motion(speed, accel,
                                                                                            steer_rate_deg_s)
+
+
+#: The most moves ``gaps`` tabulates (as ``ffplan gaps --max-moves``), and its default.
+GAPS_MAX_MOVES, GAPS_DEFAULT_MOVES = 30, 11
+
+
+@_checked((), ("clearance", "kerb"))
+def gaps(vehicle: VehicleLike = defaults.VEHICLE, *, max_moves: int = GAPS_DEFAULT_MOVES,
+         clearance: float = defaults.CLEARANCE, kerb: float | None = None,
+         parked_vehicle: VehicleLike | None = None, vehicles_dir: Path | str | None = None) -> dict[str, Any]:
+    """The smallest parallel-parking gap for 1, 2, ..., ``max_moves`` moves: ``ffplan gaps --json``.
+
+    Row n is the smallest gap (m) that :func:`park` parks in with at most n moves (bisected to 1 mm), beside
+    the one-move limit TB + c + sqrt((r_P + c)² − (R_min + W/2 − Wp)²) and the vehicle's length (the limit
+    as the moves grow, not attained). A gap no plan reaches is None.
+
+    Returns
+    -------
+    dict
+        The ``--json`` object: ``rows`` (``moves``, ``gap_min``, ``ratio_to_length``, ``driven_distance``),
+        the last row's figures, ``one_move_limit``, ``vehicle_length``, ``paper_curve``,
+        ``paper_curve_gap_min``.
+
+    Examples
+    --------
+    >>> [round(r["gap_min"], 3) for r in gaps("car", max_moves=2)["rows"]]
+    [5.166, 4.735]
+    """
+    from ffplan import validation
+    from ffplan.jsonable import to_jsonable
+    from ffplan.manoeuvres.tight import gaps_answer
+
+    moves = _moves(max_moves)
+    if moves > GAPS_MAX_MOVES:
+        raise FieldError("max_moves", f"must be a whole number of moves from 1 to {GAPS_MAX_MOVES}, got {moves}")
+    clearance = validation.DISTANCE.check(clearance, "clearance")
+    kerb = None if kerb is None else validation.DISTANCE.check(kerb, "kerb")
+    car = _vehicle(vehicle, vehicles_dir)
+    parked = None if parked_vehicle is None else _vehicle(parked_vehicle, vehicles_dir)
+    return to_jsonable(gaps_answer(car, moves, clearance=clearance, kerb=kerb, parked=parked))
 
 
 @_checked(("speed",), ("lane_width", "max_lat_accel", "max_steer_deg", "accel", "steer_rate_deg_s"))

@@ -180,7 +180,7 @@ def test_a_declaration_is_checked():
         registry.register(registry.MANOEUVRES["park"])
 
 
-@pytest.mark.parametrize("name,batch,clash", [("gaps", None, "already a command"), ("vehicle", None, "facade"),
+@pytest.mark.parametrize("name,batch,clash", [("curves", None, "already a command"), ("vehicle", None, "facade"),
                                               ("drive", "xmin", "batch command 'xmin' exists")])
 def test_a_name_taken_elsewhere_is_refused_and_nothing_is_left_registered(ffplan, name, batch, clash):
     from ffplan import cli  # noqa: F401  (the command line loaded: it must refuse the name too)

@@ -334,3 +334,23 @@ def test_gaps_names_a_bad_argument(kwargs, name):
     with pytest.raises(FieldError) as caught:
         lib.gaps("car", **kwargs)
     assert caught.value.field == name
+
+
+# --- a path ending with '/' names a directory: it never replaces the file before the '/' ---------------------------
+
+@pytest.mark.parametrize("args", [
+    ("park", "--gap", "6.2", "--csv", "afile/"),
+    ("park", "--gap", "6.2", "--csv=afile/"),
+    ("park", "--gap", "6.2", "--trajectory", "afile/"),
+    ("turn", "--road-width", "9", "--csv", "afile/"),
+    ("path", "-o", "afile/"),
+    ("batch", "jobs.csv", "-o", "afile/"),
+    ("park", "--gap", "6.2", "--csv", "new.csv/"),
+], ids=lambda a: " ".join(a))
+def test_an_output_path_ending_with_a_slash_is_refused_and_the_file_kept(ffplan, tmp_path, args):
+    (tmp_path / "afile").write_text("keep\n", encoding="utf-8")
+    (tmp_path / "jobs.csv").write_text("command\nxmin\n", encoding="utf-8")
+    run = ffplan(*args)
+    assert_input_error(run, "ends with '/'", "names a directory", "give a file name")
+    assert (tmp_path / "afile").read_text(encoding="utf-8") == "keep\n"  # Path('afile/') is Path('afile'): replaced
+    assert not (tmp_path / "new.csv").exists()

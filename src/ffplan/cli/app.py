@@ -127,9 +127,11 @@ def _empty_path(command, args: list[str]) -> str | None:
     """The error line for a file option or argument given an empty path, if any.
 
     Typer reads ``''`` as ``Path('.')``, the current directory, so the options' own checks
-    would say "'.' is a directory"; an empty path is refused as ``--vehicles-dir ''`` is.
+    would say "'.' is a directory"; an empty path is refused as ``--vehicles-dir ''`` is. A path
+    that ends with '/' names a directory, but ``Path('afile/')`` is ``Path('afile')``: ``--csv afile/``
+    would replace the file ``afile``; it is refused here, where the '/' is still seen.
     """
-    if "" not in args and not any(a.startswith("--") and a.endswith("=") for a in args):
+    if "" not in args and not any(a.endswith(("=", "/", os.sep)) for a in args):
         return None
     path, i = ["ffplan"], 0
     while isinstance(getattr(command, "commands", None), dict) and i < len(args) and args[i] in command.commands:
@@ -143,15 +145,33 @@ def _empty_path(command, args: list[str]) -> str | None:
             if param.param_type_name != "option":
                 continue
             for opt in param.opts:
-                if (args[j] == f"{opt}=" and opt.startswith("--")) or (
-                        args[j] == opt and j + 1 < len(args) and args[j + 1] == ""):
-                    shown = " / ".join(f"'{o}'" for o in param.opts)
-                    return f"Invalid value for {shown}: an empty path; give a file name{where}"
+                if opt.startswith("--") and args[j].startswith(f"{opt}="):
+                    value = args[j][len(opt) + 1:]
+                elif args[j] == opt and j + 1 < len(args):
+                    value = args[j + 1]
+                else:
+                    continue
+                shown = " / ".join(f"'{o}'" for o in param.opts)
+                problem = _path_problem(value)
+                if problem:
+                    return f"Invalid value for {shown}: {problem}{where}"
     arguments = [p for p in getattr(command, "params", ()) if p.param_type_name == "argument"]
     positional = [a for a in args[i:] if not a.startswith("-")]
     for param, value in zip(arguments, positional):
-        if param in files and value == "":
-            return f"argument {param.human_readable_name}: an empty path; give a file name{where}"
+        problem = _path_problem(value) if param in files else None
+        if problem:
+            return f"argument {param.human_readable_name}: {problem}{where}"
+    return None
+
+
+def _path_problem(value: str) -> str | None:
+    """Why ``value`` cannot name a file (empty, or ending with '/'), or None."""
+    if value == "":
+        return "an empty path; give a file name"
+    if value.endswith(("/", os.sep)) and value != "-":
+        from ffplan.validation import show_path
+
+        return f"{show_path(value)} ends with '/', which names a directory; give a file name"
     return None
 
 

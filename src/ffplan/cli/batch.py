@@ -84,6 +84,9 @@ def _output_file(output: str):
 
     if output == "":
         raise InputError("option --output: an empty path; give a file name, or '-' for standard output")
+    if output.endswith(("/", os.sep)):  # Path() drops the '/': the file before it would be replaced
+        raise InputError(f"option --output: {validation.show_path(output)} ends with '/', which names a directory; "
+                         "give a file name")
     target = Path(output)
     if target.is_dir():
         raise InputError(f"option --output: '{output}' is a directory")

@@ -354,3 +354,10 @@ def test_an_output_path_ending_with_a_slash_is_refused_and_the_file_kept(ffplan,
     assert_input_error(run, "ends with '/'", "names a directory", "give a file name")
     assert (tmp_path / "afile").read_text(encoding="utf-8") == "keep\n"  # Path('afile/') is Path('afile'): replaced
     assert not (tmp_path / "new.csv").exists()
+
+
+def test_an_output_inside_a_regular_file_says_that_file_is_not_a_directory(ffplan, tmp_path):
+    (tmp_path / "afile").write_text("keep\n", encoding="utf-8")
+    run = ffplan("park", "--gap", "6.2", "--csv", "afile/x.csv")
+    assert_input_error(run, "'--csv'", "the directory 'afile' of 'afile/x.csv' is not a directory")  # "does not exist"
+    assert_input_error(ffplan("park", "--gap", "6.2", "--csv", "nodir/x.csv"), "'nodir' of 'nodir/x.csv' does not exist")

@@ -173,8 +173,9 @@ def output_file(ctx: typer.Context, param: typer.CallbackParam, value: Optional[
                 raise typer.BadParameter(f"{validation.show_path(value)} is a directory; give a file name")
             parent = value.parent if str(value.parent) else Path(".")
             if not parent.is_dir():
+                state = "is not a directory" if parent.exists() else "does not exist"
                 raise typer.BadParameter(
-                    f"the directory {validation.show_path(parent)} of {validation.show_path(value)} does not exist")
+                    f"the directory {validation.show_path(parent)} of {validation.show_path(value)} {state}")
         except OSError as exc:
             raise typer.BadParameter(f"{validation.show_path(value)}: {exc.strerror or exc}") from None
     _Claims.claim(ctx, param, value)

@@ -361,3 +361,21 @@ def test_an_output_inside_a_regular_file_says_that_file_is_not_a_directory(ffpla
     run = ffplan("park", "--gap", "6.2", "--csv", "afile/x.csv")
     assert_input_error(run, "'--csv'", "the directory 'afile' of 'afile/x.csv' is not a directory")  # "does not exist"
     assert_input_error(ffplan("park", "--gap", "6.2", "--csv", "nodir/x.csv"), "'nodir' of 'nodir/x.csv' does not exist")
+
+
+def test_an_arcs_xmin_past_two_r_min_is_bad_input_in_batch_and_the_library_as_on_the_command_line(ffplan, tmp_path):
+    import json
+
+    import ffplan as lib
+    from ffplan.errors import FieldError
+
+    assert_input_error(ffplan("xmin", "--curve", "arcs", "--offset", "6"), "'--offset'", "2·R_min = 5.720 m")
+    (tmp_path / "jobs.csv").write_text("command,curve,offset\nxmin,arcs,6\nxmin,arcs,2\n", encoding="utf-8")
+    run = ffplan("batch", "jobs.csv", "-f", "jsonl", "--jobs", "1")
+    rows = [json.loads(line) for line in run.out.splitlines()]
+    assert [r["status"] for r in rows] == ["error", "ok"]  # it was "ok" with x_min null
+    assert "no transfer at Y = 6 m" in rows[0]["error"] and "2·R_min = 5.720 m" in rows[0]["error"]
+    assert run.code == 1
+    with pytest.raises(FieldError, match="2·R_min = 5.720 m"):
+        lib.x_min("car", curve="arcs", offset=6.0)  # it was an XMin of X_min nan
+    assert lib.x_min("car", curve="arcs", offset=[6.0, 2.0]).round(4).tolist()[1] == 4.3453

@@ -221,7 +221,12 @@ def x_min(vehicle: VehicleLike = defaults.VEHICLE, curve: str = defaults.XMIN_CU
     XMin or ndarray
         For scalars, an :class:`~ffplan.steering.XMin` (``.x_min`` in m; ``as_dict()`` is one element of
         ``ffplan xmin --json``); when ``offset`` or ``max_steer_deg`` is an array, the X_min values (m) in
-        their broadcast shape.
+        their broadcast shape (NaN where the curve has no member: two arcs need Y < 2·R_min).
+
+    Raises
+    ------
+    ffplan.FieldError
+        An offset or steering limit out of range, or (scalars) an offset the curve has no member at.
 
     Examples
     --------
@@ -236,7 +241,11 @@ def x_min(vehicle: VehicleLike = defaults.VEHICLE, curve: str = defaults.XMIN_CU
         from ffplan.steering import x_min_for
 
         car = car.with_overrides(max_steer_deg=None if max_steer_deg is None else float(max_steer_deg))
-        return x_min_for(car, curve, None if offset is None else float(offset))
+        found = x_min_for(car, curve, None if offset is None else float(offset))
+        if found.x_min is None or not math.isfinite(found.x_min):  # as ffplan xmin: a family with no member here
+            raise FieldError("offset", f"the {found.curve.name} curve has no transfer at Y = {found.offset:g} m: it "
+                                       f"needs an offset below 2·R_min = {2 * car.r_min:.3f} m for {car.name}")
+        return found
     from ffplan.curves import get_curve
     from ffplan.steering import x_min_array
 

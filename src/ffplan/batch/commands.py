@@ -101,6 +101,16 @@ def _xmin(cases: Cases) -> CommandOutput:
         x_min[rows], k1[rows], k2[rows] = x_min_array(curves[int(code)], L[rows], offset[rows], max_steer[rows])
     by_code = {k: curves[k] for k in set(codes.tolist())}  # one registry look-up per curve, not per row
     chosen = [by_code[k] for k in codes.tolist()]
+    # a family with no member at the offset (two arcs: Y >= 2 R_min) is bad input, as ffplan xmin says
+    errors: list[str | None] | None = None
+    missing = np.flatnonzero(~np.isfinite(x_min))
+    if missing.size:
+        names = _names(vehicles)
+        errors = [None] * cases.size
+        for i in missing.tolist():
+            r_min = float(L[i]) / math.tan(float(max_steer[i]))
+            errors[i] = (f"column 'offset': the {chosen[i].name} curve has no transfer at Y = {float(offset[i]):g} m: "
+                         f"it needs an offset below 2·R_min = {2 * r_min:.3f} m for {names[i]}")
     return CommandOutput({
         "vehicle": _names(vehicles),
         "curve": [c.name for c in chosen],
@@ -114,7 +124,7 @@ def _xmin(cases: Cases) -> CommandOutput:
         "k2": k2,
         "equation": [c.x_min_equation for c in chosen],
         "continuous_steering": [c.continuous_steering for c in chosen],
-    })
+    }, errors=errors)
 
 
 XMIN = register(Command(

@@ -379,3 +379,9 @@ def test_an_arcs_xmin_past_two_r_min_is_bad_input_in_batch_and_the_library_as_on
     with pytest.raises(FieldError, match="2·R_min = 5.720 m"):
         lib.x_min("car", curve="arcs", offset=6.0)  # it was an XMin of X_min nan
     assert lib.x_min("car", curve="arcs", offset=[6.0, 2.0]).round(4).tolist()[1] == 4.3453
+
+
+def test_json_lines_read_as_csv_say_how_to_read_them(ffplan, tmp_path):
+    (tmp_path / "jobs.txt").write_text('{"command": "xmin"}\n', encoding="utf-8")  # not .jsonl: read as CSV
+    assert_input_error(ffplan("batch", "jobs.txt"), "no 'command' column", "--input-format jsonl")
+    assert "--input-format" not in ffplan("batch", "jobs.csv").err  # (no such file: another message)

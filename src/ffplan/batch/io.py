@@ -274,8 +274,10 @@ def _checked_header(cells: list[str], name: str) -> tuple[str, ...]:
     if COMMAND not in header:
         shown = ",".join(header)
         shown = shown if len(shown) <= 200 else shown[:200] + "..."
+        hint = "; JSON Lines are read with --input-format jsonl" if header and header[0].lstrip().startswith(("{", "[")) \
+            else ""
         raise InputError(f"{name}: the header has no 'command' column; the first line must name the columns, "
-                         f"e.g. command,vehicle,gap (got {shown!r})")
+                         f"e.g. command,vehicle,gap (got {shown!r}){hint}")
     return header
 
 

@@ -68,8 +68,8 @@ def curves(
         [
             r.curve.name,
             fmt(r.length),
-            fmt(r.gap_min),
-            f"{r.above_limit_percent:+.1f}",
+            fmt(r.gap_min) + ("" if r.feasible else " ✗"),
+            f"{r.above_limit_percent + 0.0 if abs(r.above_limit_percent) >= 0.05 else 0.0:+.1f}",  # no "-0.0"
             f"{r.peak_steer_deg:.1f}",
             f"{r.peak_steer_gradient_deg_m:.0f}",
             str(r.standstill_phases),
@@ -82,5 +82,17 @@ def curves(
     title = (f"Curves for {car.name}: Y = {car.offset:g} m, clearance {clearance:g} m, one-move limit "
              f"{rows[0].one_move_limit:.3f} m, σ = {bound}" if rows else f"Curves for {car.name}")
     out = console()
+    from ffplan.curves import CURVES
+
+    refused = [r.curve.name for r in rows if not r.feasible]
+    notes = [f"✗ parks at no gap here (the kerb, the clearance or the offset; see park --curve {refused[0]}): "
+             + ", ".join(refused)] if refused else []
+    shown = {r.curve.name for r in rows} | {"fitted"}  # the fitted row carries its fitted shape's name
+    missing = [name for name in CURVES if name not in shown]
+    if missing:
+        why = f"; two arcs need Y below 2·R_min = {2 * car.r_min:.3f} m" if "arcs" in missing else ""
+        notes.append(f"not shown: {', '.join(missing)} (no transfer of that family at Y = {car.offset:g} m{why})")
+    caption = "; ".join(notes) if notes else None
     out.print(table(title, ["curve", "X", "gap_min", "% above limit", "φ peak [°]", "|dφ/ds| peak [°/m]",
-                            "standstill phases", "continuous in motion", "park time [s]", "gap at σ"], body))
+                            "standstill phases", "continuous in motion", "park time [s]", "gap at σ"], body,
+                    caption=caption))

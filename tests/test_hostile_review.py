@@ -385,3 +385,22 @@ def test_json_lines_read_as_csv_say_how_to_read_them(ffplan, tmp_path):
     (tmp_path / "jobs.txt").write_text('{"command": "xmin"}\n', encoding="utf-8")  # not .jsonl: read as CSV
     assert_input_error(ffplan("batch", "jobs.txt"), "no 'command' column", "--input-format jsonl")
     assert "--input-format" not in ffplan("batch", "jobs.csv").err  # (no such file: another message)
+
+
+@pytest.mark.parametrize("cell", ["3_0", "2.0", "1e1", "0x2", "٣", "2 moves"])
+def test_batch_max_moves_is_a_whole_number_as_the_command_line_writes_it(tmp_path, cell):
+    """'3_0' was read as 30 moves and '2.0' or '1e1' accepted, where --max-moves refuses them."""
+    from ffplan.batch import run_jobs
+
+    out = run_jobs({"command": ["park", "park"], "vehicle": ["car", "car"], "gap": ["6.2", "6.2"],
+                    "max_moves": [cell, " +2 "]})
+    assert out.status == ["error", "ok"]
+    assert "column 'max_moves': must be a whole number of moves from 1 to 99" in out.error[0]
+
+
+def test_batch_gaps_rows_take_at_most_thirty_moves_as_ffplan_gaps_does():
+    from ffplan.batch import run_jobs
+
+    out = run_jobs({"command": ["gaps"], "vehicle": ["car"], "max_moves": ["31"]})
+    assert out.status == ["error"]
+    assert "'max_moves': must be a whole number of moves from 1 to 30 for gaps, got 31" in out.error[0]

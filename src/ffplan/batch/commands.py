@@ -613,7 +613,13 @@ def _turn(vehicle, road_width, max_moves, clearance, max_steer, speed, accel, st
 
 
 def _gaps(vehicle, max_moves, clearance, kerb, parked_vehicle):
+    from ffplan.api import GAPS_MAX_MOVES
+    from ffplan.errors import FieldError
     from ffplan.manoeuvres.tight import gaps_answer
+
+    if max_moves > GAPS_MAX_MOVES:  # as ffplan gaps --max-moves and ffplan.gaps: each row bisects every count
+        raise FieldError("max_moves", f"must be a whole number of moves from 1 to {GAPS_MAX_MOVES} for gaps, "
+                                      f"got {int(max_moves)}")
 
     return _Counted(gaps_answer(vehicle, int(max_moves), clearance=clearance, kerb=kerb, parked=parked_vehicle))
 

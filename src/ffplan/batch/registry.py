@@ -364,10 +364,15 @@ def parse_cell(option: Option, raw: object) -> object:
     """
     kind = option.kind
     if kind == "moves":
-        try:
-            value = float(str(raw).strip()) if not isinstance(raw, bool) else math.nan
-        except ValueError:
+        # a whole number as written on the command line (digits; "3_0" or "1e1" is not one), or a JSON number
+        if isinstance(raw, bool):
             value = math.nan
+        elif isinstance(raw, (int, float)):
+            value = float(raw)
+        else:
+            text = str(raw).strip()
+            digits = text[1:] if text.startswith("+") else text
+            value = float(digits) if digits.isascii() and digits.isdigit() else math.nan
         if not (math.isfinite(value) and value.is_integer() and 1 <= value <= 99):
             raise CellError(f"must be a whole number of moves from 1 to 99, got {_quote(raw)}")
         return value

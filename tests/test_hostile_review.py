@@ -404,3 +404,13 @@ def test_batch_gaps_rows_take_at_most_thirty_moves_as_ffplan_gaps_does():
     out = run_jobs({"command": ["gaps"], "vehicle": ["car"], "max_moves": ["31"]})
     assert out.status == ["error"]
     assert "'max_moves': must be a whole number of moves from 1 to 30 for gaps, got 31" in out.error[0]
+
+
+def test_a_planner_field_the_user_gave_as_an_option_is_named_as_that_option(ffplan):
+    """park --offset 6 --curve arcs: the planner's "field 'offset'" is the user's --offset."""
+    for args in (("park", "--offset", "6", "--curve", "arcs", "--gap", "6"),
+                 ("park", "--offset=6", "--curve", "arcs", "--gap", "6")):
+        run = ffplan(*args)
+        assert run.code == 2
+        assert run.err.startswith("ffplan: error: option --offset: the arcs curve needs an offset below 2·R_min")
+        assert len(run.err.strip().splitlines()) == 1

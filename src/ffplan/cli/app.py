@@ -277,6 +277,21 @@ def _top_level_help(args: list[str]) -> str | None:
         return None
 
 
+def _as_option(exc: FfplanError, args: list[str]) -> str:
+    """The error's text, a planner's complaint about a field named as the option the user gave for it.
+
+    ``park --offset 6 --curve arcs``: the planner says "field 'offset'"; the user wrote ``--offset``. A field the
+    user did not give an option for (an offset from the vehicle's profile, say) keeps its field name.
+    """
+    from ffplan.errors import FieldError
+
+    if isinstance(exc, FieldError) and exc.field.isidentifier():
+        option = "--" + exc.field.replace("_", "-")
+        if any(a == option or a.startswith(option + "=") for a in args):
+            return f"option {option}: {exc.message}"
+    return str(exc)
+
+
 def main(argv: Sequence[str] | None = None) -> None:
     """Run the CLI; every error is one line on stderr and an exit code, never a traceback."""
     try:  # typer >= 0.26 vendors click
@@ -335,7 +350,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         sys.stderr.write(f"ffplan: error: {_one_line(exc.format_message())}\n")
         sys.exit(EXIT_INPUT)
     except FfplanError as exc:
-        sys.stderr.write(f"ffplan: error: {_one_line(str(exc))}\n")
+        sys.stderr.write(f"ffplan: error: {_one_line(_as_option(exc, args))}\n")
         sys.exit(exc.exit_code)
     except OSError as exc:  # a write to stdout or a file that failed outside the writers: bad input, not a bug
         if isinstance(exc, BrokenPipeError):

@@ -414,3 +414,22 @@ def test_a_planner_field_the_user_gave_as_an_option_is_named_as_that_option(ffpl
         assert run.code == 2
         assert run.err.startswith("ffplan: error: option --offset: the arcs curve needs an offset below 2·R_min")
         assert len(run.err.strip().splitlines()) == 1
+
+
+def test_a_quote_never_closed_is_named_not_a_cell_holding_the_rest_of_the_file(ffplan, tmp_path):
+    """'xmin,"car' then two more rows: the csv module ran the cell to the end, one row 'car\\nxmin,car...'."""
+    jobs = tmp_path / "jobs.csv"
+    jobs.write_text('command,vehicle\nxmin,truck\nxmin,"car\nxmin,car\nxmin,robot\n')
+    out = tmp_path / "out.csv"
+    run = ffplan("batch", str(jobs), "-o", str(out))
+    assert run.code == 1
+    assert "row 2 (line 3): not a CSV row (a quote opened on line 3 is never closed: lines 3-5" in run.err
+    import csv
+
+    rows = list(csv.DictReader(out.open(newline="")))
+    assert [r["status"] for r in rows] == ["ok", "error"]
+    # a quoted cell over several lines that is closed stays one cell, and the rows after it are read
+    jobs.write_text('command,vehicle\nxmin,"tr\nuck"\nxmin,"robot"\n')
+    run = ffplan("batch", str(jobs), "-o", str(out))
+    rows = list(csv.DictReader(out.open(newline="")))
+    assert [r["status"] for r in rows] == ["error", "ok"] and "no vehicle 'tr\\x0auck'" in rows[0]["error"]

@@ -287,15 +287,47 @@ class _Row(list):
     problem: str | None = None
 
 
+class _Taken:
+    """The lines a CSV reader takes from :class:`_Lines`: their quote count since :meth:`reset`, and whether
+    the stream ended while they were taken."""
+
+    def __init__(self, lines: _Lines) -> None:
+        self.lines = lines
+        self.quotes = 0
+        self.ended = False
+
+    def reset(self) -> None:
+        self.quotes, self.ended = 0, False
+
+    def __iter__(self) -> "_Taken":
+        return self
+
+    def __next__(self) -> str:
+        try:
+            text = next(self.lines)
+        except StopIteration:
+            self.ended = True
+            raise
+        self.quotes += text.count('"')
+        return text
+
+
 def _csv_rows(lines: _Lines) -> Iterator[tuple[int, list[str]]]:
     """(line where the row starts, cells) of each row; a row the csv module cannot read is a :class:`_Row`
-    with a problem, and reading goes on with the next line."""
+    with a problem, and reading goes on with the next line.
+
+    A quoted cell never closed runs to the end of the stream (the csv module, not strict, ends it there): that
+    row is a problem naming the line the quote opens on and the lines it took in, not a cell holding the rest
+    of the file.
+    """
     previous = csv.field_size_limit()
     csv.field_size_limit(_FIELD_LIMIT)
+    taken = _Taken(lines)
     try:
-        reader = csv.reader(lines, strict=False)
+        reader = csv.reader(taken, strict=False)
         while True:
             start = lines.number + 1
+            taken.reset()
             try:
                 cells = next(reader)
             except StopIteration:
@@ -303,6 +335,13 @@ def _csv_rows(lines: _Lines) -> Iterator[tuple[int, list[str]]]:
             except csv.Error as exc:
                 row = _Row()
                 row.problem = f"not a CSV row ({exc})"
+                yield start, row
+                continue
+            if taken.ended and taken.quotes % 2 and lines.number > start:
+                # quotes pair up (open and close, "" inside): an odd count that ran into the end is one left open
+                row = _Row()
+                row.problem = (f"not a CSV row (a quote opened on line {start} is never closed: lines "
+                               f"{start}-{lines.number}, the rest of the input, would be one cell)")
                 yield start, row
                 continue
             yield start, cells

@@ -433,3 +433,18 @@ def test_a_quote_never_closed_is_named_not_a_cell_holding_the_rest_of_the_file(f
     run = ffplan("batch", str(jobs), "-o", str(out))
     rows = list(csv.DictReader(out.open(newline="")))
     assert [r["status"] for r in rows] == ["error", "ok"] and "no vehicle 'tr\\x0auck'" in rows[0]["error"]
+
+
+def test_the_library_x_min_of_fitted_is_the_command_lines(ffplan):
+    """ffplan.x_min('car', curve='fitted') took the family's own member (the quintic's 5.936 m) where
+    ffplan xmin --curve fitted fits the member to the car's park."""
+    import json
+
+    import ffplan as lib
+
+    for extra, offset in (((), None), (("--offset", "2"), 2.0)):
+        run = ffplan("xmin", "--curve", "fitted", "--json", *extra)
+        assert run.code == 0, run.err
+        (cli,) = json.loads(run.out)
+        assert lib.x_min("car", curve="fitted", offset=offset).as_dict() == cli
+        assert cli["x_min"] > lib.x_min("car", curve="quintic", offset=offset).x_min + 0.1

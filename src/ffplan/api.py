@@ -210,7 +210,9 @@ def x_min(vehicle: VehicleLike = defaults.VEHICLE, curve: str = defaults.XMIN_CU
     ----------
     vehicle : Vehicle, str or Path
     curve : str
-        ``quintic`` (default, as ``ffplan batch``'s xmin), ``cubic``, ``cosine`` or ``triangular``.
+        ``quintic`` (default, as ``ffplan batch``'s xmin), ``cubic``, ``cosine``, ``triangular``, ``arcs`` or
+        ``fitted`` (for scalars, as ``ffplan xmin --curve fitted``: the member fitted to the vehicle's park at
+        0.05 m clearance and the default σ; for arrays, and in batch rows, the family's own member, the quintic).
     offset : float or ndarray, optional
         Y, m (default: the vehicle's).
     max_steer_deg : float or ndarray, optional
@@ -241,7 +243,13 @@ def x_min(vehicle: VehicleLike = defaults.VEHICLE, curve: str = defaults.XMIN_CU
         from ffplan.steering import x_min_for
 
         car = car.with_overrides(max_steer_deg=None if max_steer_deg is None else float(max_steer_deg))
-        found = x_min_for(car, curve, None if offset is None else float(offset))
+        chosen: object = curve
+        if isinstance(curve, str) and curve.strip().lower() == "fitted":
+            # as ffplan xmin --curve fitted: the member fitted to this vehicle's park (c = 0.05 m, default σ)
+            from ffplan.manoeuvres.fitting import fitted_for
+
+            chosen = fitted_for(car, offset=None if offset is None else float(offset)).curve
+        found = x_min_for(car, chosen, None if offset is None else float(offset))
         if found.x_min is None or not math.isfinite(found.x_min):  # as ffplan xmin: a family with no member here
             raise FieldError("offset", f"the {found.curve.name} curve has no transfer at Y = {found.offset:g} m: it "
                                        f"needs an offset below 2·R_min = {2 * car.r_min:.3f} m for {car.name}")

@@ -243,7 +243,9 @@ def test_quick_commands_import_neither_rich_console_nor_typers_rich_help(tmp_pat
     assert proc.returncode == 0, proc.stderr[-500:]
     imported = {line.split("|")[-1].strip() for line in proc.stderr.splitlines() if "|" in line}
     assert "typer.main" in imported  # the import log is really there
-    assert not imported & {"rich.console", "rich.table", "typer.rich_utils", "scipy", "matplotlib"}
+    # numpy.polynomial pulls in numpy.ma (~15 ms of a start): the fitted curve's Gauss-Legendre nodes wait for use
+    assert not imported & {"rich.console", "rich.table", "typer.rich_utils", "scipy", "matplotlib", "numpy.ma",
+                           "numpy.polynomial"}
 
 
 # --- the exit without the interpreter's teardown --------------------------------------------------

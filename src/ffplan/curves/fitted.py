@@ -364,8 +364,16 @@ def _evaluate_half(edges: np.ndarray, levels: list[list[np.ndarray]], u: ArrayLi
 #: Hermite pieces of g'' on each steering ramp and on the hold of a steering-profile member (at least), and
 #: the largest heading change of one piece, rad (steep transfers, the robot's at 70°, get more pieces).
 _RAMP_PIECES, _HOLD_PIECES, _PIECE_TURN = 16, 8, math.radians(1.0)
-#: Gauss-Legendre nodes and weights on [0, 1] for the positions along each piece.
-_GL_T, _GL_W = (lambda t, w: (0.5 * (t + 1.0), 0.5 * w))(*np.polynomial.legendre.leggauss(16))
+_GAUSS: list[tuple[np.ndarray, np.ndarray]] = []
+
+
+def _gauss_legendre() -> tuple[np.ndarray, np.ndarray]:
+    """16-point Gauss-Legendre nodes and weights on [0, 1], for the positions along each piece (computed on
+    first use: numpy.polynomial's import pulls in numpy.ma, ~15 ms of every start)."""
+    if not _GAUSS:
+        t, w = np.polynomial.legendre.leggauss(16)
+        _GAUSS.append((0.5 * (t + 1.0), 0.5 * w))
+    return _GAUSS[0]
 
 
 def steering_profile_path(hold_steer: float, sigma: float, wheelbase: float, offset: float):
@@ -414,12 +422,14 @@ def steering_profile_path(hold_steer: float, sigma: float, wheelbase: float, off
     def down(t):  # the second ramp's, in its own frame (heading 0 at its start)
         return (np.log(np.cos(phi_h - sigma * t)) - lc) / (sigma * L), phi_h - sigma * t
 
+    gl_t, gl_w = _gauss_legendre()
+
     def sweep(heading, t):  # the displacement along each piece [t_k, t_k+1] of a local heading function
         lo, hi = t[:-1, None], t[1:, None]
-        nodes = lo + (hi - lo) * _GL_T
+        nodes = lo + (hi - lo) * gl_t
         th = heading(nodes)[0]
         w = (hi - lo)[:, 0]
-        return (np.cos(th) @ _GL_W) * w, (np.sin(th) @ _GL_W) * w
+        return (np.cos(th) @ gl_w) * w, (np.sin(th) @ gl_w) * w
 
     dx1, dy1 = sweep(ramp, s1 * tr)
     ddx, ddy = sweep(down, s1 * tr)

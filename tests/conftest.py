@@ -92,3 +92,16 @@ def assert_input_error(run: Run, *needles: str) -> None:
     for needle in needles:
         assert needle in run.err, (needle, run.err)
     assert run.out == ""
+
+
+def dense_steering_bounds(curve, length: float, offset: float, wheelbase: float) -> tuple[float, float]:
+    """|φ| and |dφ/ds| on 40001 points, dφ/ds by finite differences of φ over the arc length (not y''')."""
+    import numpy as np
+
+    from ffplan.curves import ParallelTransfer
+
+    t = ParallelTransfer(curve, length, offset)
+    x = np.linspace(0.0, length, 40001)
+    phi = np.arctan(wheelbase * t.d2y(x) / (1.0 + t.dy(x) ** 2) ** 1.5)
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(x), np.diff(t.y(x))))])
+    return np.abs(phi).max(), np.abs(np.diff(phi) / np.diff(s)).max()

@@ -11,6 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import oracle_parking as oracle
+from conftest import dense_steering_bounds
 from ffplan.cli import motion
 from ffplan.curves import QUINTIC, ParallelTransfer
 from ffplan.curves.fitted import TERMS, Fitted
@@ -65,21 +66,12 @@ def test_the_member_with_no_terms_is_the_quintic():
         np.testing.assert_allclose(getattr(Fitted(), name)(u), getattr(QUINTIC, name)(u), atol=1e-12)
 
 
-def _dense_bounds(curve, length, offset, wheelbase):
-    """|φ| and |dφ/ds| on 40001 points, dφ/ds by finite differences of φ over the arc length (not y''')."""
-    t = ParallelTransfer(curve, length, offset)
-    x = np.linspace(0.0, length, 40001)
-    phi = np.arctan(wheelbase * t.d2y(x) / (1.0 + t.dy(x) ** 2) ** 1.5)
-    s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(x), np.diff(t.y(x))))])
-    return np.abs(phi).max(), np.abs(np.diff(phi) / np.diff(s)).max()
-
-
 @pytest.mark.parametrize("profile", ["car", "robot"])
 @pytest.mark.parametrize("sigma", [SIGMA, math.inf])
 def test_the_fitted_answer_respects_both_bounds_on_a_dense_sample(profile, sigma):
     v = resolve_vehicle(profile)
     fit = fitted_for(v, clearance=0.0, sigma=sigma)
-    steer, gradient = _dense_bounds(fit.curve, fit.length, v.offset, v.wheelbase)
+    steer, gradient = dense_steering_bounds(fit.curve, fit.length, v.offset, v.wheelbase)
     assert steer <= v.max_steer + 1e-9
     if math.isfinite(sigma):
         assert gradient <= sigma * (1 + 1e-6)

@@ -19,6 +19,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 import oracle_parking as oracle
+from conftest import dense_steering_bounds
 from ffplan.curves import ParallelTransfer
 from ffplan.curves.fitted import Fitted, steering_profile_path
 from ffplan.manoeuvres import fitting
@@ -91,22 +92,13 @@ def test_its_exact_derivatives_agree_with_finite_differences():
         np.testing.assert_allclose(fd, exact, atol=1e-6 * np.abs(exact).max())
 
 
-def _dense_bounds(curve, length, offset, wheelbase):
-    """|φ| and |dφ/ds| on 40001 points, dφ/ds by finite differences of φ over the arc length (not y''')."""
-    t = ParallelTransfer(curve, length, offset)
-    x = np.linspace(0.0, length, 40001)
-    phi = np.arctan(wheelbase * t.d2y(x) / (1.0 + t.dy(x) ** 2) ** 1.5)
-    s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(x), np.diff(t.y(x))))])
-    return np.abs(phi).max(), np.abs(np.diff(phi) / np.diff(s)).max()
-
-
 @pytest.mark.parametrize(("profile", "sigma_deg"), [("truck", 30.0), ("car", 10.0), ("car", 95.0), ("robot", 200.0)])
 def test_the_fitted_profile_member_respects_both_bounds_on_a_dense_sample(profile, sigma_deg):
     v = resolve_vehicle(profile)
     sigma = math.radians(sigma_deg)
     fit = fitted_for(v, clearance=0.05, sigma=sigma)
     assert fit.curve.profile is not None
-    steer, gradient = _dense_bounds(fit.curve, fit.length, v.offset, v.wheelbase)
+    steer, gradient = dense_steering_bounds(fit.curve, fit.length, v.offset, v.wheelbase)
     assert steer <= v.max_steer + 1e-9
     assert 0.99 * sigma <= gradient <= sigma * (1 + 1e-6)  # the gradient bound is what limits it
 

@@ -239,9 +239,9 @@ def test_vehicles_import_to_dash_writes_stdout_named_after_the_input(ffplan, tmp
     ("batch", "jobs.csv", "-o", "my.yaml", "--jobs", "1"),
 ], ids=["park --csv", "park --trajectory", "a link to it", "path -o", "turn --csv", "batch -o (a row's vehicle)"])
 def test_an_output_onto_the_vehicle_profile_read_is_refused_and_the_profile_kept(ffplan, tmp_path, args):
-    from pathlib import Path
+    from ffplan.profiles import builtin_dir
 
-    profile = (Path(__file__).parents[1] / "vehicles" / "car.yaml").read_text(encoding="utf-8")
+    profile = (builtin_dir() / "car.yaml").read_text(encoding="utf-8")  # the installed one: CI runs tests outside the tree
     (tmp_path / "my.yaml").write_text(profile.replace("name: car", "name: my"), encoding="utf-8")
     (tmp_path / "link.csv").symlink_to(tmp_path / "my.yaml")
     (tmp_path / "jobs.csv").write_text("command,vehicle\nxmin,my.yaml\n", encoding="utf-8")

@@ -448,3 +448,18 @@ def test_the_library_x_min_of_fitted_is_the_command_lines(ffplan):
         (cli,) = json.loads(run.out)
         assert lib.x_min("car", curve="fitted", offset=offset).as_dict() == cli
         assert cli["x_min"] > lib.x_min("car", curve="quintic", offset=offset).x_min + 0.1
+
+
+def test_batch_file_and_output_follow_the_one_file_name_rule(ffplan, tmp_path):
+    """batch FILE and -o take the same rule as every file option (ffplan.validation.file_name_problem)."""
+    jobs = tmp_path / "jobs.csv"
+    jobs.write_text("command,vehicle\nxmin,car\n")
+    for args, start in ((("batch", "jobs.csv/"), "argument FILE: 'jobs.csv/' ends with '/'"),
+                        (("batch", ""), "argument FILE: an empty path; give a file name, or '-' for standard input"),
+                        (("batch", "jobs.csv", "-o", "out.csv/"), "option --output: 'out.csv/' ends with '/'"),
+                        (("batch", "jobs.csv", "-o", ""), "option --output: an empty path; give a file name, or '-'")):
+        run = ffplan(*args)  # the fixture runs in tmp_path
+        assert run.code == 2, args
+        assert run.err.startswith(f"ffplan: error: {start}"), run.err
+        assert len(run.err.strip().splitlines()) == 1
+    assert not (tmp_path / "out.csv").exists()

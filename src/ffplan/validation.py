@@ -280,6 +280,17 @@ def _path_max() -> int:
         return 4096
 
 
+def file_name_problem(value: str) -> str | None:
+    """Why the text ``value`` cannot name a file to read or write, or None: an empty path (which
+    ``Path('')`` turns into ``.``), or one that ends with '/' (``Path('afile/')`` is ``Path('afile')``:
+    the file before the '/' would be taken). ``-`` (the standard stream) is a name."""
+    if value == "":
+        return "an empty path; give a file name"
+    if value.endswith(("/", os.sep)) and value != "-":
+        return f"{show_path(value)} ends with '/', which names a directory; give a file name"
+    return None
+
+
 def check_path(path: object, option: str) -> Path:
     """``path`` as a Path, when the system can open a file of that name.
 

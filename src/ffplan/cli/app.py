@@ -138,6 +138,8 @@ def _empty_path(command, args: list[str]) -> str | None:
         command = command.commands[args[i]]
         path.append(args[i])
         i += 1
+    from ffplan.validation import file_name_problem
+
     files = [p for p in getattr(command, "params", ()) if getattr(p.type, "name", None) == "path"]
     where = f" (see '{' '.join(path)} --help')"
     for j in range(i, len(args)):
@@ -152,26 +154,15 @@ def _empty_path(command, args: list[str]) -> str | None:
                 else:
                     continue
                 shown = " / ".join(f"'{o}'" for o in param.opts)
-                problem = _path_problem(value)
+                problem = file_name_problem(value)
                 if problem:
                     return f"Invalid value for {shown}: {problem}{where}"
     arguments = [p for p in getattr(command, "params", ()) if p.param_type_name == "argument"]
     positional = [a for a in args[i:] if not a.startswith("-")]
     for param, value in zip(arguments, positional):
-        problem = _path_problem(value) if param in files else None
+        problem = file_name_problem(value) if param in files else None
         if problem:
             return f"argument {param.human_readable_name}: {problem}{where}"
-    return None
-
-
-def _path_problem(value: str) -> str | None:
-    """Why ``value`` cannot name a file (empty, or ending with '/'), or None."""
-    if value == "":
-        return "an empty path; give a file name"
-    if value.endswith(("/", os.sep)) and value != "-":
-        from ffplan.validation import show_path
-
-        return f"{show_path(value)} ends with '/', which names a directory; give a file name"
     return None
 
 

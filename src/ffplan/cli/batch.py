@@ -52,8 +52,9 @@ def _format_of(path: str | None, given: Optional[Format]) -> str:
 
 def _open_source(file: str):
     """(text stream, raw binary stream or None, size in bytes or None, name)."""
-    if file == "":
-        raise InputError("argument FILE: an empty path; give a file name, or '-' for standard input")
+    problem = validation.file_name_problem(file)
+    if problem:
+        raise InputError(f"argument FILE: {problem}" + (", or '-' for standard input" if file == "" else ""))
     if file == "-":
         return io.TextIOWrapper(sys.stdin.buffer, encoding="utf-8-sig", newline=""), None, None, "<stdin>"
     path = Path(file)
@@ -82,11 +83,9 @@ def _output_file(output: str):
     """The atomic writer of ``-o FILE``, or one line saying why FILE cannot be written (exit 2)."""
     from ffplan.output import atomic_writer
 
-    if output == "":
-        raise InputError("option --output: an empty path; give a file name, or '-' for standard output")
-    if output.endswith(("/", os.sep)):  # Path() drops the '/': the file before it would be replaced
-        raise InputError(f"option --output: {validation.show_path(output)} ends with '/', which names a directory; "
-                         "give a file name")
+    problem = validation.file_name_problem(output)
+    if problem:
+        raise InputError(f"option --output: {problem}" + (", or '-' for standard output" if output == "" else ""))
     target = Path(output)
     if target.is_dir():
         raise InputError(f"option --output: '{output}' is a directory")

@@ -44,6 +44,7 @@ from ffplan.cli.options import (
     finite_length,
     load_vehicle,
     non_negative_length,
+    non_negative_speed,
     output_file,
     picture_file,
     positive_length,
@@ -54,16 +55,6 @@ from ffplan.errors import EXIT_INFEASIBLE, FieldError, OptionError
 
 #: Spacing of the path samples written by --csv, m.
 PATH_STEP = defaults.PATH_STEP
-
-
-def non_negative_speed(value: Optional[float]) -> Optional[float]:
-    """Callback: a finite speed in m/s, ≥ 0 and at most 1000 m/s."""
-    from ffplan.validation import SPEED0
-
-    try:
-        return None if value is None else SPEED0.check(value, "value")
-    except FieldError as exc:
-        raise typer.BadParameter(exc.message) from None
 
 
 #: The steering limit of the manoeuvres in motion (lane change, overtaking), default 15° (§4.4).

@@ -94,18 +94,23 @@ MaxSteerGradientOpt = Annotated[
 ]
 
 
-def _callback(range_):
-    """A typer callback checking a number option against a :class:`ffplan.validation.Range` (None: not given)."""
+def checked_by(check):
+    """A typer callback: ``check(value)`` of a given value (None: not given), its FieldError as the option's."""
 
-    def callback(value: Optional[float]) -> Optional[float]:
+    def callback(value):
         if value is None:
             return None
         try:
-            return range_.check(value, "value")
+            return check(value)
         except FieldError as exc:
             raise typer.BadParameter(exc.message) from None
 
     return callback
+
+
+def _callback(range_):
+    """A typer callback checking a number option against a :class:`ffplan.validation.Range` (None: not given)."""
+    return checked_by(lambda value: range_.check(value, "value"))
 
 
 #: Callback: a positive, finite length in metres, 0.1 mm to 10 km (or None when not given).
@@ -118,6 +123,8 @@ finite_length = _callback(validation.COORDINATE)
 signed_length = _callback(validation.SIGNED_LENGTH)
 #: Callback: a steering limit in degrees, strictly between 0 and 90 (0.01 to 89.99).
 steer_limit = _callback(validation.STEER_LIMIT_DEG)
+#: Callback: a finite speed in m/s, ≥ 0 and at most 1000 m/s.
+non_negative_speed = _callback(validation.SPEED0)
 
 
 class _Claims:
@@ -265,13 +272,11 @@ def load_vehicle(
     return vehicle.with_overrides(offset=offset, max_steer_deg=max_steer_deg)
 
 
-def configuration(value: Optional[str]):
-    """Callback of a configuration option (``X,Y,HEADING_DEG[,STEER_DEG]``): the parsed configuration, or None."""
-    if value is None:
-        return None
+def _parse_configuration(value: str):
     from ffplan.manoeuvres.connect import Configuration
 
-    try:
-        return Configuration.parse(value, "value")
-    except FieldError as exc:
-        raise typer.BadParameter(exc.message) from None
+    return Configuration.parse(value, "value")
+
+
+#: Callback of a configuration option (``X,Y,HEADING_DEG[,STEER_DEG]``): the parsed configuration, or None.
+configuration = checked_by(_parse_configuration)

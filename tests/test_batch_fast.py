@@ -21,6 +21,7 @@ from hypothesis import strategies as st
 
 import ffplan.batch.core as core
 import ffplan.batch.io as batch_io
+from ffplan.batch.registry import unique_stable
 from ffplan.batch.runner import run_batch
 from ffplan.errors import InputError
 
@@ -165,6 +166,16 @@ def test_unique_rows_orders_cases_as_numpy_unique_does():
         _, want_first, want_inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
         first, inverse = core._unique_rows(keys)
         assert np.array_equal(first, want_first) and np.array_equal(inverse, want_inverse.reshape(-1))
+
+
+@given(values=st.lists(st.integers(-2**63, 2**63 - 1) | st.integers(-3, 3), max_size=60))
+def test_unique_stable_answers_as_numpy_unique_does(values):
+    array = np.array(values, dtype=np.int64)
+    want = np.unique(array, return_index=True, return_inverse=True)
+    got = unique_stable(array)
+    assert len(got) == 3
+    for a, b in zip(got, want):
+        assert np.array_equal(a, b.reshape(-1))
 
 
 def test_repeated_float_results_are_written_as_repr_once_per_value():

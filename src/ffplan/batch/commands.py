@@ -30,6 +30,7 @@ from ffplan.batch.registry import (
     register,
     results_of,
     row_by_row,
+    unique_stable,
     vehicle_fields,
 )
 
@@ -81,8 +82,9 @@ def _math_tan(angle: np.ndarray) -> np.ndarray:
     figure would no longer be the single command's to the last bit; the limits of a chunk are few
     (one per vehicle profile, as a rule), so this costs one ``math.tan`` per distinct limit.
     """
-    distinct, inverse = np.unique(angle, return_inverse=True)
-    return np.array([math.tan(a) for a in distinct.tolist()], dtype=float)[inverse.reshape(angle.shape)]
+    angle = np.asarray(angle, dtype=float)
+    bits, _, inverse = unique_stable(angle.view(np.int64))  # by bit pattern: -0.0 and 0.0 each keep their own tan
+    return np.array([math.tan(a) for a in bits.view(np.float64).tolist()], dtype=float)[inverse.reshape(angle.shape)]
 
 
 def _xmin(cases: Cases) -> CommandOutput:
@@ -96,7 +98,7 @@ def _xmin(cases: Cases) -> CommandOutput:
     codes = cases["curve"]
     x_min, k1, k2 = (np.empty(cases.size) for _ in range(3))
     curves = _curves()
-    for code in np.unique(codes):
+    for code in unique_stable(codes)[0]:
         rows = codes == code
         x_min[rows], k1[rows], k2[rows] = x_min_array(curves[int(code)], L[rows], offset[rows], max_steer[rows])
     by_code = {k: curves[k] for k in set(codes.tolist())}  # one registry look-up per curve, not per row

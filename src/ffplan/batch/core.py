@@ -49,6 +49,7 @@ from ffplan.batch.registry import (
     parse_cell,
     plain_numbers,
     shown,
+    unique_stable,
     unknown_column_message,
 )
 from ffplan.errors import FieldError, InputError, ProfileError
@@ -331,10 +332,10 @@ def _first_appearance(objects: np.ndarray) -> np.ndarray:
     given = np.flatnonzero(_given(objects))
     if given.size:
         ids = np.fromiter(map(id, objects[given].tolist()), dtype=np.int64, count=given.size)
-        _, first, inverse = np.unique(ids, return_index=True, return_inverse=True)
+        _, first, inverse = unique_stable(ids)
         rank = np.empty(first.size, dtype=np.int64)
         rank[np.argsort(first, kind="stable")] = np.arange(first.size)
-        codes[given] = rank[inverse.reshape(-1)]
+        codes[given] = rank[inverse]
     return codes
 
 
@@ -456,7 +457,7 @@ def run_jobs(
         error[i] = f"{_row_label(i, first_row, lines)}: {_unknown_command(commands[i])}"
     groups: dict[str, np.ndarray] = {}
     by_code = list(normal)
-    present, first = np.unique(codes[codes >= 0], return_index=True)
+    present, first, _ = unique_stable(codes[codes >= 0])
     for k in np.argsort(first, kind="stable").tolist():
         code = int(present[k])
         groups[by_code[code]] = np.flatnonzero(codes == code)

@@ -69,7 +69,7 @@ from ffplan.batch.core import (
     output_columns,
     result_types,
 )
-from ffplan.batch.registry import COMMANDS, is_empty
+from ffplan.batch.registry import COMMANDS, is_empty, unique_stable
 from ffplan.errors import InputError
 from ffplan.jsonable import to_jsonable
 
@@ -586,13 +586,13 @@ def _float_cells(values: np.ndarray) -> list[str]:
     """
     values = np.asarray(values, dtype=float)
     n = values.size
-    if FAST and n > 8 and 2 * np.unique(values[:64].view(np.int64)).size <= min(n, 64):  # repeats in a sample
-        bits, inverse = np.unique(values.view(np.int64), return_inverse=True)
+    if FAST and n > 8 and 2 * unique_stable(values[:64].view(np.int64))[0].size <= min(n, 64):  # repeats in a sample
+        bits, _, inverse = unique_stable(values.view(np.int64))
         if 2 * bits.size <= n:
-            distinct = list(map(float.__repr__, bits.view(np.float64).tolist()))
+            texts = list(map(float.__repr__, bits.view(np.float64).tolist()))
             for k in np.flatnonzero(np.isnan(bits.view(np.float64))).tolist():
-                distinct[k] = ""
-            return list(map(distinct.__getitem__, inverse.reshape(-1).tolist()))
+                texts[k] = ""
+            return list(map(texts.__getitem__, inverse.tolist()))
     cells = list(map(float.__repr__, values.tolist()))
     missing = np.isnan(values)
     if missing.any():

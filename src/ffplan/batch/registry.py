@@ -454,6 +454,23 @@ _CLI_ONLY = {
 # --------------------------------------------------------------------------- helpers for answer functions
 
 
+def unique_stable(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The distinct values of a 1-D integer array, sorted, each one's first index, and each element's code.
+
+    ``np.unique(values, return_index=True, return_inverse=True)`` by a stable argsort, with the same
+    three answers. ``np.unique`` imports ``numpy.ma`` on its first call (to ask whether the array is
+    masked), which costs a batch of any size about 10 ms of start-up.
+    """
+    values = np.asarray(values).reshape(-1)
+    order = np.argsort(values, kind="stable")
+    ranked = values[order]
+    new = np.ones(values.size, dtype=bool)
+    new[1:] = ranked[1:] != ranked[:-1]
+    inverse = np.empty(values.size, dtype=np.intp)
+    inverse[order] = np.cumsum(new) - 1
+    return ranked[new], order[new], inverse
+
+
 def vehicle_fields(vehicles: np.ndarray, *fields: str) -> tuple[np.ndarray, ...]:
     """Float arrays of ``fields`` (attributes of :class:`~ffplan.vehicle.Vehicle`) for an object array of vehicles.
 
@@ -461,8 +478,7 @@ def vehicle_fields(vehicles: np.ndarray, *fields: str) -> tuple[np.ndarray, ...]
     """
     items = list(vehicles)
     ids = np.fromiter(map(id, items), dtype=np.int64, count=len(items))
-    _, first, codes = np.unique(ids, return_index=True, return_inverse=True)
-    codes = codes.reshape(-1)
+    _, first, codes = unique_stable(ids)
     distinct = [items[k] for k in first.tolist()]
     table = np.array([[float(getattr(v, f)) for f in fields] for v in distinct], dtype=float)
     table = table.reshape(len(distinct), len(fields))

@@ -12,8 +12,8 @@ a curve that must not slow the vehicle down for the steering rate needs.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
+from ffplan.records import record
 from ffplan.vehicle import Vehicle
 
 __all__ = ["CurveRow", "compare_curves", "TRAJECTORY_SPEED", "TRAJECTORY_ACCEL", "TRAJECTORY_STEER_RATE_DEG_S"]
@@ -22,7 +22,7 @@ __all__ = ["CurveRow", "compare_curves", "TRAJECTORY_SPEED", "TRAJECTORY_ACCEL",
 TRAJECTORY_SPEED, TRAJECTORY_ACCEL, TRAJECTORY_STEER_RATE_DEG_S = 1.0, 0.5, 30.0
 
 
-@dataclass(frozen=True)
+@record
 class CurveRow:
     """One curve's park, in metres, degrees and seconds (see the module docstring)."""
 

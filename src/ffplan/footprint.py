@@ -19,12 +19,12 @@ overlap, so that it is continuous through contact and zero at a graze.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ffplan.minimise import minimize_along  # noqa: F401  (re-exported: the manoeuvres search along legs)
+from ffplan.records import record
 from ffplan.vehicle import Vehicle
 
 __all__ = [
@@ -82,7 +82,7 @@ def body_corners(vehicle: Vehicle, x: ArrayLike, y: ArrayLike, heading: ArrayLik
     return place(body_points(vehicle), x, y, heading)
 
 
-@dataclass(frozen=True, slots=True)
+@record(slots=True)
 class Rect:
     """An axis-aligned rectangular obstacle (a parked car, a kerb), m."""
 

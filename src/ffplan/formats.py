@@ -50,10 +50,10 @@ from __future__ import annotations
 import json
 import math
 import re
-from dataclasses import dataclass
 from pathlib import Path
 
 from ffplan.errors import ProfileError
+from ffplan.records import record
 from ffplan.validation import quote
 
 __all__ = [
@@ -85,7 +85,7 @@ _LENGTH_TOLERANCE = 1e-3  # m
 _UNSAFE = re.compile(r"[^A-Za-z0-9_.-]+")
 
 
-@dataclass(frozen=True)
+@record
 class Imported:
     """A foreign vehicle file mapped onto an ffplan profile.
 

@@ -31,12 +31,13 @@ import functools
 import os
 import re
 from collections.abc import Iterable, Iterator
-from dataclasses import dataclass, replace
+from dataclasses import replace
 from pathlib import Path
 
 import yaml
 
 from ffplan.errors import FieldError, InputError, ProfileError
+from ffplan.records import record
 from ffplan.validation import check_path, escape, quote, show_path
 from ffplan.vehicle import Vehicle, check_length
 
@@ -63,7 +64,7 @@ _LENGTH_TOLERANCE = 1e-3  # m, between `length` and TF + L + TB
 _SUFFIXES = (".yaml", ".yml")
 
 
-@dataclass(frozen=True)
+@record
 class ProfileDir:
     """A directory searched for profiles, and how it was named (for messages)."""
 

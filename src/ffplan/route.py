@@ -26,11 +26,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
 from typing import Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from ffplan.records import record
 
 __all__ = ["Shape", "Straight", "Pose", "Leg", "LegSamples", "Route", "RouteSamples", "wrap_angle"]
 
@@ -62,7 +63,7 @@ class Shape(Protocol):
     def d3y(self, x: ArrayLike) -> FloatArray: ...
 
 
-@dataclass(frozen=True, slots=True)
+@record(slots=True)
 class Straight:
     """A straight line y = 0 over 0 ≤ x ≤ length."""
 
@@ -91,7 +92,7 @@ def wrap_angle(angle: ArrayLike) -> FloatArray:
     return np.where(wrapped == -np.pi, np.pi, wrapped)
 
 
-@dataclass(frozen=True, slots=True)
+@record(slots=True)
 class Pose:
     """A configuration: rear-axle midpoint (x, y) in metres, ``heading`` of the front in radians."""
 
@@ -104,7 +105,7 @@ class Pose:
         return math.degrees(float(wrap_angle(self.heading)))
 
 
-@dataclass(frozen=True)
+@record
 class LegSamples:
     """One leg sampled along its frame's x (arrays of shape (n,)); see the module docstring."""
 
@@ -120,7 +121,7 @@ class LegSamples:
     direction: int  # +1 forwards, −1 in reverse
 
 
-@dataclass(frozen=True, slots=True)
+@record(slots=True)
 class Leg:
     """A shape placed in the scene and driven forwards or in reverse.
 
@@ -218,7 +219,7 @@ class Leg:
         return LegSamples(xf, x, y, s, travel, heading, kappa, steer, dsteer_ds, direction)
 
 
-@dataclass(frozen=True)
+@record
 class RouteSamples:
     """A route sampled leg after leg (arrays of shape (n,)); ``s`` is the distance travelled from the start.
 
@@ -237,7 +238,7 @@ class RouteSamples:
     direction: NDArray[np.int_]
 
 
-@dataclass(frozen=True)
+@record
 class Route:
     """A sequence of legs, each starting where the previous one ended."""
 

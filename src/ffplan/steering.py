@@ -16,12 +16,12 @@ and offset only through t = Y·tan φmax / L, and X_min = Y·k2(t).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ffplan.curves import Curve, ParallelTransfer, get_curve
+from ffplan.records import record
 from ffplan.vehicle import Vehicle
 
 __all__ = [
@@ -65,7 +65,7 @@ def steer_angle(transfer: ParallelTransfer, x: ArrayLike, wheelbase: float) -> F
     return np.arctan(wheelbase * curvature(transfer, x))
 
 
-@dataclass(frozen=True, slots=True)
+@record(slots=True)
 class PeakSteer:
     """Where along a transfer the steering is largest, and how large.
 
@@ -130,7 +130,7 @@ def x_min_array(
     return offset * k2, k1, k2
 
 
-@dataclass(frozen=True, slots=True)
+@record(slots=True)
 class XMin:
     """The minimum transfer length of one curve for one vehicle and offset (§4.2).
 
@@ -227,7 +227,7 @@ def x_min_for(vehicle: Vehicle, curve: Curve | str, offset: float | None = None)
     )
 
 
-@dataclass(frozen=True, slots=True)
+@record(slots=True)
 class PathSamples:
     """A path sampled along x (all arrays of shape (n,)).
 

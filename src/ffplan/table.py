@@ -8,12 +8,12 @@ For the three built-in vehicles and the three curves: R_min, Y, X_min,
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 from ffplan.curves import curve_names
 from ffplan.manoeuvres.parking import CurveLimits, curve_limits
 from ffplan.paper import TABLE_ONE
 from ffplan.profiles import resolve_vehicle
+from ffplan.records import record
 
 __all__ = ["TableRow", "table_one", "COLUMNS", "ROUNDING"]
 
@@ -30,7 +30,7 @@ COLUMNS = {
 ROUNDING = 0.005 + 1e-9
 
 
-@dataclass(frozen=True)
+@record
 class TableRow:
     """One vehicle and curve: the computed values, the printed ones, and where they differ."""
 

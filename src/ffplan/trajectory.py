@@ -68,6 +68,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ffplan.errors import FieldError
+from ffplan.records import record
 from ffplan.route import Leg, LegSamples, Route, wrap_angle
 from ffplan.vehicle import Vehicle
 
@@ -112,7 +113,7 @@ _REFINE_PASSES = 12
 _MIN_SAMPLES = 33
 
 
-@dataclass(frozen=True, slots=True)
+@record(slots=True)
 class SteerJump:
     """An instantaneous steering change while moving (not drivable), at the start or end of a route.
 
@@ -135,7 +136,7 @@ class SteerJump:
         return abs(math.degrees(self.steer_to - self.steer_from))
 
 
-@dataclass(frozen=True)
+@record
 class Trajectory:
     """A route with time: samples of the state and the inputs (arrays of shape (n,)).
 
@@ -361,7 +362,7 @@ def _limit(value: float | None, name: str, unit: str) -> float | None:
 # --------------------------------------------------------------------------- sampling
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(eq=False, repr=False)  # private: only __init__ generated (each generated method costs start-up)
 class _Window:
     """The part x_start ≤ x ≤ x_end of a shape; derivatives at an end that is a steering step are taken
     just inside it (1e-12 of the span), so each piece has its own steering there."""
@@ -433,7 +434,7 @@ def _sample_leg(leg: Leg, wheelbase: float, step: float, max_steer_step: float) 
 # --------------------------------------------------------------------------- speed profile
 
 
-@dataclass
+@dataclass(eq=False, repr=False)  # private: only __init__ generated
 class _Segment:
     """Samples of legs driven without stopping, concatenated (joins repeated)."""
 
@@ -525,7 +526,7 @@ def _times(s: FloatArray, v: FloatArray) -> FloatArray:
     return np.concatenate([[0.0], np.cumsum(dt)])
 
 
-@dataclass
+@dataclass(eq=False, repr=False)  # private: only __init__ generated
 class _Drive:
     """The speed profile of one segment.
 

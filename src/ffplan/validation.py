@@ -28,11 +28,11 @@ from __future__ import annotations
 import math
 import os
 import re
-from dataclasses import dataclass
 from numbers import Integral, Real
 from pathlib import Path
 
 from ffplan.errors import FieldError, OptionError
+from ffplan.records import record
 
 __all__ = [
     "MAX_DIGITS",
@@ -153,7 +153,7 @@ def number(value: object, name: str, what: str = "a number") -> float:
     raise FieldError(name, f"must be {what}, got {quote(value)}")
 
 
-@dataclass(frozen=True)
+@record
 class Range:
     """A closed range of a quantity, in the unit it is given in.
 

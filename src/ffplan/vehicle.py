@@ -11,10 +11,11 @@ from __future__ import annotations
 
 import math
 import os
-from dataclasses import dataclass, field, replace
+from dataclasses import field, replace
 
 from ffplan import validation
 from ffplan.errors import FieldError
+from ffplan.records import record
 
 __all__ = ["Vehicle", "check_length", "check_distance", "check_speed", "check_steer_deg", "LENGTH_RANGE", "SPEED_RANGE"]
 
@@ -57,7 +58,7 @@ def check_steer_deg(value: object, name: str) -> float:
     return validation.STEER_LIMIT_DEG.check(value, name)
 
 
-@dataclass(frozen=True, slots=True)
+@record(slots=True)
 class Vehicle:
     """A car-like vehicle (paper Table I, Fig. 6).
 

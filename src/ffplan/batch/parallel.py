@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from ffplan.batch.core import VehicleResolver, run_jobs
 from ffplan.batch.io import Chunk, decode, format_chunk
 from ffplan.profiles import ENV_VAR
+from ffplan.records import record
 
 __all__ = ["CHUNK_ROWS", "Settings", "Done", "answer_chunk", "answer_chunks", "default_jobs"]
 
@@ -54,7 +55,7 @@ def default_jobs() -> int:
         return os.cpu_count() or 1
 
 
-@dataclass(frozen=True)
+@record
 class Settings:
     """What every chunk of a run is answered with (sent once to each worker)."""
 

@@ -53,6 +53,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from ffplan.errors import FfplanError
+from ffplan.records import record
 
 __all__ = [
     "KINDS",
@@ -108,7 +109,7 @@ class CellError(ValueError):
     """A cell that cannot be used; the message says what would be valid (without row or column)."""
 
 
-@dataclass(frozen=True)
+@record
 class Option:
     """An input column of a command.
 
@@ -145,7 +146,7 @@ class Option:
             raise ValueError(f"option {self.name}: unknown kind {self.kind!r}; use one of {', '.join(KINDS)}")
 
 
-@dataclass(frozen=True)
+@record
 class Result:
     """An output column: a scalar field of the command's ``--json`` object.
 
@@ -222,7 +223,7 @@ class CommandOutput:
     errors: list[str | None] | None = None
 
 
-@dataclass(frozen=True)
+@record
 class Command:
     """One batch command: its input columns, result columns and answer function (see the module docstring)."""
 

@@ -27,11 +27,12 @@ from __future__ import annotations
 
 import math
 from abc import ABC, abstractmethod
-from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from ffplan.records import record
 
 __all__ = ["Curve", "ParallelTransfer", "FloatArray"]
 
@@ -236,7 +237,7 @@ class Curve(ABC):
         return f"<curve {self.name}{eq}>"
 
 
-@dataclass(frozen=True, slots=True)
+@record(slots=True)
 class ParallelTransfer:
     """A parallel transfer from (0, 0) to (X, Y), zero heading at both ends (eq. 13/15).
 

@@ -28,7 +28,6 @@ matrix for x_i = 0, x_f = 1 and is well conditioned at any scale.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 from numpy.polynomial import polynomial as P
@@ -37,6 +36,7 @@ from numpy.typing import ArrayLike, NDArray
 from ffplan import defaults
 from ffplan.errors import FieldError
 from ffplan.footprint import minimize_along
+from ffplan.records import record
 from ffplan.results import PlotMixin, verdict
 from ffplan.route import Leg, Pose, Route, wrap_angle
 from ffplan.trajectory import DEFAULT_STEP, Trajectory, empty_summary, plan_trajectory, unavailable_summary
@@ -62,7 +62,7 @@ _LONGEST_EXCURSION = 100.0
 _RIGHT_ANGLE_TOL = 1e-9
 
 
-@dataclass(frozen=True, slots=True)
+@record(slots=True)
 class Configuration:
     """A configuration (x, y, θ[, φ]): metres, and radians inside.
 
@@ -129,7 +129,7 @@ class Configuration:
         return {"x": self.x, "y": self.y, "heading_deg": self.heading_deg, "steer_deg": self.steer_deg}
 
 
-@dataclass(frozen=True)
+@record
 class PolynomialPath:
     """y = Σ c_j (x/D)^j over 0 ≤ x ≤ D: a shape for :class:`~ffplan.route.Leg` (eq. 9, 11).
 
@@ -224,7 +224,7 @@ def cubic_through(length: float, y0: float, y1: float, slope0: float, slope1: fl
     return PolynomialPath(coefficients, d)
 
 
-@dataclass(frozen=True)
+@record
 class ConnectLeg:
     """One fitted leg: its place in the scene and the steering it needs.
 
@@ -268,7 +268,7 @@ class ConnectLeg:
         }
 
 
-@dataclass(frozen=True)
+@record
 class ConnectPlan(PlotMixin):
     """A path between two configurations (§3.1-3.2), or why there is none.
 

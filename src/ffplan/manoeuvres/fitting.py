@@ -44,7 +44,6 @@ cubic's and cosine's at X_min: the price of steering only in motion, which
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
@@ -52,6 +51,7 @@ import numpy as np
 from ffplan import defaults
 
 from ffplan.curves.fitted import TERMS, Fitted
+from ffplan.records import record
 
 __all__ = ["FitResult", "fit_park", "steer_bounds_length", "peak_steer_gradient"]
 
@@ -67,7 +67,7 @@ _POSES = np.linspace(0.0, 1.0, 601)
 _KERB_PENALTY = 100.0
 
 
-@dataclass(frozen=True)
+@record
 class FitResult:
     """The fitted member and its length for one park.
 

@@ -47,6 +47,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ffplan.curves import CURVE_CODES, Curve, get_curve
 from ffplan.minimise import golden_minimise
+from ffplan.records import record
 
 __all__ = ["TransferGeometry", "Limits", "golden_minimise", "CURVE_CODES", "curve_codes", "distinct", "run_starts"]
 
@@ -132,7 +133,7 @@ _CAR1_EDGES = np.array([0, 0, 3, 3])
 _CAR2_EDGES = np.array([3, 3, 2, 2])
 
 
-@dataclass(frozen=True)
+@dataclass(eq=False, repr=False)  # private: only __init__ generated (each generated method costs start-up)
 class _Frame:
     """Per-row constants of :meth:`TransferGeometry._profiles`, shaped (4, R, 1, ...) or (1, R, 1, ...).
 
@@ -178,7 +179,7 @@ def _edge_reach(px, py, nx, ny, ex, ey, lo, hi, yq, c, side):
     return np.where(ok, x, -side * _INF)
 
 
-@dataclass(frozen=True)
+@record
 class Limits:
     """Limits of a transfer among parked cars, arrays of shape (R,), metres (see module docstring).
 

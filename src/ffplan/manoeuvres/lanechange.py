@@ -26,7 +26,6 @@ fitted to the lane change's own limits (:func:`fit_in_motion`).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -34,6 +33,7 @@ from ffplan import defaults
 from ffplan.curves import Curve, ParallelTransfer, get_curve
 from ffplan.errors import FieldError
 from ffplan.footprint import minimize_along
+from ffplan.records import record
 from ffplan.results import PlotMixin, verdict
 from ffplan.route import Leg, Route
 from ffplan.steering import curvature, peak_steer, x_min_array
@@ -124,7 +124,7 @@ def _root_in_log(func, guess: float, rtol: float = 1e-10) -> float:
     return math.exp(hi)
 
 
-@dataclass(frozen=True, slots=True)
+@record(slots=True)
 class TransferLength:
     """The length X of a transfer driven at speed, and the constraint that fixes it.
 
@@ -266,7 +266,7 @@ def check_drivable_in_motion(fit: Curve, manoeuvre: str, speed: float) -> Curve:
     return fit
 
 
-@dataclass(frozen=True)
+@record
 class LaneChangePlan(PlotMixin):
     """A lane change at speed (§4.4): the transfer, its figures and its trajectory.
 

@@ -10,10 +10,10 @@ so that a one-move answer does not pay for building it.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 from ffplan import defaults
+from ffplan.records import record
 
 if TYPE_CHECKING:
     from ffplan.footprint import Rect
@@ -196,7 +196,7 @@ def moves_keys(plan, names: tuple[str, ...], gap_needed: float | None) -> dict[s
 def _multi_park_class():
     from ffplan.manoeuvres.parking import ParkPlan
 
-    @dataclass(frozen=True, kw_only=True, repr=False)
+    @record(kw_only=True, repr=False)
     class MultiMoveParkPlan(ParkPlan):
         """A park answer in several moves: every key of the one-move answer, and the moves and legs."""
 
@@ -283,7 +283,7 @@ def plan_moveoff_moves(vehicle: Vehicle, *, space_ahead: float | None = None, sp
 def _multi_moveoff_class():
     from ffplan.manoeuvres.parking import MoveOffPlan
 
-    @dataclass(frozen=True, kw_only=True, repr=False)
+    @record(kw_only=True, repr=False)
     class MultiMoveOffPlan(MoveOffPlan):
         """A move-off in several moves: every key of the one-move answer, and the moves and legs."""
 

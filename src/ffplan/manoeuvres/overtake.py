@@ -38,7 +38,6 @@ middle of the straight).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -55,6 +54,7 @@ from ffplan.manoeuvres.lanechange import (
     fit_in_motion,
     transfer_length_in_motion,
 )
+from ffplan.records import record
 from ffplan.results import PlotMixin, verdict
 from ffplan.route import Leg, Route, Straight
 from ffplan.steering import peak_steer
@@ -141,7 +141,7 @@ def _threshold(quads: np.ndarray, length: float, width: float, margin: float, ah
     return result
 
 
-@dataclass(frozen=True)
+@record
 class _Template:
     """A transfer's body poses in the obstacle's frame, the leg starting at x = 0 (and its own y) at time 0."""
 
@@ -205,7 +205,7 @@ class _Template:
 # --------------------------------------------------------------------------- the plan
 
 
-@dataclass(frozen=True)
+@record
 class OvertakePlan(PlotMixin):
     """Passing a stationary or overtaking a moving obstacle (§4.4, Fig. 13).
 

@@ -51,9 +51,11 @@ processes of ``ffplan batch --workers N`` know the package's entries only.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import field
 from importlib import import_module
 from typing import Any
+
+from ffplan.records import record
 
 __all__ = ["Param", "Manoeuvre", "MANOEUVRES", "register", "unregister", "get", "for_plan", "resolve",
            "subscribe"]
@@ -73,7 +75,7 @@ PARAM_KINDS = ("vehicle", "curve", "length", "distance", "coordinate", "angle", 
                "number", "configuration", "flag", "moves")
 
 
-@dataclass(frozen=True)
+@record
 class Param:
     """One parameter of a manoeuvre, declared once: a command line option, a batch column, a keyword.
 
@@ -127,7 +129,7 @@ class Param:
         return "--" + self.name.replace("_", "-")
 
 
-@dataclass(frozen=True)
+@record
 class Manoeuvre:
     """One manoeuvre of ffplan: the one declaration of its facade, command, batch command and figure.
 

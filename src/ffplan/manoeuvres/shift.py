@@ -32,7 +32,6 @@ location 1, found along each leg by a grid refined with golden-section search.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
@@ -40,6 +39,7 @@ from ffplan import defaults
 from ffplan.curves import Curve, ParallelTransfer, get_curve
 from ffplan.errors import FieldError
 from ffplan.footprint import body_corners, minimize_along
+from ffplan.records import record
 from ffplan.results import PlotMixin, verdict
 from ffplan.route import Leg, Route, Straight
 from ffplan.steering import peak_steer, x_min_array
@@ -131,7 +131,7 @@ def _leg(curve: Curve, start: tuple[float, float], end: tuple[float, float], rev
     return Leg(shape, origin=start, angle=math.pi if reverse else 0.0, reverse=reverse, label=label)
 
 
-@dataclass(frozen=True)
+@record
 class ShiftOption:
     """One order of the legs, laid out, with the space it needs.
 
@@ -200,7 +200,7 @@ def _option(strategy: str, curve: Curve, vehicle: Vehicle, offset: float, advanc
     return ShiftOption(strategy, third, route, needed_ahead, needed_behind, feasible)
 
 
-@dataclass(frozen=True)
+@record
 class ShiftPlan(PlotMixin):
     """A lateral shift (Fig. 14): the chosen option, the other, and the trajectory.
 

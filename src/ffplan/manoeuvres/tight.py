@@ -49,6 +49,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ffplan import defaults
 from ffplan.footprint import Rect, rect_box_signed_distance
+from ffplan.records import record
 from ffplan.route import Leg, Route, Straight
 from ffplan.vehicle import Vehicle
 
@@ -93,7 +94,7 @@ _ZOOM_ROUNDS = 7
 _SCREEN = 16
 
 
-@dataclass(frozen=True, slots=True)
+@record(slots=True)
 class Arc:
     """A circular arc of radius ``radius`` from the origin along +x, turning left (``sign`` +1) or right (−1).
 
@@ -129,7 +130,7 @@ class Arc:
         return self.sign * 3.0 * self.radius**2 * np.asarray(x, dtype=float) / self._root(x) ** 5
 
 
-@dataclass(frozen=True, slots=True)
+@record(slots=True)
 class Motion:
     """One leg of constant steering: ``gear`` +1 forwards / −1 reverse, ``steer`` −1, 0, +1 (of full lock), m."""
 
@@ -825,7 +826,7 @@ def escape_legs(vehicle: Vehicle, escape: Escape, frame: _Frame, *, reverse_in_t
     return out
 
 
-@dataclass(frozen=True)
+@record
 class MultiMovePlan:
     """A park (or move-off) in several moves: the legs in the scene frame, obstacles, and the numbers."""
 

@@ -13,7 +13,6 @@ Contacts are exact first contacts of the whole body rectangle (see :mod:`ffplan.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 from ffplan import defaults
 from ffplan.footprint import Rect
@@ -29,6 +28,7 @@ from ffplan.manoeuvres.tight import (
     _Scene,
     escape_legs,
 )
+from ffplan.records import record
 from ffplan.route import Route
 from ffplan.vehicle import Vehicle
 
@@ -37,7 +37,7 @@ __all__ = ["TurnPlan", "plan_turn", "smallest_road"]
 _FAR = 1.0e4
 
 
-@dataclass(frozen=True, repr=False)
+@record(repr=False)
 class TurnPlan(PlotMixin):
     """A turn: feasible or why not, the moves and legs (scene frame above), obstacles (the kerbs)."""
 

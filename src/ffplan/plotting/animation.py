@@ -29,7 +29,6 @@ import os
 import shutil
 import tempfile
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -37,6 +36,7 @@ import numpy as np
 
 from ffplan.errors import InputError
 from ffplan.footprint import Rect, body_corners, signed_distance
+from ffplan.records import record
 
 __all__ = [
     "ANIMATION_SUFFIXES",
@@ -61,7 +61,7 @@ _GEAR_COLOUR = {1: "tab:blue", -1: "tab:orange", 0: "0.45"}
 _GEAR_WORD = {1: "forward", -1: "reverse", 0: "standstill"}
 
 
-@dataclass(frozen=True)
+@record
 class FrameTimes:
     """When each frame is shown.
 

@@ -7,7 +7,6 @@ The terms are those of :mod:`ffplan.manoeuvres.parking`; the geometry is in
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -15,6 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 from ffplan.curves import Curve, get_curve
 from ffplan.manoeuvres.geometry import CURVE_CODES, TransferGeometry, curve_codes, distinct
 from ffplan.minimise import golden_minimise
+from ffplan.records import record
 from ffplan.steering import x_min_array
 from ffplan.vehicle import Vehicle
 
@@ -252,7 +252,7 @@ def _shortest_gap_length(geometry, rows, X0: FloatArray, c: FloatArray) -> Float
     return best
 
 
-@dataclass(frozen=True)
+@record
 class CurveLimits:
     """The limits of one curve for one vehicle, parked car, offset and clearance (m, radians).
 

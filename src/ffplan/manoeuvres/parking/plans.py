@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import field, fields, replace
 from functools import cached_property
 from typing import TYPE_CHECKING
 
@@ -17,6 +17,7 @@ from ffplan.jsonable import to_jsonable
 from ffplan.manoeuvres.geometry import CURVE_CODES
 from ffplan.manoeuvres.parking.limits import CurveLimits
 from ffplan.manoeuvres.parking.rows import AUTO, Rows, moveoff_rows, park_rows
+from ffplan.records import record
 from ffplan.results import PlotMixin, verdict
 from ffplan.route import Leg, Route
 from ffplan.steering import x_min_array
@@ -36,7 +37,7 @@ def _row(rows: Rows, i: int = 0) -> dict[str, object]:
     return {k: _json_value(a[i]) for k, a in rows.columns.items()}
 
 
-@dataclass(frozen=True)
+@record
 class Clearances:
     """Shortest distances from the body to each obstacle over the manoeuvre, m (negative: overlap)."""
 
@@ -50,7 +51,7 @@ def column(**kw: object):
     return field(metadata={"column": True}, **kw)
 
 
-@dataclass(frozen=True)
+@record
 class _Plan(PlotMixin):
     """Common to the plans: the vehicles, the curves' limits, the route, the obstacles and the trajectory.
 
@@ -122,7 +123,7 @@ class _Plan(PlotMixin):
         return cls(**common, **{**values, "curve": curve})
 
 
-@dataclass(frozen=True, kw_only=True, repr=False)
+@record(kw_only=True, repr=False)
 class ParkPlan(_Plan):
     """The answer to "can this vehicle park in this gap, and how" (see :mod:`ffplan.manoeuvres.parking` for terms).
 
@@ -166,7 +167,7 @@ class ParkPlan(_Plan):
         return self.start_offset_min, self.start_offset_max
 
 
-@dataclass(frozen=True, kw_only=True, repr=False)
+@record(kw_only=True, repr=False)
 class MoveOffPlan(_Plan):
     """Moving off forwards from behind a parked car (Fig. 12), the time reverse of a park.
 

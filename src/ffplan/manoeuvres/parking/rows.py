@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -21,6 +20,7 @@ from ffplan.manoeuvres.parking.limits import (
 )
 from ffplan.manoeuvres.parking.reasons import _beside_words, _digits, _kerb_words, _m, _steer_reason
 from ffplan.minimise import golden_minimise, lookahead_depth
+from ffplan.records import record
 
 FloatArray = NDArray[np.float64]
 
@@ -147,7 +147,7 @@ def _clearance_rows(geometry: TransferGeometry, boxes: FloatArray, samples: int 
     return v_best, u_best
 
 
-@dataclass(frozen=True)
+@record
 class Rows:
     """Answers for R cases as columns, with every (row, curve) pair's limits behind them.
 

@@ -1,0 +1,110 @@
+"""``@record``: a frozen dataclass whose equality, hash and repr are written once for every class.
+
+ffplan's answers are frozen dataclasses (plans, limits, vehicles, routes).
+``@dataclass(frozen=True)`` writes six methods for each class as source text
+and compiles them (``__init__``, ``__repr__``, ``__eq__``, ``__hash__``,
+``__setattr__``, ``__delattr__``: one ``exec`` apiece on Python 3.11, about
+0.12 ms each on a slow machine). A command imports some 30 of these classes,
+so that was about 20 ms of every start of ``ffplan park``.
+
+``@record`` asks the standard library for the three methods that depend on
+the class (``__init__`` and the two that make it frozen) and gives it the
+other three from this module, shared, reading the fields from
+:func:`dataclasses.fields`. They answer as the generated ones do:
+
+* ``a == b``: only between instances of the very same class, comparing the
+  fields with ``compare=True`` as a tuple (``NotImplemented`` otherwise);
+* ``hash(a)``: the hash of the tuple of fields with ``hash=True``, or with
+  ``compare=True`` where ``hash`` is not given (equal objects, equal hashes);
+* ``repr(a)``: ``Name(field=value, ...)`` over the fields with ``repr=True``,
+  ``...`` for an object that contains itself.
+
+A method the class defines itself is kept, as with ``@dataclass``;
+``repr=False`` leaves the repr to the class (or its base), as it does there.
+The class is a dataclass in every other respect: :func:`dataclasses.fields`,
+:func:`dataclasses.replace`, :func:`dataclasses.asdict`, ``__match_args__``,
+slots, pickling and :class:`dataclasses.FrozenInstanceError` all work as
+before. ``tests/test_records.py`` holds every record class against the
+methods ``@dataclass(frozen=True)`` would have generated.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import reprlib
+from operator import attrgetter
+from typing import Any, Callable, TypeVar, dataclass_transform
+
+__all__ = ["record"]
+
+T = TypeVar("T", bound=type)
+
+
+class _Spec:
+    """The fields a record class compares, hashes and shows, read once per class."""
+
+    __slots__ = ("compared", "hashed", "shown")
+
+    def __init__(self, cls: type) -> None:
+        fields = dataclasses.fields(cls)
+        self.compared = _getter(tuple(f.name for f in fields if f.compare))
+        self.hashed = _getter(tuple(f.name for f in fields if (f.compare if f.hash is None else f.hash)))
+        self.shown = tuple(f.name for f in fields if f.repr)
+
+
+def _getter(names: tuple[str, ...]) -> Callable[[Any], tuple]:
+    """The named attributes of an object as a tuple (also for one name, or none)."""
+    if not names:
+        return lambda obj: ()
+    if len(names) == 1:
+        get = attrgetter(names[0])
+        return lambda obj: (get(obj),)
+    return attrgetter(*names)
+
+
+def _spec(cls: type) -> _Spec:
+    spec = cls.__dict__.get("__record_spec__")
+    if spec is None:
+        spec = _Spec(cls)
+        setattr(cls, "__record_spec__", spec)
+    return spec
+
+
+def _eq(self, other):
+    if other.__class__ is self.__class__:
+        compared = _spec(self.__class__).compared
+        return compared(self) == compared(other)
+    return NotImplemented
+
+
+def _hash(self) -> int:
+    return hash(_spec(self.__class__).hashed(self))
+
+
+@reprlib.recursive_repr()
+def _repr(self) -> str:
+    shown = ", ".join(f"{name}={getattr(self, name)!r}" for name in _spec(self.__class__).shown)
+    return f"{self.__class__.__qualname__}({shown})"
+
+
+@dataclass_transform(frozen_default=True)
+def record(cls: T | None = None, /, *, repr: bool = True, kw_only: bool = False,
+           slots: bool = False) -> Any:
+    """``@dataclass(frozen=True, ...)`` with the shared ``__eq__``, ``__hash__`` and ``__repr__`` above.
+
+    Use it bare (``@record``) or with the :func:`dataclasses.dataclass` options it passes on
+    (``@record(slots=True)``, ``@record(kw_only=True, repr=False)``).
+    """
+
+    def wrap(cls: T) -> T:
+        own = dict(cls.__dict__)
+        made = dataclasses.dataclass(cls, frozen=True, eq=False, repr=False, kw_only=kw_only, slots=slots)
+        if "__eq__" not in own:
+            made.__eq__ = _eq
+        if own.get("__hash__") is None:  # not written by the class (Python sets None beside its own __eq__)
+            made.__hash__ = _hash
+        if repr and "__repr__" not in own:
+            made.__repr__ = _repr
+        return made
+
+    return wrap if cls is None else wrap(cls)

@@ -1,0 +1,153 @@
+"""``@record`` classes answer ==, hash() and repr() as ``@dataclass(frozen=True)`` would have generated them.
+
+Every record class of the package is found by importing every module, and held against a twin built
+by the standard library from the same fields (with their compare, hash and repr flags), on instances
+whose fields hold small values, some shared and some not.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+import pickle
+import pkgutil
+
+import pytest
+
+import ffplan
+from ffplan import records
+from ffplan.records import record
+
+
+def _record_classes() -> list[type]:
+    found = {}
+    for info in pkgutil.walk_packages(ffplan.__path__, "ffplan."):
+        if info.name.endswith("dask_example"):
+            continue
+        module = importlib.import_module(info.name)
+        for value in vars(module).values():
+            if isinstance(value, type) and dataclasses.is_dataclass(value) and value.__module__ == module.__name__:
+                if dataclasses.fields(value) and value.__dataclass_params__.frozen:
+                    found[f"{value.__module__}.{value.__qualname__}"] = value
+    return [found[name] for name in sorted(found)]
+
+
+CLASSES = _record_classes()
+
+
+def test_every_frozen_dataclass_of_the_package_is_a_record():
+    assert len(CLASSES) >= 40
+    made_by_stdlib = [c.__qualname__ for c in CLASSES if c.__eq__ is not records._eq and "__eq__" not in vars(c)]
+    assert made_by_stdlib == []
+
+
+def _twin(cls: type) -> type:
+    """``cls``'s fields, flags and name, made by ``@dataclass(frozen=True)`` alone."""
+    namespace = {"__annotations__": {}, "__qualname__": cls.__qualname__, "__module__": cls.__module__}
+    for f in dataclasses.fields(cls):
+        namespace["__annotations__"][f.name] = object
+        namespace[f.name] = dataclasses.field(default=None, compare=f.compare, hash=f.hash, repr=f.repr)
+    return dataclasses.dataclass(frozen=True)(type(cls.__name__, (), namespace))
+
+
+def _instances(cls: type, twin: type, seed: int):
+    """Pairs (record instance, twin instance) with the same field values, set without ``__init__``."""
+    names = [f.name for f in dataclasses.fields(cls)]
+    pairs = []
+    for k in range(4):
+        values = {name: (seed + k * (i % 2)) % 3 if i % 3 else f"v{k % 2}" for i, name in enumerate(names)}
+        mine, theirs = object.__new__(cls), object.__new__(twin)
+        for name, value in values.items():
+            object.__setattr__(mine, name, value)
+            object.__setattr__(theirs, name, value)
+        pairs.append((mine, theirs))
+    return pairs
+
+
+@pytest.mark.parametrize("cls", CLASSES, ids=lambda c: c.__qualname__)
+def test_a_record_compares_hashes_and_shows_as_the_generated_methods(cls):
+    twin = _twin(cls)
+    pairs = _instances(cls, twin, seed=1) + _instances(cls, twin, seed=2)
+    for a, ta in pairs:
+        if cls.__repr__ is records._repr:
+            assert repr(a) == repr(ta)
+        if cls.__hash__ is records._hash:
+            assert hash(a) == hash(ta)
+        for b, tb in pairs:
+            if cls.__eq__ is records._eq:
+                assert (a == b) == (ta == tb)
+                assert (a != b) == (ta != tb)
+        assert a.__eq__(object()) is NotImplemented or cls.__eq__ is not records._eq
+
+
+@pytest.mark.parametrize("cls", CLASSES, ids=lambda c: c.__qualname__)
+def test_a_record_stays_frozen(cls):
+    obj = object.__new__(cls)
+    name = dataclasses.fields(cls)[0].name
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        setattr(obj, name, 1)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        delattr(obj, name)
+
+
+def test_the_shared_methods_follow_the_field_flags_subclasses_and_self_reference():
+    @record
+    class Base:
+        a: int
+        b: list = dataclasses.field(compare=False, repr=False)  # unhashable, but neither compared nor hashed
+        c: int = dataclasses.field(default=0, hash=False)
+
+    @record(slots=True, kw_only=True)
+    class Child(Base):
+        d: str = "x"
+
+    one, same, other = Base(1, [1]), Base(1, [2], 0), Base(1, [1], 5)
+    assert one == same and hash(one) == hash(same) and repr(one) == "test_the_shared_methods_follow_the_field_flags_" \
+        "subclasses_and_self_reference.<locals>.Base(a=1, c=0)"
+    assert one != other and hash(one) == hash(other)  # c is compared but not hashed
+    kid = Child(a=1, b=[], c=0)
+    assert kid != one and one != kid  # only the very same class compares equal
+    assert repr(kid).endswith("Child(a=1, c=0, d='x')")
+    assert dataclasses.replace(kid, d="y").d == "y"
+    assert [f.name for f in dataclasses.fields(kid)] == ["a", "b", "c", "d"] and "__slots__" in vars(Child)
+
+    @record
+    class Box:
+        inside: list
+
+    box = Box([])
+    box.inside.append(box)
+    assert repr(box).endswith("Box(inside=[...])")
+
+
+def test_records_pickle_and_replace_as_before():
+    from ffplan.manoeuvres.parking import plan_park
+    from ffplan.profiles import resolve_vehicle
+
+    car = resolve_vehicle("car")  # slots
+    assert pickle.loads(pickle.dumps(car)) == car and hash(pickle.loads(pickle.dumps(car))) == hash(car)
+    clearances = plan_park(car, 6.2).clearances
+    again = pickle.loads(pickle.dumps(clearances))
+    assert again == clearances and repr(again) == repr(clearances)
+    assert dataclasses.replace(car, wheelbase=2.5).wheelbase == 2.5 and dataclasses.replace(car, wheelbase=2.5) != car
+
+
+def test_a_record_keeps_the_methods_its_class_writes():
+    @record
+    class Own:
+        a: int
+
+        def __eq__(self, other):
+            return True
+
+        def __repr__(self):
+            return "mine"
+
+    assert Own(1) == Own(2) and repr(Own(1)) == "mine"
+    assert hash(Own(1)) == hash(Own(1))  # a hash from the fields, as @dataclass(frozen=True) adds beside __eq__
+
+    @record(repr=False)
+    class Plain:
+        a: int
+
+    assert repr(Plain(1)).startswith("<") and Plain(1) == Plain(1)

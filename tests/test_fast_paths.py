@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ffplan.curves.paper import QUINTIC
+from ffplan.curves.paper import _BLOCK, QUINTIC
 
 
 def _limits() -> np.ndarray:
@@ -18,6 +18,7 @@ def _limits() -> np.ndarray:
 
 def test_quintic_k1_equals_the_bisection_bit_for_bit():
     t = _limits()
+    assert t.size > 2 * _BLOCK  # solved in blocks, the last one partial
     reference = QUINTIC._k1_by_bisection(t)
     k2, k1 = QUINTIC.k2_at_limit(t)
     assert np.array_equal(k1.view(np.int64), reference.view(np.int64))

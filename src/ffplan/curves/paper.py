@@ -102,6 +102,15 @@ class Quintic(Curve):
         t = np.asarray(t, dtype=float)
         shape = t.shape
         t = t.reshape(-1)
+        if t.size <= _BLOCK:
+            k1 = self._k1(t)
+        else:  # a block's (n, 9) windows stay in the cache: ~20 % less time per row than one pass, the same bits
+            k1 = np.concatenate([self._k1(t[start:start + _BLOCK]) for start in range(0, t.size, _BLOCK)])
+        k1 = k1.reshape(shape)[()]  # a scalar for a scalar t, as the bisection gave
+        return quintic_k2_of_k1(k1), k1
+
+    def _k1(self, t: FloatArray) -> FloatArray:
+        """k1 of :meth:`k2_at_limit` for a 1-D t: Newton where it vouches for the bits, else the replay, else the bisection."""
         k1 = self._k1_by_newton(t)
         bad = np.flatnonzero(np.isnan(k1))
         if bad.size:
@@ -109,8 +118,7 @@ class Quintic(Curve):
             bad = bad[np.isnan(k1[bad])]
         if bad.size:
             k1[bad] = self._k1_by_bisection(t[bad])
-        k1 = k1.reshape(shape)[()]  # a scalar for a scalar t, as the bisection gave
-        return quintic_k2_of_k1(k1), k1
+        return k1
 
     def _k1_by_bisection(self, t: FloatArray) -> FloatArray:
         """The bisection of :meth:`k2_at_limit`, 64 steps from (0, u0): the reference answer, shape of t."""
@@ -210,6 +218,8 @@ class Quintic(Curve):
             return r2 * self.g2(k1) / (1.0 + r2 * d1 * d1) ** 1.5
 
 
+#: Rows of t solved together by :meth:`Quintic.k2_at_limit` (8192 and 16384 were fastest on a 2-core VM).
+_BLOCK = 8192
 #: Offsets, in ulps, of the floats around Newton's root on which the bisection's predicate is checked.
 _WINDOW = np.arange(-4, 5, dtype=np.int64)
 #: The wider window of :meth:`Quintic._k1_by_replay`, in ulps around Newton's root.

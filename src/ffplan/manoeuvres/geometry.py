@@ -270,10 +270,13 @@ class TransferGeometry:
         l = np.concatenate(np.broadcast_arrays(-half, half, half, -half), axis=-1)
         return x - a * cos + l * sin, y - a * sin - l * cos
 
-    def vertices(self, u: FloatArray) -> dict[str, tuple[FloatArray, FloatArray]]:
-        """The corners (x, y) at path parameters u, shape (R, k), by name: p(a, l) = (x − a·cos + l·sin, y − a·sin − l·cos)."""
+    def vertices(self, u: FloatArray, pose: tuple[FloatArray, ...] | None = None) -> dict[str, tuple[FloatArray, FloatArray]]:
+        """The corners (x, y) at path parameters u, shape (R, k), by name: p(a, l) = (x − a·cos + l·sin, y − a·sin − l·cos).
+
+        ``pose``: :meth:`pose` of u, where the caller has it already.
+        """
         col = (slice(None),) + (None,) * (u.ndim - 1)
-        x, y, cos, sin = self.pose(u)
+        x, y, cos, sin = self.pose(u) if pose is None else pose
         F, B, h = (self.L + self.TF)[col], self.TB[col], 0.5 * self.W[col]
         return {
             "front_right": (x - F * cos - h * sin, y - F * sin + h * cos),
@@ -346,10 +349,10 @@ class TransferGeometry:
     def _profiles_by_candidate(self, u: FloatArray, clearance: FloatArray, which: tuple[bool, bool] = (True, True)):
         """:meth:`_profiles` one candidate at a time: fewer operations, for many poses (the same bits)."""
         col = (slice(None),) + (None,) * (u.ndim - 1)
-        x, y, cos, sin = self.pose(u)
+        pose = x, y, cos, sin = self.pose(u)
         F, B, h = (self.L + self.TF)[col], self.TB[col], 0.5 * self.W[col]
         ya, yb, c = self.strip_low[col], self.strip_high[col], clearance[col]
-        corners = self.vertices(u)
+        corners = self.vertices(u, pose)
         (fr_x, fr_y), (fl_x, fl_y) = corners["front_right"], corners["front_left"]
         (rl_x, rl_y), (rr_x, rr_y) = corners["rear_left"], corners["rear_right"]
         car1 = car2 = None

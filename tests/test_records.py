@@ -12,6 +12,7 @@ import importlib
 import pickle
 import pkgutil
 
+import numpy as np
 import pytest
 
 import ffplan
@@ -130,6 +131,23 @@ def test_records_pickle_and_replace_as_before():
     again = pickle.loads(pickle.dumps(clearances))
     assert again == clearances and repr(again) == repr(clearances)
     assert dataclasses.replace(car, wheelbase=2.5).wheelbase == 2.5 and dataclasses.replace(car, wheelbase=2.5) != car
+
+
+def test_a_plan_read_back_from_a_pickle_holds_the_registered_curve_and_compares_equal():
+    from ffplan.curves import CURVES
+    from ffplan.curves.fitted import fitted_member
+    from ffplan.manoeuvres.parking import plan_park
+    from ffplan.profiles import resolve_vehicle
+
+    chosen = plan_park(resolve_vehicle("car"), 6.2).chosen
+    again = pickle.loads(pickle.dumps(chosen))
+    assert again.curve is chosen.curve and again == chosen
+    for curve in CURVES.values():
+        assert pickle.loads(pickle.dumps(curve)) is curve
+    member = fitted_member([0.3, -0.1], sigma=0.5)  # not registered: it pickles by value, and compares by value
+    back = pickle.loads(pickle.dumps(member))
+    assert back == member and back is not member and repr(back) == repr(member)
+    assert np.array_equal(back.g(np.linspace(0.0, 1.0, 9)), member.g(np.linspace(0.0, 1.0, 9)))
 
 
 def test_a_record_keeps_the_methods_its_class_writes():

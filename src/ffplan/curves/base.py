@@ -236,6 +236,18 @@ class Curve(ABC):
         eq = f" (eq. {self.equation})" if self.equation else ""
         return f"<curve {self.name}{eq}>"
 
+    def __reduce_ex__(self, protocol):
+        """A registered curve pickles by name and unpickles as the registered object (curves compare by identity).
+
+        Otherwise a plan sent to another process, or read back from a file, would hold a copy of its curve
+        that compares unequal to the curve it was planned with.
+        """
+        from ffplan.curves import CURVES, get_curve
+
+        if CURVES.get(self.name) is self:
+            return get_curve, (self.name,)
+        return super().__reduce_ex__(protocol)
+
 
 @record(slots=True)
 class ParallelTransfer:

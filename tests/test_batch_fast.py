@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 
 import ffplan.batch.core as core
 import ffplan.batch.io as batch_io
-from ffplan.batch.registry import unique_stable
+from ffplan.batch.registry import unique_rows, unique_stable
 from ffplan.batch.runner import run_batch
 from ffplan.errors import InputError
 
@@ -164,7 +164,7 @@ def test_unique_rows_orders_cases_as_numpy_unique_does():
         keys = rng.integers(-3, 3, size=(500, width)).astype(np.int64)
         keys[::7, 0] = np.array([-0.0]).view(np.int64)[0]  # a sign bit: negative as int64
         _, want_first, want_inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
-        first, inverse = core._unique_rows(keys)
+        first, inverse = unique_rows(keys)
         assert np.array_equal(first, want_first) and np.array_equal(inverse, want_inverse.reshape(-1))
 
 

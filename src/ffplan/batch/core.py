@@ -49,6 +49,7 @@ from ffplan.batch.registry import (
     parse_cell,
     plain_numbers,
     shown,
+    unique_rows,
     unique_stable,
     unknown_column_message,
 )
@@ -344,23 +345,6 @@ def _given(objects: np.ndarray) -> np.ndarray:
     return np.fromiter(map(operator.is_not, objects.tolist(), itertools.repeat(None)), dtype=bool, count=objects.size)
 
 
-def _unique_rows(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``np.unique(keys, axis=0, return_index=True, return_inverse=True)[1:]`` by a stable lexsort.
-
-    The distinct rows come in the same order (lexicographic on the signed int64 columns), each at its
-    first occurrence, without the structured view and comparisons of ``np.unique(axis=0)``.
-    """
-    size = keys.shape[0]
-    order = np.lexsort(keys.T[::-1]) if keys.shape[1] > 1 else np.argsort(keys[:, 0], kind="stable")
-    ranked = keys[order]
-    new = np.ones(size, dtype=bool)
-    if size > 1:
-        new[1:] = (ranked[1:] != ranked[:-1]).any(axis=1)
-    inverse = np.empty(size, dtype=np.intp)
-    inverse[order] = np.cumsum(new) - 1
-    return order[new], inverse
-
-
 def _filled(cells: Sequence[object]) -> np.ndarray:
     """Positions of the cells that are not empty (:func:`~ffplan.batch.registry.is_empty`), shape (k,)."""
     if set(map(type, cells)) == {str}:
@@ -654,7 +638,7 @@ def _answer_command(
     if good.size < m:
         values = {name: array[good] for name, array in values.items()}
     keys = _dedup_key(values, command.options, good.size)
-    first, inverse = _unique_rows(keys)
+    first, inverse = unique_rows(keys)
     distinct = {name: array[first] for name, array in values.items()}
     output = _answer_isolating_failures(command, Cases(first.size, distinct, command.options))
     columns: dict[str, np.ndarray] = {}

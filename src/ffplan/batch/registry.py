@@ -455,21 +455,30 @@ _CLI_ONLY = {
 # --------------------------------------------------------------------------- helpers for answer functions
 
 
-def unique_stable(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The distinct values of a 1-D integer array, sorted, each one's first index, and each element's code.
+def unique_rows(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``np.unique(keys, axis=0, return_index=True, return_inverse=True)[1:]`` by a stable lexsort, shape (R, K) in.
 
-    ``np.unique(values, return_index=True, return_inverse=True)`` by a stable argsort, with the same
-    three answers. ``np.unique`` imports ``numpy.ma`` on its first call (to ask whether the array is
+    The distinct rows come in the same order (lexicographic on the signed int64 columns), each at its
+    first occurrence, without the structured view and comparisons of ``np.unique(axis=0)``, and
+    without ``np.unique``'s import of ``numpy.ma`` on its first call (to ask whether the array is
     masked), which costs a batch of any size about 10 ms of start-up.
     """
-    values = np.asarray(values).reshape(-1)
-    order = np.argsort(values, kind="stable")
-    ranked = values[order]
-    new = np.ones(values.size, dtype=bool)
-    new[1:] = ranked[1:] != ranked[:-1]
-    inverse = np.empty(values.size, dtype=np.intp)
+    size = keys.shape[0]
+    order = np.lexsort(keys.T[::-1]) if keys.shape[1] > 1 else np.argsort(keys[:, 0], kind="stable")
+    ranked = keys[order]
+    new = np.ones(size, dtype=bool)
+    if size > 1:
+        new[1:] = (ranked[1:] != ranked[:-1]).any(axis=1)
+    inverse = np.empty(size, dtype=np.intp)
     inverse[order] = np.cumsum(new) - 1
-    return ranked[new], order[new], inverse
+    return order[new], inverse
+
+
+def unique_stable(values: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``np.unique(values, return_index=True, return_inverse=True)`` of a 1-D integer array (see :func:`unique_rows`)."""
+    values = np.asarray(values).reshape(-1)
+    first, inverse = unique_rows(values[:, None])
+    return values[first], first, inverse
 
 
 def vehicle_fields(vehicles: np.ndarray, *fields: str) -> tuple[np.ndarray, ...]:

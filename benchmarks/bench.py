@@ -352,6 +352,25 @@ def _median_call(func, number: int, repeat: int) -> float:
     return statistics.median(timeit.repeat(func, number=number, repeat=repeat)) / number
 
 
+def _paired_call(func, number: int, baseline, baseline_number: int, repeat: int) -> tuple[float, float]:
+    """Median seconds per call of ``func``, and the median of its ratio to ``baseline`` timed just before it.
+
+    Each of the ``repeat`` rounds times the baseline, then ``func``: the machine's drift between figures
+    (a 2x swing within a minute on a shared VM) reaches both sides of each ratio alike.
+    """
+    import timeit
+
+    func()
+    baseline()
+    seconds, ratios = [], []
+    for _ in range(repeat):
+        base = timeit.timeit(baseline, number=baseline_number) / baseline_number
+        own = timeit.timeit(func, number=number) / number
+        seconds.append(own)
+        ratios.append(own / base)
+    return statistics.median(seconds), statistics.median(ratios)
+
+
 def _rsplan_path():
     """One rsplan ``path()`` on the two poses a car's park joins (start in the lane, parked pose), or None."""
     try:
@@ -383,48 +402,49 @@ def speed(args: argparse.Namespace) -> None:
     car = resolve_vehicle("car")
     repeat = max(5, args.repeat)
     rs_s = _median_call(rs, 200, repeat)
-    print("\n## Speed (issue 12): in-process, against one rsplan path() measured in the same run")
-    print(f"rsplan.path() on the car's park poses (step 0.05 m): {rs_s * 1e3:.3f} ms")
+    print("\n## Speed (issue 12): in-process, against one rsplan path() timed just before each round of each figure")
+    print(f"rsplan.path() on the car's park poses (step 0.05 m): {rs_s * 1e3:.3f} ms (at the start; each ratio is "
+          f"the median over {repeat} rounds of figure / the path() timed just before it)")
     print(f"{'figure':<58} {'median':>10} {'x rsplan':>9} {'target':>7}")
 
-    def line(name: str, seconds: float, target: float | None, unit_ms: bool = True) -> None:
-        ratio = seconds / rs_s
+    def line(name: str, func, number: int, target: float | None, per: int = 1) -> None:
+        """One figure: ``func`` timed in rounds, each right after rsplan's path(); ``per``: answers per call."""
+        seconds, ratio = _paired_call(func, number, rs, 50, repeat)
+        seconds, ratio = seconds / per, ratio / per
         mark = "" if target is None else (" ok" if ratio <= target else " MISSED")
-        shown = f"{seconds * 1e3:8.3f} ms" if unit_ms else f"{seconds * 1e6:8.2f} us"
-        print(f"{name:<58} {shown:>10} {ratio:9.2f} {('<= %g' % target) if target else '':>7}{mark}")
+        print(f"{name:<58} {seconds * 1e3:8.3f} ms {ratio:9.2f} {('<= %g' % target) if target else '':>7}{mark}")
 
     try:
         from ffplan.trajectory import plan_trajectory
     except ImportError:  # pragma: no cover
         plan_trajectory = None
 
-    line("one park (car, gap 6.2, curve auto), no trajectory", _median_call(lambda: parking.plan_park(car, 6.2), 10, repeat), 15)
+    line("one park (car, gap 6.2, curve auto), no trajectory", lambda: parking.plan_park(car, 6.2), 10, 15)
     # the limits of a case do not depend on the gap and are kept between calls (parking/limits.py): a new gap
     # at every call, and a first call (nothing kept), show what the repeated call above does not
     kept = getattr(importlib.import_module("ffplan.manoeuvres.parking.limits"), "_CACHE", {})
     gaps_seen = iter(np.linspace(5.5, 9.0, 100_000))
-    line("one park, a new gap at every call (limits kept)",
-         _median_call(lambda: parking.plan_park(car, float(next(gaps_seen))), 10, repeat), 15)
+    line("one park, a new gap at every call (limits kept)", lambda: parking.plan_park(car, float(next(gaps_seen))), 10, 15)
 
     def first_call():
         kept.clear()
         return parking.plan_park(car, 6.2)
-    line("one park, first call (nothing kept)", _median_call(first_call, 10, repeat), 15)
+    line("one park, first call (nothing kept)", first_call, 10, 15)
     if plan_trajectory is not None:
         def park_traj():
             plan = parking.plan_park(car, 6.2)
             return plan_trajectory(plan.route, car, speed=1.0, accel=0.5, steer_rate=np.radians(30.0))
-        line("one park with its trajectory", _median_call(park_traj, 5, repeat), 25)
+        line("one park with its trajectory", park_traj, 5, 25)
     line("one moveoff (car, space ahead 1.8), no trajectory",
-         _median_call(lambda: parking.plan_moveoff(car, space_ahead=1.8, curve="auto"), 10, repeat), 15)
+         lambda: parking.plan_moveoff(car, space_ahead=1.8, curve="auto"), 10, 15)
 
     def first_moveoff():
         kept.clear()
         return parking.plan_moveoff(car, space_ahead=1.8, curve="auto")
-    line("one moveoff, first call (nothing kept)", _median_call(first_moveoff, 10, repeat), 15)
+    line("one moveoff, first call (nothing kept)", first_moveoff, 10, 15)
     try:
         from ffplan.manoeuvres.lanechange import plan_lanechange
-        line("one lane change (car, 25 m/s)", _median_call(lambda: plan_lanechange(car, speed=25.0), 10, repeat), 15)
+        line("one lane change (car, 25 m/s)", lambda: plan_lanechange(car, speed=25.0), 10, 15)
     except (ImportError, TypeError) as exc:  # the signature may differ
         print(f"lane change: not measured ({exc})")
 
@@ -437,7 +457,7 @@ def speed(args: argparse.Namespace) -> None:
         return parking.park_rows(wheelbase=2.4, front_overhang=0.6, rear_overhang=0.8, width=1.6,
                                  max_steer=np.radians(40.0), parked_width=1.6, parked_length=3.8,
                                  offset=offsets, gap=gaps, clearance=0.05)
-    line(f"a park row in a {n}-row chunk (park_rows, curve auto)", _median_call(rows, 1, repeat) / n, 0.25)
+    line(f"a park row in a {n}-row chunk (park_rows, curve auto)", rows, 1, 0.25, per=n)
     Y = rng.uniform(0.5, 4.0, 100_000)
     L = rng.uniform(0.5, 7.0, 100_000)
     phi = np.radians(rng.uniform(20.0, 45.0, 100_000))
@@ -530,7 +550,10 @@ def speed(args: argparse.Namespace) -> None:
         t_park = statistics.median(wall([*exe, "batch", str(park_jobs), "--jobs", "1", "-o", str(out)], tmp)
                                    for _ in range(3))
         per_row = (t_park - t_start) / 20_000
-        line("a park row in `ffplan batch --jobs 1` (20,000 rows, start-up out)", per_row, 0.25)
+        rs_then = _median_call(rs, 200, repeat)  # rsplan timed again, right after the batch runs
+        ratio = per_row / rs_then
+        print(f"{'a park row in `ffplan batch --jobs 1` (20,000 rows, start-up out)':<58} {per_row * 1e3:8.3f} ms "
+              f"{ratio:9.2f} {'<= 0.25':>7}{' ok' if ratio <= 0.25 else ' MISSED'}  (rsplan {rs_then * 1e3:.3f} ms now)")
 
 def timeit_once(func) -> float:
     start = time.perf_counter()

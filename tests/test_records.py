@@ -23,8 +23,6 @@ from ffplan.records import record
 def _record_classes() -> list[type]:
     found = {}
     for info in pkgutil.walk_packages(ffplan.__path__, "ffplan."):
-        if info.name.endswith("dask_example"):
-            continue
         module = importlib.import_module(info.name)
         for value in vars(module).values():
             if isinstance(value, type) and dataclasses.is_dataclass(value) and value.__module__ == module.__name__:

@@ -368,3 +368,55 @@ def test_a_multi_move_park_needs_no_scipy():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "False"
+
+
+def _moveoff_keeps_clearance(answer: dict, vehicle: Vehicle, clearance: float) -> None:
+    """Every leg of a move-off integrated from its start on dense poses, against every obstacle: ≥ c − 1e-6."""
+    dims = {"L": vehicle.wheelbase, "TF": vehicle.front_overhang, "TB": vehicle.rear_overhang, "W": vehicle.width}
+    boxes = [box_corners(o["x_min"], o["x_max"], o["y_min"], o["y_max"]) for o in answer["obstacles"]]
+    pose = None
+    for leg in answer["legs"]:
+        if pose is not None:
+            assert (leg["start"]["x"], leg["start"]["y"]) == pytest.approx((pose[0], pose[1]), abs=1e-6)
+        poses = _integrate(leg["start"], leg["gear"], leg["start"]["steer_deg"], leg["length"], vehicle.wheelbase,
+                           max(20, int(leg["length"] / 0.002)))
+        body = _body(dims, poses)
+        assert min(float(convex_signed_distance(body, box).min()) for box in boxes) >= clearance - 1e-6
+        pose = poses[-1]
+
+
+def test_moveoff_backs_up_straight_where_full_lock_reversing_finds_no_way_out():
+    # the truck 0.4 m from a kerb, 0.5 m from the car ahead: reversing at full lock swings its rear into the
+    # kerb at once, so with any room behind the full-lock search found "no way out within 15 moves"
+    import ffplan as lib
+    from ffplan.manoeuvres import tight
+
+    truck = lib.vehicle("truck")
+    plan = lib.moveoff(truck, space_ahead=0.5, space_behind=1000.0, kerb=0.4)
+    d = plan.as_dict()
+    assert plan.feasible and d["moves"] == 2, plan.reason
+    first = d["legs"][0]
+    assert (first["move"], first["gear"], first["shape"], first["start"]["steer_deg"]) == (1, "reverse", "straight", 0.0)
+    back = first["length"]
+    assert f"{back:.2f} m straight back, then out" in plan.reason
+    assert all(leg["move"] == 2 and leg["gear"] == "forward" for leg in d["legs"][1:])
+    assert d["final_lateral_error"] <= 0.01 and d["final_heading_error_deg"] <= 0.5
+    _moveoff_keeps_clearance(d, truck, 0.05)
+    assert not lib.moveoff(truck, space_ahead=0.5, space_behind=1000.0, kerb=0.4, max_moves=1).feasible
+    # the straight is the shortest that lets the forward move out: 1 cm less and that move finds no way
+    car1_at = truck.wheelbase + truck.front_overhang + 0.5
+    gap = car1_at + truck.rear_overhang + 1000.0
+    scene = tight._Scene(truck, tight._boxes(truck, truck, gap, car1_at, 0.4), 0.05)
+    assert tight._finish(scene, (-back, 0.0, 0.0), truck.offset, 2) is not None
+    assert tight._finish(scene, (-(back - 0.01), 0.0, 0.0), truck.offset, 2) is None
+    # the car behind just far enough (c beyond the straight's end) lets it; a centimetre nearer does not
+    assert lib.moveoff(truck, space_ahead=0.5, space_behind=back + 0.05 + 1e-3, kerb=0.4).as_dict()["moves"] == 2
+    assert not lib.moveoff(truck, space_ahead=0.5, space_behind=back + 0.05 - 0.01, kerb=0.4).feasible
+
+
+def test_moveoff_keeps_its_full_lock_answer_where_that_takes_two_moves():
+    # backing up straight is only tried where the full-lock search needs more than two moves, or fails
+    import ffplan as lib
+
+    d = lib.moveoff("car", space_ahead=0.5, space_behind=1.0).as_dict()
+    assert d["moves"] == 2 and all(leg["shape"] == "arc" or leg["move"] == 2 for leg in d["legs"])

@@ -239,7 +239,7 @@ def plan_moveoff_moves(vehicle: Vehicle, *, space_ahead: float | None = None, sp
     if one.feasible or max_moves == 1 or space_ahead is None or space_behind is None \
             or options.get("length") is not None or "space" not in one.reason:
         return _extend(_plan_class("MultiMoveOffPlan"), one, {}, multi=None, max_moves=max_moves)
-    from ffplan.manoeuvres.tight import build_plan, plan_escape
+    from ffplan.manoeuvres.tight import build_plan, plan_escape, straight_back_escape
 
     parked = options.get("parked") or vehicle
     offset, clearance, kerb = one.offset, one.clearance, options.get("kerb")
@@ -257,6 +257,12 @@ def plan_moveoff_moves(vehicle: Vehicle, *, space_ahead: float | None = None, sp
         escape = plan_escape(vehicle, car1_at + vehicle.rear_overhang + behind, offset=offset, clearance=clearance,
                              kerb=kerb, parked=parked, max_moves=max_moves, car1_at=car1_at)
         behind /= 2.0
+    if not escape.feasible or escape.moves > 2:
+        # two moves at most, if backing up straight first lets the car out (a driver's answer to room behind)
+        back = straight_back_escape(vehicle, gap, offset=offset, clearance=clearance, kerb=kerb, parked=parked,
+                                    car1_at=car1_at)
+        if back.feasible:
+            escape = back
     if not escape.feasible:
         reason = (f"no way out within {max_moves} moves (tried 1 to {max_moves} moves; "
                   f"{space_ahead:.3f} m ahead and {space_behind:.3f} m behind)")
@@ -265,9 +271,11 @@ def plan_moveoff_moves(vehicle: Vehicle, *, space_ahead: float | None = None, sp
                        reverse_in_time=False, scene="moveoff")
     ok = multi.final_lateral_error <= tolerance[0] and multi.final_heading_error_deg <= tolerance[1]
     by_name = {r.name: _leg_min(vehicle, multi, r) for r in multi.obstacles}
+    first = escape.motions[0]
+    how = f": {first.length:.2f} m straight back, then out" if first.steer == 0 else " at full lock"
     updates = dict(
         feasible=ok,
-        reason=(f"{_count(multi.moves, 'move')} at full lock ({_count(len(multi.legs_info), 'leg')}, "
+        reason=(f"{_count(multi.moves, 'move')}{how} ({_count(len(multi.legs_info), 'leg')}, "
                 f"{multi.driven_distance:.2f} m driven)"
                 if ok else "the final pose misses the lane line by more than the tolerance"),
         clearance_ahead=by_name.get("car_ahead"),

@@ -92,6 +92,10 @@ _ZOOM = 64
 _ZOOM_ROUNDS = 7
 #: Fine samples per cell of the first, coarse pass of a contact search (see :meth:`_Scene.screened_distances`).
 _SCREEN = 16
+#: A straight back before leaving (:func:`straight_back_escape`) goes at most this many vehicle lengths, and
+#: its length is bisected this many times (to ~1e-7 of that span).
+_STRAIGHT_BACK_LENGTHS = 3.0
+_STRAIGHT_BACK_BISECTIONS = 24
 
 
 @record(slots=True)
@@ -755,6 +759,37 @@ def _escape_from(vehicle, parked, gap, car1_at, offset, clearance, kerb, max_mov
         pose = (float(x), float(y), float(h))
         gear = -gear
     return Escape(False, max_moves, car1_at, motions, contacts, reason=f"no exit within {max_moves} moves")
+
+
+def straight_back_escape(vehicle: Vehicle, gap: float, *, offset: float, clearance: float, kerb: float | None,
+                         parked: Vehicle, car1_at: float) -> Escape:
+    """Back up straight, then leave forwards in one move: two moves, with the shortest straight that lets out.
+
+    With room behind, that is what a driver does. The moves of :func:`plan_escape` all turn at full lock, and
+    reversing at full lock swings the rear towards the kerb: the truck 0.4 m from a kerb with 0.5 m ahead
+    found no way out however much room there was behind. The straight stops c from car 2 at the latest (and
+    after :data:`_STRAIGHT_BACK_LENGTHS` vehicle lengths); the forward move is the escape's last, found by
+    :func:`_finish` (left lock, a straight, right lock onto the lane line). Every trial is checked against
+    every obstacle, so the answer keeps c even where "more room ahead, easier exit" did not hold.
+    """
+    scene = _Scene(vehicle, _boxes(vehicle, parked, gap, car1_at, kerb), clearance)
+    room, _ = scene.contact((0.0, 0.0, 0.0), -1, 0, _STRAIGHT_BACK_LENGTHS * vehicle.length)
+
+    def leave(back: float) -> list[Motion] | None:
+        return _finish(scene, (-back, 0.0, 0.0), offset, 2)
+
+    done = leave(room) if room > 1e-9 else None
+    if done is None:
+        return Escape(False, 2, car1_at, reason="backing up straight does not make room enough")
+    lo, hi = 0.0, room
+    for _ in range(_STRAIGHT_BACK_BISECTIONS):
+        mid = 0.5 * (lo + hi)
+        trial = leave(mid)
+        if trial is None:
+            lo = mid
+        else:
+            hi, done = mid, trial
+    return Escape(True, 2, car1_at, [Motion(-1, 0, hi, 1), *done], [None] * (1 + len(done)))
 
 
 def escape_poses(vehicle: Vehicle, motions: list[Motion]) -> list[tuple[float, float, float]]:

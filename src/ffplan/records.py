@@ -3,9 +3,11 @@
 ffplan's answers are frozen dataclasses (plans, limits, vehicles, routes).
 ``@dataclass(frozen=True)`` writes six methods for each class as source text
 and compiles them (``__init__``, ``__repr__``, ``__eq__``, ``__hash__``,
-``__setattr__``, ``__delattr__``: one ``exec`` apiece on Python 3.11, about
-0.12 ms each on a slow machine). A command imports some 30 of these classes,
-so that was about 20 ms of every start of ``ffplan park``.
+``__setattr__``, ``__delattr__``: one ``exec`` apiece on Python 3.11). A
+command imports some 30 of these classes: 22-32 ms of every start of
+``ffplan park`` on a 2-core VM, measured with a timing wrapper.
+``@record`` takes about 10 ms of that away (the import of park's modules,
+61 -> 52 ms, median of alternating runs).
 
 ``@record`` asks the standard library for the three methods that depend on
 the class (``__init__`` and the two that make it frozen) and gives it the

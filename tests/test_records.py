@@ -36,8 +36,10 @@ CLASSES = _record_classes()
 
 def test_every_frozen_dataclass_of_the_package_is_a_record():
     assert len(CLASSES) >= 40
-    made_by_stdlib = [c.__qualname__ for c in CLASSES if c.__eq__ is not records._eq and "__eq__" not in vars(c)]
+    # @dataclass(frozen=True) generates __eq__ (its params say eq=True); @record asks it for none
+    made_by_stdlib = [c.__qualname__ for c in CLASSES if c.__dataclass_params__.eq]
     assert made_by_stdlib == []
+    assert all(c.__eq__ is records._eq or "__eq__" in vars(c) for c in CLASSES)
 
 
 def _twin(cls: type) -> type:

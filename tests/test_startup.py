@@ -251,15 +251,17 @@ def test_quick_commands_import_neither_rich_console_nor_typers_rich_help(tmp_pat
 def test_a_batch_of_every_fast_command_imports_no_masked_arrays(tmp_path):
     # np.unique asks numpy.ma whether its array is masked: ~10 ms of every batch start; the batch sorts itself
     jobs = tmp_path / "jobs.csv"
+    # more than 8 rows with repeated results: the writer's path for repeated floats is taken too
     jobs.write_text("command,vehicle,curve,offset,gap,max_moves,max_steer\n"
-                    "xmin,car,quintic,2.4,,,\nxmin,truck,cosine,,,,33\npark,car,,,6.2,1,\npark,robot,,,3.6,1,\n")
+                    "xmin,car,quintic,2.4,,,\nxmin,truck,cosine,,,,33\npark,car,,,6.2,1,\npark,robot,,,3.6,1,\n"
+                    + "xmin,car,cubic,2.5,,,\n" * 10)
     proc = subprocess.run([sys.executable, "-X", "importtime", "-m", "ffplan", "batch", str(jobs), "--jobs", "1",
                            "-o", str(tmp_path / "out.csv")], cwd=tmp_path, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr[-500:]
     imported = {line.split("|")[-1].strip() for line in proc.stderr.splitlines() if "|" in line}
     assert "ffplan.batch.commands" in imported
     assert not imported & {"numpy.ma", "numpy.polynomial", "scipy", "matplotlib"}
-    assert (tmp_path / "out.csv").read_text().count(",ok,") == 4
+    assert (tmp_path / "out.csv").read_text().count(",ok,") == 14
 
 
 # --- the exit without the interpreter's teardown --------------------------------------------------

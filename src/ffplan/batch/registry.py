@@ -460,8 +460,8 @@ def unique_rows(keys: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
     The distinct rows come in the same order (lexicographic on the signed int64 columns), each at its
     first occurrence, without the structured view and comparisons of ``np.unique(axis=0)``, and
-    without ``np.unique``'s import of ``numpy.ma`` on its first call (to ask whether the array is
-    masked), which costs a batch of any size about 10 ms of start-up.
+    without the import of ``numpy.ma`` that a plain ``np.unique(values)`` makes (to ask whether the
+    array is masked), which cost a batch of any size about 10 ms of start-up.
     """
     size = keys.shape[0]
     order = np.lexsort(keys.T[::-1]) if keys.shape[1] > 1 else np.argsort(keys[:, 0], kind="stable")

@@ -167,3 +167,54 @@ def test_a_record_keeps_the_methods_its_class_writes():
         a: int
 
     assert repr(Plain(1)).startswith("<") and Plain(1) == Plain(1)
+
+
+def _chain(decorate_base, decorate_child):
+    """A base with field a and a subclass adding x, each made by the decorator given."""
+
+    @decorate_base
+    class Base:
+        a: int
+
+    @decorate_child
+    class Child(Base):
+        x: int = 0
+
+    return Base, Child
+
+
+@pytest.mark.parametrize("child_options", [dict(eq=False), dict(repr=False), dict(eq=False, repr=False), {}])
+def test_a_subclass_that_inherits_the_shared_methods_answers_by_its_base_fields_as_the_generated_ones_do(
+        child_options):
+    # a user's @dataclass(frozen=True, eq=False) subclass of a plan inherits the base's __eq__/__hash__;
+    # a generated one compares (hashes, shows) the base's fields only, and so must the shared one
+    mine = _chain(record, dataclasses.dataclass(frozen=True, **child_options))
+    theirs = _chain(dataclasses.dataclass(frozen=True), dataclasses.dataclass(frozen=True, **child_options))
+    for (Base, Child) in (mine, theirs):
+        one, other = Child(1, 2), Child(1, 3)
+        Child.answers = (one == other, hash(one) == hash(other), repr(one).rsplit(".", 1)[-1], Base(1) == one)
+    assert mine[1].answers == theirs[1].answers
+    if "repr" in child_options:
+        assert mine[1].answers[2] == "Child(a=1)"
+
+
+def test_a_record_subclass_with_repr_false_shows_its_base_fields_as_a_generated_repr():
+    Base, Child = _chain(record, record(repr=False))
+    assert repr(Child(1, 2)).endswith("Child(a=1)") and Child(1, 2) != Child(1, 3)  # eq is its own
+
+
+def test_a_record_whose_class_sets_hash_none_stays_unhashable_as_with_dataclass():
+    @record
+    class Unhashable:
+        a: int
+        __hash__ = None
+
+    @dataclasses.dataclass(frozen=True)
+    class Twin:
+        a: int
+        __hash__ = None
+
+    for cls in (Unhashable, Twin):
+        with pytest.raises(TypeError, match="unhashable"):
+            hash(cls(1))
+    assert Unhashable(1) == Unhashable(1)

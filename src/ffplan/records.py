@@ -43,15 +43,30 @@ T = TypeVar("T", bound=type)
 
 
 class _Spec:
-    """The fields a record class compares, hashes and shows, read once per class."""
+    """The fields a record class compares, hashes and shows, read once per class.
+
+    Each method reads the fields of the class it was given to (the first in ``cls``'s MRO that holds it),
+    as a generated method reads those of the class it was generated for: a subclass that inherits it
+    (``@record(repr=False)``, ``@dataclass(frozen=True, eq=False)``, ...) is compared, hashed or shown
+    by its base's fields, not by its own.
+    """
 
     __slots__ = ("compared", "hashed", "shown")
 
     def __init__(self, cls: type) -> None:
-        fields = dataclasses.fields(cls)
-        self.compared = _getter(tuple(f.name for f in fields if f.compare))
-        self.hashed = _getter(tuple(f.name for f in fields if (f.compare if f.hash is None else f.hash)))
-        self.shown = tuple(f.name for f in fields if f.repr)
+        compared = dataclasses.fields(_owner(cls, "__eq__", _eq))
+        hashed = dataclasses.fields(_owner(cls, "__hash__", _hash))
+        self.compared = _getter(tuple(f.name for f in compared if f.compare))
+        self.hashed = _getter(tuple(f.name for f in hashed if (f.compare if f.hash is None else f.hash)))
+        self.shown = tuple(f.name for f in dataclasses.fields(_owner(cls, "__repr__", _repr)) if f.repr)
+
+
+def _owner(cls: type, name: str, method: Callable) -> type:
+    """The class of ``cls``'s MRO that was given ``method`` as ``name`` (``cls`` if none was)."""
+    for klass in cls.__mro__:
+        if klass.__dict__.get(name) is method:
+            return klass
+    return cls
 
 
 def _getter(names: tuple[str, ...]) -> Callable[[Any], tuple]:
@@ -103,7 +118,10 @@ def record(cls: T | None = None, /, *, repr: bool = True, kw_only: bool = False,
         made = dataclasses.dataclass(cls, frozen=True, eq=False, repr=False, kw_only=kw_only, slots=slots)
         if "__eq__" not in own:
             made.__eq__ = _eq
-        if own.get("__hash__") is None:  # not written by the class (Python sets None beside its own __eq__)
+        own_hash = own.get("__hash__", dataclasses.MISSING)
+        if own_hash is dataclasses.MISSING or (own_hash is None and "__eq__" in own):
+            # not written by the class (Python sets None beside its own __eq__); a class's own
+            # ``__hash__ = None`` stays, unhashable, as @dataclass(frozen=True) leaves it
             made.__hash__ = _hash
         if repr and "__repr__" not in own:
             made.__repr__ = _repr

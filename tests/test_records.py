@@ -218,3 +218,22 @@ def test_a_record_whose_class_sets_hash_none_stays_unhashable_as_with_dataclass(
         with pytest.raises(TypeError, match="unhashable"):
             hash(cls(1))
     assert Unhashable(1) == Unhashable(1)
+
+
+def test_park_and_moveoff_answers_pickle_and_read_back_equal_in_another_process():
+    # the answer classes are made on first use; pickle must find them by name, not in their maker's locals
+    import subprocess
+    import sys
+
+    plans = [ffplan.park("car", gap=6.2), ffplan.park("car", gap=5.0, kerb=0.3),
+             ffplan.moveoff("car", space_ahead=0.3, space_behind=1.0),
+             ffplan.moveoff("truck", space_ahead=0.5, space_behind=5.0, kerb=0.4)]
+    assert [p.moves for p in plans[1:2]] == [2] and plans[3].feasible and plans[3].as_dict()["moves"] == 2
+    for plan in plans:
+        again = pickle.loads(pickle.dumps(plan))
+        assert type(again) is type(plan) and again == plan and repr(again) == repr(plan)
+        assert again.as_dict() == plan.as_dict()
+    code = ("import pickle, sys; plans = pickle.loads(sys.stdin.buffer.read()); "
+            "print([p.as_dict()['moves'] for p in plans], [p.feasible for p in plans])")
+    out = subprocess.run([sys.executable, "-c", code], input=pickle.dumps(plans), capture_output=True, check=True)
+    assert out.stdout.decode().split() == "[1, 2, 2, 2] [True, True, True, True]".split()

@@ -314,6 +314,7 @@ def _plan_class(name: str) -> type:
     cls = globals().get(name)
     if cls is None:
         cls = globals()[name] = _MAKERS[name]()
+        cls.__qualname__ = name  # pickle finds it here (by the module's __getattr__), not in its maker's locals
     return cls
 
 

@@ -161,6 +161,10 @@ PLANS = [
     ("park", dict(gap=5.0), "ParkPlan(car, gap 5.00 m: feasible in 2 moves"),
     ("moveoff", dict(), "MoveOffPlan(car: feasible, quintic X 5.94 m, needs 1.68 m ahead)"),
     ("moveoff", dict(space_ahead=0.5), "MoveOffPlan(car, 0.50 m ahead: infeasible: space ahead 0.50 m"),
+    # more moves: the moves, not the one-move curve that did not fit
+    ("moveoff", dict(space_ahead=0.5, space_behind=1.0), "MoveOffPlan(car, 0.50 m ahead: feasible in 2 moves, 4 legs"),
+    ("moveoff", dict(vehicle="truck", space_ahead=0.5, space_behind=5.0, kerb=0.4),
+     "MoveOffPlan(truck, 0.50 m ahead: feasible in 2 moves, 4 legs, 19.05 m driven)"),
     ("lanechange", dict(speed=20), "LaneChangePlan(car at 20 m/s, lane 3.50 m: feasible, quintic X 63.47 m"),
     ("overtake", dict(obstacle_length=4.5), "OvertakePlan(car at 10 m/s passing a 4.50 m obstacle: feasible, X 31.59 m"),
     ("shift", dict(offset=1.0, space_ahead=3.0), "ShiftPlan(car, offset 1.00 m: feasible, forward-reverse"),

@@ -298,6 +298,13 @@ def _multi_moveoff_class():
         multi: MultiMovePlan | None = None
         max_moves: int = DEFAULT_MAX_MOVES
 
+        def __repr__(self) -> str:
+            if self.multi is None or not self.feasible:
+                return super().__repr__()
+            return (f"MoveOffPlan({self.vehicle.name}, {self.space_ahead:.2f} m ahead: feasible in "
+                    f"{_count(self.multi.moves, 'move')}, {_count(len(self.multi.legs_info), 'leg')}, "
+                    f"{self.multi.driven_distance:.2f} m driven)")
+
         def as_dict(self) -> dict[str, object]:
             return {**super().as_dict(), **moves_keys(self, ("clearance_ahead", "clearance_behind", "clearance_kerb"),
                                                       None)}

@@ -239,3 +239,35 @@ def test_park_and_moveoff_answers_pickle_and_read_back_equal_in_another_process(
             "print([p.as_dict()['moves'] for p in plans], [p.feasible for p in plans])")
     out = subprocess.run([sys.executable, "-c", code], input=pickle.dumps(plans), capture_output=True, check=True)
     assert out.stdout.decode().split() == "[1, 2, 2, 2] [True, True, True, True]".split()
+
+
+def test_plans_holding_arrays_compare_as_arrays_where_the_generated_method_raises():
+    import copy
+
+    import ffplan
+
+    plan = ffplan.lanechange("car", speed=25.0)  # its trajectory and polynomial hold numpy arrays
+    assert plan == pickle.loads(pickle.dumps(plan)) and plan == copy.deepcopy(plan)
+    assert plan == ffplan.lanechange("car", speed=25.0) and not plan != ffplan.lanechange("car", speed=25.0)
+    assert plan != ffplan.lanechange("car", speed=20.0)
+
+    @record
+    class Samples:
+        name: str
+        values: np.ndarray
+        parts: tuple = ()
+
+    a = Samples("a", np.array([1.0, np.nan, 3.0]), (np.arange(3), {"k": np.ones(2)}))
+    same = Samples("a", np.array([1.0, np.nan, 3.0]), (np.arange(3), {"k": np.ones(2)}))
+    assert a == same  # NaN where NaN, in nested tuples and dicts too
+    assert a != Samples("a", np.array([1.0, np.nan, 3.5]), a.parts)
+    assert a != Samples("a", np.array([1.0, np.nan]), a.parts)  # another shape
+    assert a != Samples("a", a.values, (np.arange(3), {"k": np.zeros(2)}))
+    assert a != Samples("b", a.values, a.parts)
+
+    @dataclasses.dataclass(frozen=True)
+    class Generated:
+        values: np.ndarray
+
+    with pytest.raises(ValueError):  # what the generated method does: the difference is deliberate
+        Generated(np.arange(3.0)) == Generated(np.arange(3.0))

@@ -15,7 +15,12 @@ other three from this module, shared, reading the fields from
 :func:`dataclasses.fields`. They answer as the generated ones do:
 
 * ``a == b``: only between instances of the very same class, comparing the
-  fields with ``compare=True`` as a tuple (``NotImplemented`` otherwise);
+  fields with ``compare=True`` as a tuple (``NotImplemented`` otherwise).
+  One deliberate difference: where a field holds a numpy array (a plan's
+  trajectory, a polynomial's coefficients) the generated method raises
+  numpy's "truth value of an array is ambiguous"; here such fields compare
+  as arrays, equal in shape and elements (NaN equal to NaN), so a plan
+  equals its copy read back from a pickle;
 * ``hash(a)``: the hash of the tuple of fields with ``hash=True``, or with
   ``compare=True`` where ``hash`` is not given (equal objects, equal hashes);
 * ``repr(a)``: ``Name(field=value, ...)`` over the fields with ``repr=True``,
@@ -90,8 +95,30 @@ def _spec(cls: type) -> _Spec:
 def _eq(self, other):
     if other.__class__ is self.__class__:
         compared = _spec(self.__class__).compared
-        return compared(self) == compared(other)
+        mine, theirs = compared(self), compared(other)
+        try:
+            return mine == theirs
+        except ValueError:  # a field holds a numpy array, whose == answers element by element
+            return _same(mine, theirs)
     return NotImplemented
+
+
+def _same(a: object, b: object) -> bool:
+    """``a == b`` for values that may hold numpy arrays: arrays are equal in shape and elements (NaN to NaN)."""
+    if a is b:
+        return True
+    import numpy as np  # loaded already: there is an array to compare
+
+    if isinstance(a, np.ndarray) or isinstance(b, np.ndarray):
+        try:
+            return bool(np.array_equal(a, b, equal_nan=True))
+        except TypeError:  # not numbers, where NaN means nothing
+            return bool(np.array_equal(a, b))
+    if isinstance(a, (tuple, list)) and type(a) is type(b):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    return bool(a == b)
 
 
 def _hash(self) -> int:

@@ -1,4 +1,14 @@
-"""Shared fixtures: running the CLI in-process and as a subprocess from another directory."""
+"""Shared fixtures (running the CLI in-process and as a subprocess from another directory) and the markers.
+
+Markers (registered here, so that they hold wherever the tests are run from, the source tree or a copy):
+
+* ``golden``: the recorded answers of fixed commands (``tests/golden``);
+* ``oracle``: answers checked against an independent implementation (``tests/oracle_parking.py``);
+* ``hostile``: generated bad input;
+* ``slow``: long property and stress tests. ``pytest tests`` leaves them out (and says how many);
+  ``pytest tests -m slow`` runs them, as CI does, and so does ``pytest tests --slow`` with the rest.
+  Any ``-m`` expression decides for itself.
+"""
 
 from __future__ import annotations
 
@@ -20,6 +30,37 @@ settings.register_profile(
     suppress_health_check=[HealthCheck.too_slow],
 )
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
+
+MARKERS = {
+    "golden": "recorded answers of fixed commands, compared within a tolerance (tests/golden)",
+    "oracle": "answers checked against an independent implementation",
+    "hostile": "generated bad input",
+    "slow": "long property and stress tests: left out of a plain `pytest tests`; run with -m slow or --slow",
+}
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption("--slow", action="store_true", help="also run the tests marked slow")
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    for name, text in MARKERS.items():
+        config.addinivalue_line("markers", f"{name}: {text}")
+
+
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    if config.getoption("--slow") or config.option.markexpr:
+        return
+    slow = [item for item in items if item.get_closest_marker("slow") is not None]
+    if slow:
+        config.hook.pytest_deselected(items=slow)
+        items[:] = [item for item in items if item.get_closest_marker("slow") is None]
+
+
+def pytest_report_header(config: pytest.Config) -> str | None:
+    if config.getoption("--slow") or config.option.markexpr:
+        return None
+    return "tests marked slow are left out: run them with -m slow (CI does)"
 
 
 @dataclass

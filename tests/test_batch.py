@@ -257,6 +257,7 @@ ISSUE_4_CASES = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name,options", ISSUE_4_CASES)
 def test_an_issue_4_row_is_its_commands_json(ffplan, tmp_path, name, options):
     row = _batch_row(ffplan, tmp_path, {"command": name, **options})
@@ -566,6 +567,7 @@ def _mixed_jobs(count: int, seed: int = 7) -> list[dict[str, str]]:
     return jobs
 
 
+@pytest.mark.slow
 def test_output_is_identical_bytes_with_one_or_two_jobs(ffplan_sub, tmp_path):
     write_csv(tmp_path / "jobs.csv", _mixed_jobs(5000))  # three chunks: the pool is used
     one = ffplan_sub("batch", "jobs.csv", "--jobs", "1", "-o", "one.csv")
@@ -576,6 +578,7 @@ def test_output_is_identical_bytes_with_one_or_two_jobs(ffplan_sub, tmp_path):
     assert first.count(b"\n") == 5001
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("output_format", ["csv", "jsonl"])
 def test_library_runs_are_identical_for_any_jobs_and_chunk_placement(tmp_path, output_format):
     source = io.StringIO()

@@ -36,6 +36,7 @@ def _jobs(path):
     return header, rows
 
 
+@pytest.mark.slow
 def test_dask_partitions_on_a_local_cluster_give_the_cores_answers(tmp_path):
     path = tmp_path / "jobs.csv"
     header, rows = _jobs(path)

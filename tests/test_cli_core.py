@@ -38,6 +38,7 @@ def test_xmin_table_lists_each_curve(ffplan_sub):
     assert "7.389" in run.out  # R_min of the truck
 
 
+@pytest.mark.slow
 def test_table_headers_show_their_units_on_every_console(ffplan_sub):
     """A header such as 'length [m]' is text: neither the plain tables of a pipe nor rich may eat '[m]'."""
     piped = ffplan_sub("park", "--gap", "4.5")
@@ -72,6 +73,7 @@ def test_xmin_overrides_and_alias(ffplan):
         (["--frobnicate"], ["--frobnicate"]),
     ],
 )
+@pytest.mark.slow
 def test_xmin_bad_options(ffplan_sub, args, needles):
     """Through the installed console script, from another directory, as a user runs it."""
     assert_input_error(ffplan_sub("xmin", *args), *needles)
@@ -166,6 +168,7 @@ def test_plot_rejects_unknown_extension_and_kind(ffplan):
     assert_input_error(ffplan("plot", "spiral", "-o", "fig.png"), "spiral")
 
 
+@pytest.mark.slow
 def test_version_and_help_everywhere(ffplan_sub):
     from ffplan import __version__
 
@@ -240,6 +243,7 @@ def test_outputs_that_cannot_be_written_and_values_out_of_range(ffplan_sub, args
     ["park", "--gap", "6.2", "--length", "0.001", "--json"],
     ["overtake", "--obstacle-length", "4", "--obstacle-speed", "9.999999999", "--json"],
 ])
+@pytest.mark.slow
 def test_extreme_but_legal_values_are_answers(ffplan_sub, args):
     """Slow, tiny or nearly degenerate requests are answered (0 or 1) quickly, not crashed on."""
     run = ffplan_sub(*args)
@@ -248,6 +252,7 @@ def test_extreme_but_legal_values_are_answers(ffplan_sub, args):
     assert "Traceback" not in run.err
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("text,field,words", __import__("test_profiles").BAD)
 def test_every_profile_error_through_the_command_line(ffplan_sub, tmp_path, text, field, words):
     path = tmp_path / "van.yaml"

@@ -19,6 +19,8 @@ from ffplan.steering import peak_steer, x_min_for
 from ffplan.trajectory import plan_trajectory
 from ffplan.vehicle import Vehicle
 
+pytestmark = pytest.mark.oracle
+
 NAMES = list(CURVES)
 
 

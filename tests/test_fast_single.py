@@ -110,6 +110,7 @@ def test_writing_into_an_answer_does_not_change_the_kept_limits():
     assert np.array_equal(second["gap_min"], expected)
 
 
+@pytest.mark.slow
 def test_the_kept_limits_stay_bounded():
     car = resolve_vehicle("car")
     limits_module._CACHE.clear()

@@ -19,6 +19,8 @@ from ffplan.manoeuvres.fitting import DEFAULT_MAX_STEER_GRADIENT_DEG_M, fitted_f
 from ffplan.manoeuvres.parking import curve_limits, plan_park
 from ffplan.profiles import resolve_vehicle
 
+pytestmark = pytest.mark.oracle
+
 SIGMA = math.radians(DEFAULT_MAX_STEER_GRADIENT_DEG_M)
 
 
@@ -66,6 +68,7 @@ def test_the_member_with_no_terms_is_the_quintic():
         np.testing.assert_allclose(getattr(Fitted(), name)(u), getattr(QUINTIC, name)(u), atol=1e-12)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("profile", ["car", "robot"])
 @pytest.mark.parametrize("sigma", [SIGMA, math.inf])
 def test_the_fitted_answer_respects_both_bounds_on_a_dense_sample(profile, sigma):
@@ -78,6 +81,7 @@ def test_the_fitted_answer_respects_both_bounds_on_a_dense_sample(profile, sigma
         assert gradient >= 0.99 * sigma or steer >= v.max_steer - 1e-6  # a bound is active: no length wasted
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("profile", ["car", "robot"])
 @pytest.mark.parametrize("clearance", [0.0, 0.05])
 @pytest.mark.parametrize("sigma", [SIGMA, math.inf])
@@ -91,6 +95,7 @@ def test_fitted_never_needs_more_gap_than_the_quintic_under_the_same_bounds(prof
     assert fitted.gap_min >= fitted.one_move_limit - 1e-6  # one move cannot beat the one-move limit
 
 
+@pytest.mark.slow
 def test_the_fitted_park_is_verified_by_the_oracle_and_touches_at_its_limit():
     car = resolve_vehicle("car")
     plan = plan_park(car, 6.5, curve="fitted", clearance=0.05)
@@ -115,6 +120,7 @@ def test_with_no_gradient_bound_the_fitted_gap_is_within_the_target_of_the_one_m
     assert fitted.one_move_limit - 1e-6 <= fitted.gap_min <= (1.0 + target) * fitted.one_move_limit
 
 
+@pytest.mark.slow
 def test_the_oracle_verifies_a_ramp_member_park():
     car = resolve_vehicle("car")
     fit = fitted_for(car, clearance=0.05, sigma=math.inf)
@@ -127,6 +133,7 @@ def test_the_oracle_verifies_a_ramp_member_park():
                                                                      n=8001), abs=1e-5)
 
 
+@pytest.mark.slow
 def test_fitted_park_is_deterministic_and_says_what_it_used(ffplan):
     first = ffplan("park", "--gap", "6.2", "--curve", "fitted", "--json")
     second = ffplan("park", "--gap", "6.2", "--curve", "fitted", "--json")

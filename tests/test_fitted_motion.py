@@ -26,6 +26,7 @@ def _dense_limits(plan, vehicle, lane):
     return np.abs(phi).max(), np.abs(np.diff(phi) / np.diff(s)).max()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("profile", "speed", "lane", "lat"), [("car", 10.0, 3.5, 2.0), ("car", 5.0, 3.0, None),
                                                                ("robot", 2.0, 2.0, 1.0), ("car", 25.0, 3.5, 3.0)])
 def test_fitted_lane_change_is_never_longer_than_the_quintic_and_keeps_every_limit(profile, speed, lane, lat):
@@ -50,6 +51,7 @@ def test_fitted_lane_change_is_shorter_where_the_quintic_wastes_length():
     assert fitted.choice.length < 0.95 * quintic.choice.length
 
 
+@pytest.mark.slow
 def test_fitted_overtake_is_never_longer_than_the_quintic(ffplan):
     v = resolve_vehicle("car")
     quintic = plan_overtake(v, obstacle_length=5.0, steer_rate=RATE)
@@ -60,6 +62,7 @@ def test_fitted_overtake_is_never_longer_than_the_quintic(ffplan):
     assert ffplan("overtake", "--obstacle-length", "5", "--curve", "cubic").code == 1
 
 
+@pytest.mark.slow
 def test_fitted_shift_needs_no_more_space_than_the_quintic():
     v = resolve_vehicle("car")
     quintic = plan_shift(v, offset=3.0, space_ahead=20.0, curve="quintic")

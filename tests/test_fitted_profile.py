@@ -27,6 +27,8 @@ from ffplan.manoeuvres.fitting import DEFAULT_MAX_STEER_GRADIENT_DEG_M, fitted_f
 from ffplan.manoeuvres.parking import curve_limits
 from ffplan.profiles import resolve_vehicle
 
+pytestmark = pytest.mark.oracle
+
 SIGMA = math.radians(DEFAULT_MAX_STEER_GRADIENT_DEG_M)
 
 profiles = st.tuples(st.floats(10.0, 40.0), st.floats(10.0, 200.0), st.floats(1.0, 6.5), st.floats(1.0, 4.0))
@@ -92,6 +94,7 @@ def test_its_exact_derivatives_agree_with_finite_differences():
         np.testing.assert_allclose(fd, exact, atol=1e-6 * np.abs(exact).max())
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("profile", "sigma_deg"), [("truck", 30.0), ("car", 10.0), ("car", 95.0), ("robot", 200.0)])
 def test_the_fitted_profile_member_respects_both_bounds_on_a_dense_sample(profile, sigma_deg):
     v = resolve_vehicle(profile)
@@ -110,6 +113,7 @@ FLOORS = [("car", 0.0, 5.780), ("car", 0.05, 5.885), ("truck", 0.0, 12.880), ("r
           ("robot", 0.05, 3.494)]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("profile", "clearance", "floor"), FLOORS)
 def test_at_the_default_gradient_the_fitted_gap_is_near_the_profile_bound(profile, clearance, floor):
     v = resolve_vehicle(profile)
@@ -118,6 +122,7 @@ def test_at_the_default_gradient_the_fitted_gap_is_near_the_profile_bound(profil
     assert lim.one_move_limit < lim.gap_min <= floor
 
 
+@pytest.mark.slow
 def test_a_steep_transfer_keeps_the_length_its_profile_was_built_for():
     """The robot at 200 °/m heads up to 70° at the middle, where the peaks are not monotone in X."""
     robot = resolve_vehicle("robot")

@@ -61,6 +61,7 @@ def test_the_curvature_from_one_evaluation_is_g1_and_g2_apart_to_the_bit(c, rati
     assert np.array_equal(curve.scaled_curvature(u, ratio), apart)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("profile", "speed", "lane", "lat"), [("car", 10.0, 3.5, 2.0), ("car", 5.0, 3.0, None),
                                                                ("robot", 2.0, 2.0, 1.0), ("truck", 15.0, 3.5, 2.0)])
 def test_skipping_the_quintics_exact_length_picks_what_comparing_it_picks(profile, speed, lane, lat):

@@ -96,6 +96,7 @@ def test_the_extreme_values_of_the_issue_are_bad_input(ffplan, args, needles):
     assert_input_error(strict(lambda: ffplan(*args)), *needles)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("option", ["--accel", "--steer-rate", "--speed", "--max-steer"])
 def test_both_ends_of_each_documented_range_are_answered_without_a_warning(ffplan, option):
     """The bounds themselves are valid input: the core computes there without a floating-point warning."""

@@ -69,6 +69,7 @@ def scene(tmp_path):
     return tmp_path
 
 
+@pytest.mark.slow
 @_SETTINGS
 @given(name=names, option=st.sampled_from(["-o", "-o", "--csv", "--trajectory", "--png"]))
 @example(name="null", option="-o")

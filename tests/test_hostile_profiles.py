@@ -48,6 +48,7 @@ def _check(ffplan, path, category: str) -> None:
         judge(category, run, extra)
 
 
+@pytest.mark.slow
 @_SETTINGS
 @given(field=st.sampled_from(FIELDS), value=scalars)
 @example(field="width", value="9" * 5000)
@@ -78,6 +79,7 @@ documents = st.one_of(
 )
 
 
+@pytest.mark.slow
 @_SETTINGS
 @given(text=documents)
 def test_a_hostile_document_is_a_vehicle_or_one_line_naming_the_file(ffplan, tmp_path, text):

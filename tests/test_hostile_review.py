@@ -176,6 +176,7 @@ def test_gaps_rows_still_agree_with_park_where_the_kerb_allows_a_park(ffplan):
     assert ffplan("park", "--gap", f"{first - 0.01}", "--kerb", "0.1").code == 1
 
 
+@pytest.mark.slow
 def test_curves_marks_the_curves_that_park_at_no_gap(ffplan):
     import json
 
@@ -254,6 +255,7 @@ def test_an_output_onto_the_vehicle_profile_read_is_refused_and_the_profile_kept
     assert ffplan("batch", "jobs.csv", "-o", "answers.csv", "--jobs", "1").code == 0
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("offset", ["0.3", "1.64"])
 def test_curves_at_an_offset_that_starts_inside_the_clearance_park_nowhere_as_park_says(ffplan, offset):
     import json
@@ -265,6 +267,7 @@ def test_curves_at_an_offset_that_starts_inside_the_clearance_park_nowhere_as_pa
     assert all(r["feasible"] for r in json.loads(ffplan("curves", "--offset", "1.65", "--json").out))
 
 
+@pytest.mark.slow
 def test_curves_says_which_curve_it_leaves_out_and_why(ffplan):
     run = ffplan("curves", "--offset", "6")
     assert run.code == 0
@@ -275,6 +278,7 @@ def test_curves_says_which_curve_it_leaves_out_and_why(ffplan):
 
 # --- moveoff: more room behind never makes the way out harder ----------------------------------------------------
 
+@pytest.mark.slow
 @pytest.mark.parametrize("vehicle, ahead", [("car", 0.5), ("robot", 0.8), ("truck", 0.5)])
 def test_moveoff_never_needs_more_moves_with_more_room_behind(vehicle, ahead):
     import ffplan as lib

@@ -14,6 +14,8 @@ from ffplan.manoeuvres.parking import one_move_limit
 from ffplan.profiles import resolve_vehicle
 from oracle_parking import two_arc_gap
 
+pytestmark = pytest.mark.oracle
+
 
 def _brute(W, TF, L, TB, phi, Wp, c, turns):
     """Brute-force gaps of the two-arc park at each turn whose lane pose is beside the parked cars."""
@@ -41,6 +43,7 @@ CORNER_CASES = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("case", list(CORNER_CASES), ids=list(CORNER_CASES))
 def test_corner_cases_are_the_brute_force_minimum(case):
     W, TF, L, TB, phi, Wp, c = CORNER_CASES[case]
@@ -62,6 +65,7 @@ def test_the_rear_corner_swing_is_on_the_car2_side():
     assert float(e) > TB + c + 0.1
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", range(12))
 def test_random_vehicles_no_two_arc_park_beats_the_limit(seed):
     rng = np.random.default_rng(seed)

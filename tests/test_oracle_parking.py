@@ -17,6 +17,8 @@ from scipy.optimize import brentq
 
 import oracle_parking as o
 
+pytestmark = pytest.mark.oracle
+
 CURVES = ("quintic", "cubic", "cosine")
 CAR = {"W": 1.6, "TF": 0.6, "L": 2.4, "TB": 0.8}  # Table I (b)
 CAR_Y = 2.4
@@ -253,6 +255,7 @@ def inside(points, R):
     return (cross > 1e-12).all(1) | (cross < -1e-12).all(1)
 
 
+@pytest.mark.slow
 def test_signed_distance_against_sampling_random_rectangles():
     rng = np.random.default_rng(7)
     for _ in range(200):
@@ -289,6 +292,7 @@ def test_separation_is_a_lower_bound_and_exact_inside():
 # --------------------------------------------------------------------------
 # the limits on hand cases
 # --------------------------------------------------------------------------
+@pytest.mark.slow
 @pytest.mark.parametrize("curve", CURVES)
 @pytest.mark.parametrize("Y", [0.0, 0.01])
 @pytest.mark.parametrize("c", [0.0, 0.1])
@@ -307,6 +311,7 @@ def test_limits_on_a_straight_or_almost_straight_path(curve, Y, c):
         assert o.gap_min(CAR, curve, X, Y, clearance=c, n=2001) == pytest.approx(X + TF + L + TB + 2 * c, abs=1e-9)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("curve", CURVES)
 def test_clearance_moves_the_limits_the_right_way(curve):
     """The clearance is 1-Lipschitz in the obstacle's position, so a clearance c costs at least c."""
@@ -365,6 +370,7 @@ CASES = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("dims, curve, X, Y, parked", CASES)
 def test_limits_match_band_clipping(dims, curve, X, Y, parked):
     tol = 1e-9
@@ -402,6 +408,7 @@ def test_mirror_in_y():
         assert fn(CAR, "cubic", 6.42, -CAR_Y, n=4001) == pytest.approx(fn(CAR, "cubic", 6.42, CAR_Y, n=4001), abs=1e-9)
 
 
+@pytest.mark.slow
 def test_sampling_density_does_not_matter():
     """Refinement makes the result independent of n: 2001 poses against 20001 (the default) and 60001."""
     for fn in (o.start_offset_max, o.car2_front_min):
@@ -455,6 +462,7 @@ def test_road_sweep_is_the_reflected_kerb_swing():
     assert a["kerb_swing"] == pytest.approx(b["road_sweep"], abs=1e-10)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("curve", CURVES)
 def test_clearances_at_the_limits(curve):
     """At (start_offset_max(c), gap_min(c)) both real-length cars are exactly c away."""
@@ -472,6 +480,7 @@ def test_clearances_at_the_limits(curve):
 # --------------------------------------------------------------------------
 # random scenes, and independence
 # --------------------------------------------------------------------------
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", range(6))
 def test_random_scenes_match_band_clipping(seed):
     rng = np.random.default_rng(1000 + seed)

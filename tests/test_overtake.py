@@ -146,6 +146,7 @@ def test_a_body_clear_of_the_obstacles_band_at_its_centre_is_still_checked_at_it
     share=st.sampled_from([0.0, 0.3, 0.9]),
     margin=st.floats(0.0, 0.5),
 )
+@pytest.mark.slow
 def test_random_overtakes_keep_exactly_the_clearance(name, length, width, offset, speed, share, margin):
     vehicle = resolve_vehicle(name)
     plan = plan_overtake(vehicle, obstacle_length=length, obstacle_width=width, offset=offset, speed=speed,

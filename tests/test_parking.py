@@ -18,6 +18,8 @@ from ffplan.profiles import resolve_vehicle
 from ffplan.steering import x_min_for
 from ffplan.vehicle import Vehicle
 
+pytestmark = pytest.mark.oracle
+
 TOL = 1e-6  # m: the engine against the oracle (both claim ~1e-8)
 
 
@@ -79,6 +81,7 @@ vehicles = st.builds(
 )
 
 
+@pytest.mark.slow
 @settings(max_examples=12)
 @given(v=vehicles, curve=st.sampled_from(list(CURVES)), clearance=st.sampled_from([0.0, 0.05, 0.2]),
        parked_scale=st.floats(0.6, 1.3))
@@ -315,6 +318,7 @@ def test_table_one_computed_and_compared():
             oracle.start_offset_max(dims(v), r.curve, r.computed["x_min"], v.offset), abs=TOL)
 
 
+@pytest.mark.slow
 @settings(max_examples=10)
 @given(v=vehicles, extra=st.floats(0.0, 1.5), clearance=st.sampled_from([0.0, 0.05, 0.2]), kerb=st.floats(0.05, 0.6))
 def test_plan_clearances_match_the_oracle_for_random_vehicles(v, extra, clearance, kerb):

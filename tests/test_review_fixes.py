@@ -89,6 +89,7 @@ def test_a_steering_gradient_outside_its_range_is_bad_input_naming_the_option_an
     assert_input_error(run, "--max-steer-gradient", "between 1 and 1e+06 °/m", "inf")
 
 
+@pytest.mark.slow
 def test_the_gentlest_steering_gradient_still_answers_with_a_gap_of_metres(ffplan):
     """σ = 1 °/m, the lowest accepted: a long gap (its steering ramps are long), but metres, not kilometres."""
     run = ffplan("park", "--gap", "6.2", "--curve", "fitted", "--max-steer-gradient", "1", "--json")

@@ -16,6 +16,8 @@ from ffplan.profiles import resolve_vehicle
 from ffplan.vehicle import Vehicle
 from oracle_parking import box_corners, convex_signed_distance
 
+pytestmark = pytest.mark.oracle
+
 runner = CliRunner()
 
 

@@ -361,6 +361,32 @@ class ConnectPlan(PlotMixin):
         }
 
 
+def _stationary_point(shape: PolynomialPath, x: float, half_width: float) -> float:
+    """The peak of |κ| near ``x``, as the root of d|κ|/dx in [x − h, x + h] (eq. 4 differentiated).
+
+    The value of a smooth maximum is flat to first order, so a search on |κ| itself places it only to
+    about the square root of the float precision (1e-8 of the length); the root of its derivative,
+    (y'''(1 + y'²) − 3 y' y''²)·sign(y''), is found by bisection to the last bit. Where the
+    derivative does not change sign across the bracket (the peak is at an end of the leg, or at a
+    kink where κ = 0), ``x`` is kept.
+    """
+    def slope(at: float) -> float:
+        d1, d2, d3 = float(shape.dy(at)), float(shape.d2y(at)), float(shape.d3y(at))
+        return math.copysign(1.0, d2) * (d3 * (1.0 + d1 * d1) - 3.0 * d1 * d2 * d2)
+
+    lo, hi = max(x - half_width, 0.0), min(x + half_width, shape.length)
+    if not (slope(lo) > 0.0 > slope(hi)):
+        return x
+    while True:
+        mid = 0.5 * (lo + hi)
+        if not lo < mid < hi:
+            return mid
+        if slope(mid) > 0.0:
+            lo = mid
+        else:
+            hi = mid
+
+
 def _fit(curve: str, vehicle: Vehicle, origin: tuple[float, float], angle: float, length: float,
          start: tuple[float, float | None], end: tuple[float, float | None], reverse: bool, label: str) -> ConnectLeg:
     """Fit one leg in the chord frame (``angle``, ``origin``) between travel directions and steering.
@@ -384,6 +410,8 @@ def _fit(curve: str, vehicle: Vehicle, origin: tuple[float, float], angle: float
         return -np.abs(shape.d2y(xf)) / (1.0 + shape.dy(xf) ** 2) ** 1.5
 
     x_peak, value = minimize_along(negative_curvature, 0.0, length, samples=257, iterations=50)
+    x_peak = _stationary_point(shape, x_peak, length / 256.0)
+    value = min(value, float(negative_curvature(np.array(x_peak))))
     px, py = leg.to_scene(x_peak, shape.y(x_peak))
     ends = leg.sample(wheelbase, x_frame=np.array([0.0, length])).steer
     return ConnectLeg(leg, curve, math.atan(wheelbase * -value), (float(px), float(py)),

@@ -376,10 +376,13 @@ def _number(value: float) -> str:
 def profile_text(vehicle, imported: Imported | None = None, source: str | Path | None = None) -> str:
     """An ffplan profile (YAML) for ``vehicle`` that loads back to the same Vehicle.
 
-    Numbers are written with ``repr`` (exact round trip); each field is
-    followed by a comment saying where its value came from when ``imported``
+    Numbers are written with ``repr`` (exact round trip), the name plainly or, where YAML would read
+    the plain word as something else (``yes``, ``null``, ``0x10``, ``2001-01-01``), in quotes
+    (:func:`ffplan.profiles.yaml_text`); each field is followed by a comment saying where its value came from when ``imported``
     is given.
     """
+    from ffplan.profiles import yaml_text
+
     notes = imported.notes if imported is not None else {}
 
     def line(key: str, value: str) -> str:
@@ -393,7 +396,7 @@ def profile_text(vehicle, imported: Imported | None = None, source: str | Path |
         head.append("# Lengths in metres, the steering limit in degrees.")
     lines = [
         *head,
-        line("name", vehicle.name),
+        line("name", yaml_text(vehicle.name)),
         line("description", json.dumps(vehicle.description, ensure_ascii=True)),
         line("width", _number(vehicle.width)),
         line("front_overhang", _number(vehicle.front_overhang)),

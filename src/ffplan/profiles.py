@@ -26,6 +26,7 @@ is read as a path. Vehicle files of Autoware, CommonRoad and MATLAB
 
 from __future__ import annotations
 
+import datetime
 import difflib
 import functools
 import os
@@ -53,6 +54,7 @@ __all__ = [
     "list_profiles",
     "builtin_names",
     "import_file",
+    "yaml_text",
 ]
 
 ENV_VAR = "FFPLAN_VEHICLES"
@@ -186,6 +188,25 @@ _StrictLoader.add_constructor("tag:yaml.org,2002:int", _construct_int)
 _StrictLoader.add_constructor("tag:yaml.org,2002:float", _construct_float)
 
 
+def yaml_text(text: str) -> str:
+    """``text`` as a profile writes it so that it reads back as this very text.
+
+    Plain where YAML reads the plain word as text (``car``, ``ego-2``); else in double quotes
+    (JSON's escapes, which YAML reads too): YAML 1.1 reads ``yes``, ``no``, ``on``, ``off``,
+    ``true``, ``null``, ``~``, ``123``, ``0x10``, ``1_000``, ``1.5`` and ``2001-01-01`` as a bool,
+    nothing, a number or a date, so a profile named so must be written ``name: "yes"``.
+    """
+    import json
+
+    tag = yaml.resolver.Resolver().resolve(yaml.ScalarNode, text, (True, False))
+    plain = (tag == "tag:yaml.org,2002:str" and text == text.strip() and _PLAIN_RE.match(text) is not None)
+    return text if plain else json.dumps(text, ensure_ascii=True)
+
+
+#: Words that YAML reads plainly as themselves (no indicator, quote, blank or comment character).
+_PLAIN_RE = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*$")
+
+
 def _read_bounded(path: Path) -> bytes:
     """The bytes of ``path``, refused (without reading it whole) when over :data:`MAX_PROFILE_BYTES`."""
     with open(path, "rb") as handle:
@@ -253,7 +274,14 @@ def vehicle_from_mapping(data: object, source: str | Path) -> Vehicle:
         raise ProfileError(source, missing[0], f"missing (required fields: {', '.join(REQUIRED_FIELDS)})")
     name = data["name"]
     if not isinstance(name, str) or not _NAME_RE.match(name):
-        raise ProfileError(source, "name", f"must be a word of letters, digits, '_', '-' or '.', got {quote(name)}")
+        hint = ""
+        if name is None or isinstance(name, (bool, int, float, datetime.date)):  # a word YAML read as no text
+            stem = Path(str(source)).stem
+            example = stem if _NAME_RE.match(stem) else "yes"
+            hint = (" (YAML reads an unquoted yes, no, on, off, true, false, null, number or date as such: "
+                    f'write the name in quotes, e.g. name: "{escape(example[:60])}")')
+        raise ProfileError(source, "name", f"must be a word of letters, digits, '_', '-' or '.', got {quote(name)}"
+                                           + hint)
     description = data.get("description", "")
     if description is None:
         description = ""

@@ -65,13 +65,14 @@ class ProfileError(InputError):
     """
 
     def __init__(self, source: str | Path, field: str | None, message: str) -> None:
-        from ffplan.validation import escape, show_path
+        from ffplan.validation import quote, show_path
 
         self.source = str(source)
         self.field = field
         self.message = message
         shown = show_path(self.source)[1:-1]  # bounded, control characters escaped
-        where = f"{shown}: field '{escape(field)}'" if field else shown
+        # a field is named as the file spells it, which may be any key: bounded and escaped as a value is
+        where = f"{shown}: field {quote(str(field))}" if field else shown
         super().__init__(f"{where}: {message}")
 
 

@@ -250,7 +250,7 @@ def _commonroad(data: dict, source: str) -> tuple[dict[str, object], dict[str, s
     if steering is None:
         raise ProfileError(source, "steering.max", "missing (the format defines it; ffplan needs the steering limit)")
     if not isinstance(steering, dict):
-        raise ProfileError(source, "steering", f"must be a mapping with min, max, ... (radians), got {steering!r}")
+        raise ProfileError(source, "steering", f"must be a mapping with min, max, ... (radians), got {quote(steering)}")
     steer = _radians(steering, "max", source, "steering.max")
     rest = length - (a + b)
     if rest <= 0.0:
@@ -274,7 +274,7 @@ def _matlab(data: dict, source: str) -> tuple[dict[str, object], dict[str, str]]
     prefix = "vehicleDimensions." if table is not data else ""
     units = table.get("WorldUnits")
     if units is not None and (not isinstance(units, str) or units.strip().lower() not in ("meters", "metres", "m")):
-        raise ProfileError(source, prefix + "WorldUnits", f"must be 'meters' (ffplan plans in metres), got {units!r}")
+        raise ProfileError(source, prefix + "WorldUnits", f"must be 'meters' (ffplan plans in metres), got {quote(units)}")
     length = _metres(table, "Length", source, prefix + "Length")
     width = _metres(table, "Width", source, prefix + "Width")
     L = _metres(table, "Wheelbase", source, prefix + "Wheelbase")

@@ -384,7 +384,7 @@ def _load_named(path: Path, directory: ProfileDir) -> Vehicle:
     vehicle = load_profile(path, label=directory.label)
     if vehicle.name != path.stem:
         raise ProfileError(
-            path, "name", f"'{vehicle.name}' does not match the file name '{path.name}'; rename one of them"
+            path, "name", f"{quote(vehicle.name)} does not match the file name {show_path(path.name)}; rename one of them"
         )
     return vehicle
 

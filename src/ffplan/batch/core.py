@@ -54,6 +54,7 @@ from ffplan.batch.registry import (
     unknown_column_message,
 )
 from ffplan.errors import FieldError, InputError, ProfileError
+from ffplan.validation import check_path, quote, show_path
 
 __all__ = [
     "ROW",
@@ -148,6 +149,18 @@ def header_warnings(header: Sequence[str]) -> list[str]:
 # --------------------------------------------------------------------------- vehicles
 
 
+def _directory_problem(directory: str) -> str | None:
+    """Why the ``vehicles_dir`` cell ``directory`` cannot be a profiles directory (None if it can)."""
+    try:
+        if check_path(directory, "vehicles_dir").is_dir():
+            return None
+    except InputError as exc:  # a name the system cannot have (too long, a NUL byte)
+        return getattr(exc, "message", str(exc))
+    except OSError as exc:
+        return f"{show_path(directory)}: {exc.strerror or exc}"
+    return f"no such directory {show_path(directory)}"
+
+
 class VehicleResolver:
     """Profiles by (name or file, directory), each looked up once per run; equal vehicles are one object.
 
@@ -176,8 +189,7 @@ class VehicleResolver:
         """Why ``directory`` cannot be a profiles directory (None if it can); looked up once."""
         problem = self._directories.get(directory, False)
         if problem is False:
-            problem = self._directories[directory] = (
-                None if Path(directory).is_dir() else f"no such directory {directory!r}")
+            problem = self._directories[directory] = _directory_problem(directory)
         return problem  # type: ignore[return-value]
 
     def _lookup(self, spec: str, directory: str | None) -> object:
@@ -191,9 +203,11 @@ class VehicleResolver:
             return str(exc)
         except InputError as exc:
             return str(exc)
-        except (OSError, ValueError, TypeError, RecursionError, MemoryError) as exc:  # a profile no reader expects
+        except OSError as exc:
+            return f"cannot read the profile {show_path(spec)} ({exc.strerror or type(exc).__name__})"
+        except (ValueError, TypeError, RecursionError, MemoryError) as exc:  # a profile no reader expects
             text = " ".join(str(exc).split())
-            return f"cannot read the profile {spec!r} ({type(exc).__name__}{': ' + text if text else ''})"
+            return f"cannot read the profile {show_path(spec)} ({type(exc).__name__}{': ' + quote(text)[1:-1] if text else ''})"
         return self._interned.setdefault(vehicle, vehicle)
 
 

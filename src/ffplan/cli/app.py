@@ -99,6 +99,32 @@ def _one_line(text: str) -> str:
     return escape(" ".join(part.strip() for part in text.strip().splitlines() if part.strip()))
 
 
+def _bound_echoes(message: str, args: list[str]) -> str:
+    """``message`` with each long command-line value it quotes cut to a bounded quotation.
+
+    Click's own messages ("Invalid value for '--gap': 'VALUE' is not a valid float", "'VALUE' is not
+    one of ...") repeat the value as given, however long; docs/limits.md promises at most
+    :data:`ffplan.validation.QUOTE_LIMIT` characters of it (:func:`ffplan.validation.quote`).
+    """
+    from ffplan.validation import QUOTE_LIMIT, quote
+
+    values = set()
+    for arg in args:
+        values.add(arg)
+        if arg.startswith("--") and "=" in arg:
+            values.add(arg.split("=", 1)[1])
+        elif arg.startswith("-") and not arg.startswith("--"):
+            values.add(arg[2:])  # -g6.2
+    for value in sorted((v for v in values if len(v) > QUOTE_LIMIT), key=len, reverse=True):
+        if value not in message and repr(value) not in message:
+            continue
+        shown = quote(value)
+        for spelled in (repr(value), f"'{value}'", f'"{value}"'):
+            message = message.replace(spelled, shown)
+        message = message.replace(value, shown[1:-1])
+    return message
+
+
 def _stdout_closed() -> bool:
     """Whether file descriptor 1 is closed (``>&-``), which Python may not notice until the first write."""
     try:
@@ -335,10 +361,10 @@ def main(argv: Sequence[str] | None = None) -> None:
         hint = ""
         if exc.ctx is not None and not isinstance(exc, click_errors.NoSuchOption):
             hint = f" (see '{exc.ctx.command_path} --help')"
-        sys.stderr.write(f"ffplan: error: {_one_line(exc.format_message())}{hint}\n")
+        sys.stderr.write(f"ffplan: error: {_one_line(_bound_echoes(exc.format_message(), args))}{hint}\n")
         sys.exit(EXIT_INPUT)
     except click_errors.ClickException as exc:
-        sys.stderr.write(f"ffplan: error: {_one_line(exc.format_message())}\n")
+        sys.stderr.write(f"ffplan: error: {_one_line(_bound_echoes(exc.format_message(), args))}\n")
         sys.exit(EXIT_INPUT)
     except FfplanError as exc:
         sys.stderr.write(f"ffplan: error: {_one_line(_as_option(exc, args))}\n")

@@ -41,15 +41,17 @@ def _signed(value: float, digits: int = 1) -> str:
 
 def parse_tolerance(text: Optional[str]) -> tuple[float, float]:
     """``--tolerance LAT,DEG`` → (m, degrees); the default 0.01 m, 0.5°."""
+    from ffplan.validation import quote
+
     if text is None:
         return 0.01, 0.5
     try:
         lateral, heading = (float(part) for part in text.split(","))
     except ValueError:
-        raise typer.BadParameter(f"expected two numbers LAT,DEG (metres, degrees), got {text!r}",
+        raise typer.BadParameter(f"expected two numbers LAT,DEG (metres, degrees), got {quote(text)}",
                                  param_hint="'--tolerance'") from None
     if not (math.isfinite(lateral) and math.isfinite(heading)) or lateral <= 0 or heading <= 0:
-        raise typer.BadParameter(f"both tolerances must be positive finite numbers, got {text!r}",
+        raise typer.BadParameter(f"both tolerances must be positive finite numbers, got {quote(text)}",
                                  param_hint="'--tolerance'")
     return lateral, heading
 

@@ -34,6 +34,7 @@ from ffplan.curves.arcs import ARCS, Arcs
 from ffplan.curves.fitted import FITTED, Fitted
 from ffplan.curves.paper import COSINE, CUBIC, QUINTIC, Cosine, Cubic, Quintic, quintic_k2_of_k1
 from ffplan.errors import FieldError
+from ffplan.validation import quote
 
 __all__ = [
     "Curve",
@@ -130,7 +131,7 @@ def get_curve(name: str | Curve) -> Curve:
     try:
         return CURVES[key]
     except KeyError:
-        raise FieldError("curve", f"unknown curve '{name}'; valid: {', '.join(accepted_names())}") from None
+        raise FieldError("curve", f"unknown curve {quote(name)}; valid: {', '.join(accepted_names())}") from None
 
 
 def accepted_names() -> list[str]:

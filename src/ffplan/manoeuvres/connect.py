@@ -35,6 +35,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from ffplan import defaults
 from ffplan.errors import FieldError
+from ffplan.validation import quote
 from ffplan.footprint import minimize_along
 from ffplan.records import record
 from ffplan.results import PlotMixin, verdict
@@ -480,7 +481,7 @@ def plan_connect(
     if curve is None:
         curve = "quintic" if start.steer is not None else "cubic"
     if curve not in ("quintic", "cubic"):
-        raise FieldError("curve", f"must be quintic or cubic, got {curve!r}")
+        raise FieldError("curve", f"must be quintic or cubic, got {quote(curve)}")
     start_steer = start.steer or 0.0
     goal_steer = goal.steer or 0.0
     dx, dy = goal.x - start.x, goal.y - start.y

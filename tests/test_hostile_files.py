@@ -94,3 +94,250 @@ def test_a_hand_written_name_yaml_reads_as_a_bool_says_to_quote_it(ffplan, tmp_p
                        'write the name in quotes, e.g. name: "yes"')
     profile.write_text(profile.read_text().replace("name: yes", 'name: "yes"'))
     assert _profile_name(ffplan, profile) == "yes"
+
+
+# --------------------------------------------------------------------------- inputs that cannot be read
+
+
+def _car_profile(path: Path, name: str = "secret") -> Path:
+    path.write_text(f"name: {name}\nwidth: 1.6\nfront_overhang: 0.6\nwheelbase: 2.4\nrear_overhang: 0.8\n"
+                    "max_steer_deg: 40\noffset: 2.4\n")
+    return path
+
+
+def _refuse(monkeypatch, blocked: Path, *, on: str) -> None:
+    """Make the system refuse ``blocked`` as an unreadable file (``on='open'``) or an unsearchable directory
+    on the way to it (``on='stat'``): EACCES, as for a user without the permission (root has them all)."""
+    import builtins
+    import errno as errno_
+
+    target = str(blocked)
+
+    def denied(path):
+        return PermissionError(errno_.EACCES, os.strerror(errno_.EACCES), os.fspath(path))
+
+    if on == "stat":
+        real_stat = os.stat
+
+        def stat(path, *args, **kwargs):
+            if isinstance(path, (str, os.PathLike)) and os.fspath(path).endswith(target):
+                raise denied(path)
+            return real_stat(path, *args, **kwargs)
+
+        monkeypatch.setattr(os, "stat", stat)
+    else:
+        real_open = builtins.open
+
+        def open_(file, mode="r", *args, **kwargs):
+            if isinstance(file, (str, os.PathLike)) and os.fspath(file).endswith(target) and "r" in mode:
+                raise denied(file)
+            return real_open(file, mode, *args, **kwargs)
+
+        monkeypatch.setattr(builtins, "open", open_)
+
+
+@pytest.mark.parametrize("on", ["open", "stat"])
+def test_a_profile_that_cannot_be_read_says_cannot_read(ffplan, tmp_path, monkeypatch, on):
+    shelf = tmp_path / "shelf"
+    shelf.mkdir()
+    profile = _car_profile(shelf / "secret.yaml")
+    _refuse(monkeypatch, profile, on=on)
+    for args in (["xmin", "--vehicle", str(profile)], ["xmin", "--vehicles-dir", str(shelf), "--vehicle", "secret"],
+                 ["park", "--gap", "6.2", "--parked-vehicle", str(profile)], ["vehicles", "show", str(profile)],
+                 ["vehicles", "import", str(profile)], ["vehicles", "--vehicles-dir", str(shelf)]):
+        run = ffplan(*args)
+        assert_input_error(run, "cannot read", "Permission denied")
+        assert "cannot write" not in run.err, (args, run.err)
+    monkeypatch.setenv("FFPLAN_VEHICLES", str(shelf))
+    assert_input_error(ffplan("xmin", "--vehicle", "secret"), "secret.yaml", "cannot read")
+
+
+def test_a_batch_row_whose_profile_cannot_be_read_says_cannot_read(ffplan, tmp_path, monkeypatch):
+    import csv
+
+    profile = _car_profile(tmp_path / "secret.yaml")
+    jobs = tmp_path / "jobs.csv"
+    jobs.write_text(f"command,vehicle,gap\npark,{profile},6.2\npark,car,6.2\n")
+    _refuse(monkeypatch, profile, on="stat")
+    run = ffplan("batch", str(jobs), "-o", str(tmp_path / "out.csv"), "--jobs", "1")
+    assert run.code == 1, run.err
+    rows = list(csv.DictReader((tmp_path / "out.csv").open()))
+    assert [r["status"] for r in rows] == ["error", "ok"]
+    assert "cannot read" in rows[0]["error"] and "Permission denied" in rows[0]["error"]
+
+
+def _unreadable_even_for_root() -> Path | None:
+    """A real file the system refuses to open for reading whoever asks (EACCES): a write-only kernel control.
+
+    Only ever opened for reading here; never given as an output.
+    """
+    path = Path("/proc/sys/vm/drop_caches")
+    try:
+        with open(path, "rb"):
+            return None
+    except PermissionError:
+        return path
+    except OSError:
+        return None
+
+
+_WRITE_ONLY = _unreadable_even_for_root()
+
+
+@pytest.mark.skipif(_WRITE_ONLY is None, reason="needs a file no one may read (Linux /proc/sys/vm/drop_caches)")
+def test_a_real_file_that_may_not_be_read_says_cannot_read(ffplan):
+    for args in (["batch", str(_WRITE_ONLY)], ["xmin", "--vehicle", str(_WRITE_ONLY)],
+                 ["vehicles", "show", str(_WRITE_ONLY)], ["vehicles", "import", str(_WRITE_ONLY)]):
+        run = ffplan(*args)
+        assert_input_error(run, "cannot read", "drop_caches", "Permission denied")
+        assert "write" not in run.err, (args, run.err)
+
+
+def test_a_directory_where_an_input_file_is_expected_is_named_a_directory(ffplan, tmp_path):
+    (tmp_path / "dir.yaml").mkdir()
+    assert_input_error(ffplan("batch", str(tmp_path / "dir.yaml")), "is a directory")
+    assert_input_error(ffplan("vehicles", "import", str(tmp_path / "dir.yaml")), "is a directory")
+    assert_input_error(ffplan("vehicles", "show", str(tmp_path / "dir.yaml")), "is a directory")
+    assert_input_error(ffplan("xmin", "--vehicle", str(tmp_path / "dir.yaml")), "is a directory")
+
+
+_MEM = Path("/proc/self/mem")  # a regular file whose first byte no process can read: EIO, even for root
+
+
+@pytest.mark.skipif(not _MEM.is_file(), reason="needs Linux /proc")
+def test_a_real_read_error_is_cannot_read_not_cannot_write(ffplan):
+    for args in (["batch", str(_MEM)], ["xmin", "--vehicle", str(_MEM)], ["vehicles", "show", str(_MEM)],
+                 ["vehicles", "import", str(_MEM)]):
+        run = ffplan(*args)
+        assert_input_error(run, "cannot read", "/proc/self/mem", "Input/output error")
+        assert "write" not in run.err, (args, run.err)
+
+
+def test_a_jobs_file_name_the_system_cannot_have_is_bad_input_about_the_name(ffplan):
+    assert_input_error(ffplan("batch", "n" * 300), "argument FILE", "file name too long")
+
+
+# --------------------------------------------------------------------------- outputs that cannot be read back
+
+
+def _path_parameters():
+    import typer
+
+    from ffplan.cli.app import app
+
+    def walk(command, path):
+        if hasattr(command, "commands"):
+            for name, sub in command.commands.items():
+                yield from walk(sub, [*path, name])
+        else:
+            for param in command.params:
+                if getattr(param.type, "name", None) == "path":  # click's Path type (typer vendors click)
+                    yield " ".join(path), param
+
+    return list(walk(typer.main.get_command(app), []))
+
+
+def test_no_file_option_or_argument_asks_the_system_whether_it_may_read_the_file():
+    """ffplan's own checks say what is wrong with a file; click's "Path 'x' is not readable" refused an
+    output of mode 0222, which ffplan only writes."""
+    found = _path_parameters()
+    assert len(found) > 20  # --csv, --png, --gif, --trajectory, -o of every command, vehicles import FILE
+    assert [(where, p.name) for where, p in found if p.type.readable] == []
+
+
+def test_an_output_that_may_be_written_but_not_read_is_written(ffplan, tmp_path, monkeypatch):
+    """A file of mode 0222 (write-only): as its owner without root, os.access says it may not be read."""
+    outputs = {name: tmp_path / name for name in ("p.csv", "t.csv", "p.png", "profile.yaml", "path.csv")}
+    for path in outputs.values():
+        path.write_text("previous\n")
+        path.chmod(0o222)
+    real_access = os.access
+    monkeypatch.setattr(os, "access", lambda path, mode, *a, **k: (
+        False if mode & os.R_OK and Path(path).name in outputs else real_access(path, mode, *a, **k)))
+    assert ffplan("park", "--gap", "6.2", "--csv", str(outputs["p.csv"]), "--trajectory", str(outputs["t.csv"]),
+                  "--png", str(outputs["p.png"])).code == 0
+    assert ffplan("path", "-o", str(outputs["path.csv"])).code == 0
+    assert ffplan("vehicles", "import", str(AUTOWARE), "-o", str(outputs["profile.yaml"])).code == 0
+    for path in outputs.values():
+        assert path.stat().st_mode & 0o777 == 0o222  # the file keeps its permissions
+        path.chmod(0o644)
+        assert path.read_bytes() != b"previous\n"
+
+
+def _as_nobody() -> list[str] | None:
+    """A command prefix running ffplan as the unprivileged user ``nobody`` (None where that cannot be done)."""
+    from conftest import _ffplan_command
+
+    setpriv = shutil.which("setpriv")
+    if os.name != "posix" or os.geteuid() != 0 or setpriv is None:
+        return None
+    import pwd
+    import subprocess
+
+    try:
+        user = pwd.getpwnam("nobody")
+    except KeyError:
+        return None
+    prefix = [setpriv, f"--reuid={user.pw_uid}", f"--regid={user.pw_gid}", "--clear-groups", *_ffplan_command()]
+    try:  # the installed program must be readable by nobody
+        ok = subprocess.run([*prefix, "--version"], capture_output=True, timeout=120).returncode == 0
+    except (OSError, subprocess.TimeoutExpired):
+        return None
+    return prefix if ok else None
+
+
+@pytest.mark.hostile
+def test_as_a_user_without_permissions_reads_say_cannot_read_and_write_only_outputs_are_written():
+    """The real thing, where root can drop its privileges: a profile of mode 000, a profile directory that
+    may not be searched, a batch file of mode 000, outputs of mode 0222."""
+    import subprocess
+    import tempfile
+
+    prefix = _as_nobody()
+    if prefix is None:
+        pytest.skip("needs root, setpriv and a user nobody who can run the installed ffplan")
+    import pwd
+
+    nobody = pwd.getpwnam("nobody")
+    scene = Path(tempfile.mkdtemp(prefix="ffplan-nobody-"))
+    try:
+        scene.chmod(0o755)
+        locked = scene / "locked"
+        locked.mkdir()
+        _car_profile(locked / "inside.yaml", "inside")
+        _car_profile(scene / "secret.yaml")
+        (scene / "jobs.csv").write_text("command,gap\npark,6.2\n")
+        for name in ("out.csv", "out.png", "traj.csv"):
+            (scene / name).write_text("previous\n")
+        (scene / "fixed").mkdir()  # a directory nobody may not write in, holding a file nobody may write
+        (scene / "fixed" / "out.csv").write_text("previous\n")
+        for path in [scene, *scene.rglob("*")]:
+            os.chown(path, nobody.pw_uid, nobody.pw_gid)
+        os.chown(scene / "fixed", 0, 0)
+        (scene / "secret.yaml").chmod(0o000)
+        (scene / "jobs.csv").chmod(0o000)
+        locked.chmod(0o600)  # readable, not searchable: the names are listed, the files cannot be looked at
+        for name in ("out.csv", "out.png", "traj.csv"):
+            (scene / name).chmod(0o222)
+
+        def run(*args):
+            proc = subprocess.run([*prefix, *args], cwd=scene, capture_output=True, text=True, timeout=120)
+            return proc.returncode, proc.stderr
+
+        for args in (["xmin", "--vehicle", "secret.yaml"], ["vehicles", "show", "secret.yaml"],
+                     ["vehicles", "import", "secret.yaml"], ["batch", "jobs.csv"],
+                     ["xmin", "--vehicles-dir", "locked", "--vehicle", "inside"], ["xmin", "--vehicle", "locked/inside.yaml"]):
+            code, err = run(*args)
+            assert code == 2 and "cannot read" in err and "Permission denied" in err, (args, code, err)
+            assert "write" not in err and len(err.strip().splitlines()) == 1, (args, err)
+        code, err = run("park", "--gap", "6.2", "--csv", "out.csv", "--png", "out.png", "--trajectory", "traj.csv")
+        assert code == 0, err
+        for name in ("out.csv", "out.png", "traj.csv"):
+            assert (scene / name).stat().st_mode & 0o777 == 0o222
+            assert (scene / name).read_bytes() != b"previous\n"  # root reads it back
+        code, err = run("path", "-o", "fixed/out.csv")
+        assert code == 2 and "its directory 'fixed' may not be written" in err, err
+        assert (scene / "fixed" / "out.csv").read_text() == "previous\n"
+    finally:
+        locked.chmod(0o755)
+        shutil.rmtree(scene)

@@ -126,6 +126,10 @@ def atomic_writer(path: Path | str, mode: str = "w", newline: str | None = None)
 
             fd, tmp_name = tempfile.mkstemp(prefix=prefix, suffix=".tmp", dir=directory)
     except OSError as exc:
+        if exc.errno in (errno.EACCES, errno.EPERM, errno.EROFS):  # the file may be writable, its directory is not
+            raise InputError(f"cannot write {show_path(given)}: its directory {show_path(directory)} may not be "
+                             f"written ({exc.strerror or exc}); the new file is written beside the old one and "
+                             "renamed over it") from None
         raise _write_error(given, exc) from None
     try:
         if "b" in mode:

@@ -28,9 +28,11 @@ from __future__ import annotations
 
 import datetime
 import difflib
+import errno
 import functools
 import os
 import re
+import stat
 from collections.abc import Iterable, Iterator
 from dataclasses import replace
 from pathlib import Path
@@ -96,7 +98,7 @@ def profile_dirs(vehicles_dir: Path | str | None = None, environ: dict[str, str]
     dirs: list[ProfileDir] = []
     if vehicles_dir is not None:
         path = check_path(vehicles_dir, "--vehicles-dir")
-        if not path.is_dir():
+        if not _is_dir(path, "option --vehicles-dir"):
             raise InputError(f"option --vehicles-dir: no such directory {show_path(path)}")
         dirs.append(ProfileDir(path, "--vehicles-dir"))
     elif env.get(ENV_VAR):
@@ -107,11 +109,38 @@ def profile_dirs(vehicles_dir: Path | str | None = None, environ: dict[str, str]
                 path = check_path(part, ENV_VAR)
             except InputError as exc:
                 raise InputError(f"environment variable {ENV_VAR}: {exc.message}") from None
-            if not path.is_dir():
+            if not _is_dir(path, f"environment variable {ENV_VAR}"):
                 raise InputError(f"environment variable {ENV_VAR}: no such directory {show_path(path)}")
             dirs.append(ProfileDir(path, ENV_VAR))
     dirs.append(ProfileDir(builtin_dir(), "built-in"))
     return dirs
+
+
+def _is_dir(path: Path, where: str) -> bool:
+    """Whether ``path`` is a directory; InputError naming ``where`` when the system will not say (EACCES)."""
+    try:
+        return stat.S_ISDIR(os.stat(path).st_mode)
+    except (FileNotFoundError, NotADirectoryError):
+        return False
+    except OSError as exc:
+        raise InputError(f"{where}: cannot read {show_path(path)} ({exc.strerror or exc})") from None
+
+
+def _kind(path: Path) -> str | None:
+    """``'file'``, ``'directory'``, ``'other'`` or None (nothing there) for ``path``.
+
+    ProfileError "cannot read" when the system refuses to look (a directory on the way that may not be
+    searched: EACCES), rather than the OSError that Path.is_file() lets through.
+    """
+    try:
+        mode = os.stat(path).st_mode
+    except (FileNotFoundError, NotADirectoryError):
+        return None
+    except OSError as exc:
+        if exc.errno == errno.ELOOP:
+            return None
+        raise ProfileError(path, None, f"cannot read it ({exc.strerror or type(exc).__name__})") from None
+    return "file" if stat.S_ISREG(mode) else "directory" if stat.S_ISDIR(mode) else "other"
 
 
 #: Largest profile file read, bytes: a profile is a dozen lines; anything far larger is not one.
@@ -227,9 +256,9 @@ def _read_yaml(path: Path) -> object:
     except FileNotFoundError:
         raise ProfileError(path, None, "no such file") from None
     except UnicodeDecodeError as exc:
-        raise ProfileError(path, None, f"cannot be read: not UTF-8 text (byte {exc.start + 1})") from None
+        raise ProfileError(path, None, f"cannot read it: not UTF-8 text (byte {exc.start + 1})") from None
     except OSError as exc:
-        raise ProfileError(path, None, f"cannot be read ({exc.__class__.__name__}: {exc.strerror or exc})") from None
+        raise ProfileError(path, None, f"cannot read it ({exc.strerror or exc.__class__.__name__})") from None
     try:
         return yaml.load(text, Loader=_StrictLoader)  # noqa: S506 - a SafeLoader subclass
     except yaml.YAMLError as exc:
@@ -350,16 +379,17 @@ def load_profile(path: Path | str, *, label: str = "file") -> Vehicle:
     """Read and validate one profile file (cached on path and modification time)."""
     path = Path(path)
     try:
-        stat = path.stat()
-    except FileNotFoundError:
+        st = path.stat()
+    except (FileNotFoundError, NotADirectoryError):
         raise ProfileError(path, None, "no such file") from None
     except OSError as exc:
-        raise ProfileError(path, None, f"cannot be read ({exc})") from None
-    if not path.is_file():
-        raise ProfileError(path, None, "is not a file")
+        raise ProfileError(path, None, f"cannot read it ({exc.strerror or exc.__class__.__name__})") from None
+    if not stat.S_ISREG(st.st_mode):
+        raise ProfileError(path, None, "is a directory, not a profile file" if stat.S_ISDIR(st.st_mode)
+                           else "is not a file")
     if len(_READ) < 1024:  # a batch of many profiles keeps the first thousand: outputs are checked against them
-        _READ.setdefault((stat.st_dev, stat.st_ino), path)
-    return _load_cached(str(path), stat.st_mtime_ns, stat.st_size, label)
+        _READ.setdefault((st.st_dev, st.st_ino), path)
+    return _load_cached(str(path), st.st_mtime_ns, st.st_size, label)
 
 
 def _profile_files(directory: Path) -> Iterator[Path]:
@@ -368,14 +398,14 @@ def _profile_files(directory: Path) -> Iterator[Path]:
     except OSError as exc:
         raise InputError(f"the profile directory {show_path(directory)} cannot be read: {exc.strerror or exc}") from None
     for child in children:
-        if child.suffix in _SUFFIXES and child.is_file():
+        if child.suffix in _SUFFIXES and _kind(child) == "file":
             yield child
 
 
 def _find_in(directory: ProfileDir, name: str) -> Path | None:
     for suffix in _SUFFIXES:
         candidate = directory.path / f"{name}{suffix}"
-        if candidate.is_file():
+        if _kind(candidate) == "file":
             return candidate
     return None
 
@@ -390,7 +420,12 @@ def _load_named(path: Path, directory: ProfileDir) -> Vehicle:
 
 
 def _looks_like_path(spec: str) -> bool:
-    return spec.endswith(_SUFFIXES) or "/" in spec or os.sep in spec or Path(spec).is_file()
+    if spec.endswith(_SUFFIXES) or "/" in spec or os.sep in spec:
+        return True
+    try:
+        return _kind(Path(spec)) == "file"
+    except ProfileError:  # a name that cannot be looked at here is looked up as a name
+        return False
 
 
 def available_names(dirs: Iterable[ProfileDir]) -> list[str]:
@@ -420,18 +455,22 @@ def resolve_vehicle(spec: str, vehicles_dir: Path | str | None = None) -> Vehicl
     directory_words = (f"{show_path(spec)} is a directory; give a profile name or a YAML file "
                        "(a directory of profiles is given with --vehicles-dir)")
     if _looks_like_path(spec):
-        path = Path(spec)
-        if not path.exists():
+        kind = _kind(Path(spec))
+        if kind is None:
             raise FieldError("vehicle", f"no such profile file {show_path(spec)}")
-        if path.is_dir():
+        if kind == "directory":
             raise FieldError("vehicle", directory_words)
-        return load_profile(path)
+        return load_profile(Path(spec))
     dirs = profile_dirs(vehicles_dir)
     for directory in dirs:
         found = _find_in(directory, spec)
         if found is not None:
             return _load_named(found, directory)
-    if Path(spec).is_dir():  # a directory in the working directory, named like a profile
+    try:
+        here = _kind(Path(spec))
+    except ProfileError:
+        here = None
+    if here == "directory":  # a directory in the working directory, named like a profile
         raise FieldError("vehicle", directory_words)
     known = available_names(dirs)
     close = difflib.get_close_matches(spec, known, n=1)

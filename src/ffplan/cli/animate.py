@@ -58,7 +58,7 @@ GifOpt = Annotated[
     typer.Option(
         "--gif",
         metavar="FILE.gif",
-        callback=animation_file,
+        callback=animation_file, readable=False,
         help=(
             "Animate the plan: the vehicle driving its trajectory in real time (see --playback), its footprint "
             "trail, the obstacles, a clock and the steering angle. .gif, or .mp4 where ffmpeg is installed."

@@ -369,15 +369,18 @@ def main(argv: Sequence[str] | None = None) -> None:
     except FfplanError as exc:
         sys.stderr.write(f"ffplan: error: {_one_line(_as_option(exc, args))}\n")
         sys.exit(exc.exit_code)
-    except OSError as exc:  # a write to stdout or a file that failed outside the writers: bad input, not a bug
+    except OSError as exc:  # a file or stdout that failed outside the readers and writers: bad input, not a bug
         if isinstance(exc, BrokenPipeError):
             sys.stderr.close()
             sys.exit(0)
         from ffplan.validation import show_path
 
-        where = f" {show_path(exc.filename)}" if exc.filename else " standard output"
+        # Files are read and written through readers and writers that name what failed; what gets here
+        # without a file name is a write to standard output, and with one, a file looked at on the way
+        # (read or written: the error does not say which).
+        where = f"cannot access {show_path(exc.filename)}" if exc.filename else "cannot write standard output"
         reason = "no space left" if exc.errno in (errno.ENOSPC, errno.EDQUOT) else (exc.strerror or str(exc))
-        sys.stderr.write(f"ffplan: error: cannot write{where}: {reason}\n")
+        sys.stderr.write(f"ffplan: error: {where}: {reason}\n")
         sys.exit(EXIT_INPUT)
     except (typer.Abort, click_errors.Abort if hasattr(click_errors, "Abort") else typer.Abort):
         sys.stderr.write("ffplan: interrupted\n")

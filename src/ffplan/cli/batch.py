@@ -14,6 +14,7 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import stat
 import sys
 from enum import Enum
 from pathlib import Path
@@ -50,6 +51,25 @@ def _format_of(path: str | None, given: Optional[Format]) -> str:
     return "csv"
 
 
+class _JobsFile(io.FileIO):
+    """The jobs file, whose read errors (EIO, a file that cannot be read after all) are bad input naming it."""
+
+    def _failed(self, exc: OSError) -> InputError:
+        return InputError(f"argument FILE: cannot read {validation.show_path(self.name)} ({exc.strerror or exc})")
+
+    def readinto(self, buffer):  # noqa: ANN001 - io's signature
+        try:
+            return super().readinto(buffer)
+        except OSError as exc:
+            raise self._failed(exc) from None
+
+    def readall(self) -> bytes:
+        try:
+            return super().readall()
+        except OSError as exc:
+            raise self._failed(exc) from None
+
+
 def _open_source(file: str):
     """(text stream, raw binary stream or None, size in bytes or None, name)."""
     problem = validation.file_name_problem(file)
@@ -57,16 +77,21 @@ def _open_source(file: str):
         raise InputError(f"argument FILE: {problem}" + (", or '-' for standard input" if file == "" else ""))
     if file == "-":
         return io.TextIOWrapper(sys.stdin.buffer, encoding="utf-8-sig", newline=""), None, None, "<stdin>"
-    path = Path(file)
-    if path.is_dir():
-        raise InputError(f"argument FILE: '{file}' is a directory")
     try:
-        raw = open(path, "rb")  # noqa: SIM115 - closed by the caller
+        path = validation.check_path(file, "FILE")
+    except InputError as exc:  # a name the system cannot have (too long, a NUL byte)
+        raise InputError(f"argument FILE: {getattr(exc, 'message', exc)}") from None
+    shown = validation.show_path(file)
+    try:
+        if path.is_dir():
+            raise InputError(f"argument FILE: {shown} is a directory")
+        raw = io.BufferedReader(_JobsFile(path))  # closed by the caller
+        st = os.fstat(raw.fileno())
     except FileNotFoundError:
-        raise InputError(f"argument FILE: no such file '{file}'") from None
+        raise InputError(f"argument FILE: no such file {shown}") from None
     except OSError as exc:
-        raise InputError(f"argument FILE: cannot read '{file}' ({exc.strerror})") from None
-    size = path.stat().st_size if path.is_file() else None
+        raise InputError(f"argument FILE: cannot read {shown} ({exc.strerror or exc})") from None
+    size = st.st_size if stat.S_ISREG(st.st_mode) else None
     return io.TextIOWrapper(raw, encoding="utf-8-sig", newline=""), raw, size, file
 
 

@@ -105,7 +105,7 @@ def path(
                             help="Largest sample spacing along x, m: the samples are evenly spaced, both ends included.")
     ] = 0.1,
     output: Annotated[
-        Optional[Path], typer.Option("--output", "-o", metavar="FILE", callback=output_file,
+        Optional[Path], typer.Option("--output", "-o", metavar="FILE", callback=output_file, readable=False,
                                      help="Write the CSV here (default: stdout).")
     ] = None,
     vehicles_dir: VehiclesDirOpt = None,
@@ -185,7 +185,7 @@ class PlotKind(str, Enum):
 @app.command(epilog="Example: ffplan plot steering --vehicle car --length 6 -o fig5.png")
 def plot(
     kind: Annotated[PlotKind, typer.Argument(case_sensitive=False, help="curves (Fig. 3), heading (Fig. 4), steering (Fig. 5) or k1k2 (Fig. 7).")],
-    output: Annotated[Path, typer.Option("--output", "-o", metavar="FILE", callback=picture_file,
+    output: Annotated[Path, typer.Option("--output", "-o", metavar="FILE", callback=picture_file, readable=False,
                                          help="Output file: .png, .svg or .pdf.")],
     vehicle: VehicleOpt = defaults.VEHICLE,
     length: Annotated[
@@ -336,12 +336,12 @@ def _imported(spec: str, car):  # -> ffplan.formats.Imported | None
 
 @vehicles_app.command("import", epilog="Example: ffplan vehicles import vehicle_info.param.yaml --name ego -o ego.yaml")
 def vehicles_import(
-    file: Annotated[Path, typer.Argument(metavar="FILE", help="An Autoware vehicle_info.param.yaml, a CommonRoad "
+    file: Annotated[Path, typer.Argument(metavar="FILE", readable=False, help="An Autoware vehicle_info.param.yaml, a CommonRoad "
                                          "vehicle parameter YAML, a MATLAB vehicleDimensions table (YAML or JSON), "
                                          "or an ffplan profile.")],
     name: Annotated[Optional[str], typer.Option("--name", metavar="N",
                                                 help="Profile name (default: the name of the -o file, else of FILE, without extension).")] = None,
-    output: Annotated[Optional[Path], typer.Option("--output", "-o", metavar="PROFILE.yaml", callback=output_file,
+    output: Annotated[Optional[Path], typer.Option("--output", "-o", metavar="PROFILE.yaml", callback=output_file, readable=False,
                                                    help="Write the profile here (default: stdout).")] = None,
 ) -> None:
     """Write a vehicle file of another tool as an ffplan profile (YAML), each value commented with its origin.
@@ -353,11 +353,17 @@ def vehicles_import(
     from ffplan.output import write_text
     from ffplan.profiles import import_file
 
-    if not file.is_file():
-        raise fail(f"argument FILE: no such file '{file}'")
-    if output is not None and str(output) != "-" and output.exists() and os.path.samefile(file, output):
-        from ffplan.validation import show_path
+    from ffplan.validation import show_path
 
+    try:
+        kind = "directory" if file.is_dir() else "file" if file.exists() else None
+    except OSError as exc:
+        raise fail(f"argument FILE: cannot read {show_path(file)} ({exc.strerror or exc})") from None
+    if kind is None:
+        raise fail(f"argument FILE: no such file {show_path(file)}")
+    if kind == "directory":
+        raise fail(f"argument FILE: {show_path(file)} is a directory; give a vehicle file")
+    if output is not None and str(output) != "-" and output.exists() and os.path.samefile(file, output):
         raise OptionError("--output", f"{show_path(output)} is the input file {show_path(file)}; the profile would "
                                       "replace it: write it to another file")
     option, note = "--name", None

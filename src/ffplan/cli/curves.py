@@ -31,7 +31,7 @@ def curves(
     kerb: Annotated[Optional[float], typer.Option("--kerb", metavar="D", callback=non_negative_length,
                                                   help="A kerb D m beyond the parked line (default: none), m.")] = None,
     max_steer_gradient: MaxSteerGradientOpt = None,
-    png: Annotated[Optional[Path], typer.Option("--png", metavar="FILE", callback=picture_file,
+    png: Annotated[Optional[Path], typer.Option("--png", metavar="FILE", callback=picture_file, readable=False,
                                                 help="Draw the paths, the steering along x and the gaps (.png, .svg or .pdf).")] = None,
     vehicles_dir: VehiclesDirOpt = None,
     json: JsonOpt = False,

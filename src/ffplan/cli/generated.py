@@ -79,11 +79,11 @@ def _parameter(param: Any) -> tuple[Any, Any]:
 
 
 _OUTPUTS = {
-    "csv": (Annotated[Optional[Path], typer.Option("--csv", metavar="FILE.csv", callback=output_file,
+    "csv": (Annotated[Optional[Path], typer.Option("--csv", metavar="FILE.csv", callback=output_file, readable=False,
                                                    help="Write the path samples as CSV (every 0.05 m): leg, gear, "
                                                         "s (m), x (m), y (m), heading_deg, curvature (1/m), "
                                                         "steer_deg.")], None),
-    "png": (Annotated[Optional[Path], typer.Option("--png", metavar="FILE", callback=picture_file,
+    "png": (Annotated[Optional[Path], typer.Option("--png", metavar="FILE", callback=picture_file, readable=False,
                                                    help="Draw the manoeuvre: .png, .svg or .pdf.")], None),
     "json": (JsonOpt, False),
 }

@@ -67,7 +67,7 @@ CsvOpt = Annotated[
     typer.Option(
         "--csv",
         metavar="FILE.csv",
-        callback=output_file,
+        callback=output_file, readable=False,
         help=(
             "Write the path samples as CSV (every 0.05 m): leg, gear, s (m), x (m), y (m), heading_deg, "
             "curvature (1/m), steer_deg; '-': stdout, the table then on stderr."
@@ -76,7 +76,7 @@ CsvOpt = Annotated[
 ]
 PngOpt = Annotated[
     Optional[Path],
-    typer.Option("--png", metavar="FILE", callback=picture_file, help="Draw the manoeuvre: .png, .svg or .pdf."),
+    typer.Option("--png", metavar="FILE", callback=picture_file, readable=False, help="Draw the manoeuvre: .png, .svg or .pdf."),
 ]
 
 

@@ -116,7 +116,7 @@ TrajectoryOpt = Annotated[
     typer.Option(
         "--trajectory",
         metavar="FILE.csv",
-        callback=output_file,
+        callback=output_file, readable=False,
         help=(
             "Write the trajectory as CSV: t (s), s (m), x (m), y (m), heading_deg, steer_deg, "
             "speed (m/s, negative in reverse), steer_rate_deg_s, gear (forward/reverse/standstill); '-': stdout, "

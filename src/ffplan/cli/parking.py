@@ -64,9 +64,9 @@ LengthOpt = Annotated[
                  help="Transfer length X, m (default: X_min, or longer where that needs a shorter gap or clears the kerb)."),
 ]
 CsvOpt = Annotated[Optional[Path], typer.Option(
-    "--csv", metavar="FILE", callback=output_file,
+    "--csv", metavar="FILE", callback=output_file, readable=False,
     help="Write the path samples as CSV: leg, gear, s, x, y, heading_deg, curvature, steer_deg and the x, y of the six traced points; '-': stdout, the table then on stderr.")]
-PngOpt = Annotated[Optional[Path], typer.Option("--png", metavar="FILE", callback=picture_file,
+PngOpt = Annotated[Optional[Path], typer.Option("--png", metavar="FILE", callback=picture_file, readable=False,
                                                 help="Draw the footprint sweep (.png, .svg or .pdf).")]
 StepOpt = Annotated[float, typer.Option("--step", metavar="DS", callback=positive_length, help="CSV sample spacing along x, m.")]
 
@@ -370,7 +370,7 @@ def table_command(
     clearance: Annotated[float, typer.Option("--clearance", metavar="C", callback=non_negative_length,
                                              help="Clearance kept to both parked cars, m (default 0: the geometric limits, as the paper prints them).")] = 0.0,
     json: JsonOpt = False,
-    csv: Annotated[Optional[Path], typer.Option("--csv", metavar="FILE", help="Write the table as CSV ('-' for stdout).")] = None,
+    csv: Annotated[Optional[Path], typer.Option("--csv", metavar="FILE", callback=output_file, readable=False, help="Write the table as CSV ('-' for stdout).")] = None,
 ) -> None:
     """The paper's Table I recomputed exactly for the built-in vehicles, beside the printed values.
 

@@ -143,9 +143,9 @@ def turn(
                                              help="Clearance kept to both kerbs by the whole footprint, m.")] = 0.0,
     max_steer: MaxSteerOpt = None,
     csv: Annotated[Optional[Path], typer.Option(
-        "--csv", metavar="FILE", callback=output_file,
+        "--csv", metavar="FILE", callback=output_file, readable=False,
         help="Write every move's path samples as CSV (leg, gear, s, x, y, heading_deg, ...); '-': stdout, the table then on stderr.")] = None,
-    png: Annotated[Optional[Path], typer.Option("--png", metavar="FILE", callback=picture_file,
+    png: Annotated[Optional[Path], typer.Option("--png", metavar="FILE", callback=picture_file, readable=False,
                                                 help="Draw the moves (.png, .svg or .pdf).")] = None,
     gif: GifOpt = None,
     playback: PlaybackOpt = DEFAULT_PLAYBACK,

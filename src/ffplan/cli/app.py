@@ -13,7 +13,7 @@ from collections.abc import Sequence
 
 import typer
 
-from ffplan import __version__
+from ffplan import __version__, signals
 from ffplan.errors import EXIT_INPUT, EXIT_INTERNAL, FfplanError
 
 __all__ = ["app", "main", "fail", "add_manoeuvres"]
@@ -210,25 +210,6 @@ class _ClosedStdout(io.TextIOBase):
         return None
 
 
-def _terminate(signum: int, _frame: object) -> None:
-    """SIGTERM or SIGHUP during a single command: a clean exit (temporary files are removed on the way out)."""
-    raise _Terminated(signum)
-
-
-class _Terminated(BaseException):
-    """Raised in the main thread by :func:`_terminate`; unwinds every ``with`` block, then exits 128 + signal."""
-
-    def __init__(self, signum: int) -> None:
-        super().__init__(signum)
-        self.signum = signum
-
-
-def _install_signal_handlers() -> None:
-    for name in ("SIGTERM", "SIGHUP"):
-        if hasattr(signal, name):
-            signal.signal(getattr(signal, name), _terminate)
-
-
 def _flush_stdout() -> None:
     """Flush stdout before exiting, so that a full disk or a closed descriptor is an error, not a lost answer."""
     stream = sys.stdout
@@ -329,8 +310,11 @@ def main(argv: Sequence[str] | None = None) -> None:
         sys.exit(EXIT_INPUT)
     if sys.stdout is None or _stdout_closed():
         sys.stdout = _ClosedStdout()
-    if argv is None and "batch" not in args[:1]:
-        _install_signal_handlers()
+    if argv is None and "batch" in args[:1]:
+        signals.release()  # batch handles its own signals: its workers, its output
+    elif argv is None:
+        # SIGINT, SIGTERM, SIGHUP end a single command cleanly: one line, exit 128 + the signal (ffplan.signals)
+        signals.install()
         # The objects made so far (modules, the command) live until the end: the collection at the end
         # (:func:`_exit_without_teardown`) need not look at them again, only at what the command made.
         gc.freeze()
@@ -351,9 +335,10 @@ def main(argv: Sequence[str] | None = None) -> None:
         else:
             result = command.main(args=args, prog_name="ffplan", standalone_mode=False)
         _flush_stdout()
-    except _Terminated as exc:
-        sys.stderr.write(f"ffplan: terminated by signal {exc.signum}\n")
-        sys.exit(128 + exc.signum)
+    except signals.Stopped as exc:
+        signals.settle()
+        sys.stderr.write(f"ffplan: {exc.message}\n")
+        sys.exit(exc.exit_code)
     except click_errors.UsageError as exc:
         if type(exc).__name__ == "NoArgsIsHelpError" and exc.ctx is not None:
             sys.stdout.write(exc.ctx.get_help() + "\n")
@@ -398,6 +383,7 @@ def main(argv: Sequence[str] | None = None) -> None:
         sys.exit(EXIT_INTERNAL)
     code = result if isinstance(result, int) else 0
     if argv is None and "batch" not in args[:1]:
+        signals.settle()  # answered: no signal turns the way out into a traceback
         _exit_without_teardown(code)
     sys.exit(code)
 

@@ -341,3 +341,50 @@ def test_as_a_user_without_permissions_reads_say_cannot_read_and_write_only_outp
     finally:
         locked.chmod(0o755)
         shutil.rmtree(scene)
+
+
+# --------------------------------------------------------------------------- options that belong together
+
+
+def _commands_with(*names):
+    import typer
+
+    from ffplan.cli.app import app
+
+    group = typer.main.get_command(app)
+    return [name for name, command in group.commands.items()
+            if {p.name for p in getattr(command, "params", ())} >= set(names)]
+
+
+_NEEDS = {"park": ["--gap", "6.2"], "turn": ["--road-width", "8"], "lanechange": ["--speed", "5"],
+          "overtake": ["--obstacle-length", "4.5"], "shift": ["--offset", "1.5", "--space-ahead", "4"],
+          "connect": ["--from", "0,0,0", "--to", "8,2,0"]}
+
+
+def test_playback_without_gif_is_bad_input_naming_both(ffplan, tmp_path):
+    commands = _commands_with("gif", "playback")
+    assert {"park", "moveoff", "turn", "lanechange", "overtake", "shift", "connect"} <= set(commands)
+    for name in commands:
+        for given in (["--playback", "2"], ["--playback=0.5"]):
+            run = ffplan(name, *_NEEDS.get(name, []), *given)
+            assert_input_error(run, "'--playback'", "only with --gif")
+    assert os.listdir(tmp_path) == []  # refused before anything was planned or written
+
+
+@pytest.mark.parametrize("order", ["gif first", "playback first"])
+def test_playback_with_gif_is_taken_in_either_order(ffplan, tmp_path, order):
+    gif = ["--gif", str(tmp_path / "a.gif")]
+    playback = ["--playback", "50"]
+    run = ffplan("turn", "--road-width", "8", *(gif + playback if order == "gif first" else playback + gif))
+    assert run.code == 0, run.err
+    assert (tmp_path / "a.gif").read_bytes()[:6] == b"GIF89a"
+
+
+def test_a_vehicle_file_given_with_a_trailing_slash_is_refused_as_outputs_are(ffplan, tmp_path):
+    profile = _car_profile(tmp_path / "mine.yaml", "mine")
+    for args in (["xmin", "--vehicle", f"{profile}/"], ["park", "--gap", "6.2", "--parked-vehicle", f"{profile}/"],
+                 ["vehicles", "show", f"{profile}/"], ["xmin", "--vehicle", f"{tmp_path}/nothing.yaml/"]):
+        assert_input_error(ffplan(*args), "ends with '/', which names a directory; give a file name")
+    assert_input_error(ffplan("park", "--gap", "6.2", "--csv", f"{profile}/"), "ends with '/'")  # as outputs are
+    assert ffplan("xmin", "--vehicle", str(profile)).code == 0
+    assert_input_error(ffplan("xmin", "--vehicle", f"{tmp_path}/"), "is a directory")

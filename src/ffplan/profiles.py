@@ -41,7 +41,7 @@ import yaml
 
 from ffplan.errors import FieldError, InputError, ProfileError
 from ffplan.records import record
-from ffplan.validation import check_path, escape, quote, show_path
+from ffplan.validation import check_path, escape, file_name_problem, quote, show_path
 from ffplan.vehicle import Vehicle, check_length
 
 __all__ = [
@@ -456,6 +456,8 @@ def resolve_vehicle(spec: str, vehicles_dir: Path | str | None = None) -> Vehicl
                        "(a directory of profiles is given with --vehicles-dir)")
     if _looks_like_path(spec):
         kind = _kind(Path(spec))
+        if spec.endswith(("/", os.sep)) and kind != "directory":  # Path('car.yaml/') is Path('car.yaml')
+            raise FieldError("vehicle", file_name_problem(spec) or directory_words)
         if kind is None:
             raise FieldError("vehicle", f"no such profile file {show_path(spec)}")
         if kind == "directory":

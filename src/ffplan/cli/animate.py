@@ -30,6 +30,8 @@ def animation_file(ctx: typer.Context, param: typer.CallbackParam, value: Option
     file of another output option of the same command."""
     value = output_file(ctx, param, value)
     if value is None:
+        if _given(ctx, "playback"):
+            raise _playback_alone()
         return None
     suffix = value.suffix.lower()
     if suffix not in (".gif", ".mp4"):
@@ -43,10 +45,29 @@ def animation_file(ctx: typer.Context, param: typer.CallbackParam, value: Option
     return value
 
 
-def playback_value(value: Optional[float]) -> Optional[float]:
-    """Callback: a playback factor, finite, within :data:`PLAYBACK_RANGE`."""
+def _given(ctx: Optional[typer.Context], name: str) -> bool:
+    """Whether the option ``name`` was given (on the command line), not left at its default."""
+    if ctx is None:
+        return False
+    source = ctx.get_parameter_source(name)
+    return getattr(source, "name", None) in ("COMMANDLINE", "ENVIRONMENT")
+
+
+def _playback_alone() -> typer.BadParameter:
+    return typer.BadParameter("only with --gif: it sets the speed of the animation --gif writes; give --gif "
+                              "FILE.gif or leave --playback out", param_hint="'--playback'")
+
+
+def playback_value(ctx: typer.Context, value: Optional[float]) -> Optional[float]:
+    """Callback: a playback factor, finite, within :data:`PLAYBACK_RANGE`; refused without ``--gif``.
+
+    Click runs the callbacks of the options given in the order they were given, then the others: whichever
+    of ``--gif`` and ``--playback`` comes second sees the other, so both check.
+    """
     if value is None:
         return None
+    if "gif" in ctx.params and ctx.params["gif"] is None and _given(ctx, "playback"):
+        raise _playback_alone()
     low, high = PLAYBACK_RANGE
     if not math.isfinite(value) or not low <= value <= high:
         raise typer.BadParameter(f"must be a speed-up factor between {low:g} and {high:g} (1 = real time), got {value!r}")

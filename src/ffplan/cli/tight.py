@@ -172,24 +172,27 @@ def turn(
         raise typer.BadParameter(f"must be a positive number of metres, got {road_width!r}", param_hint="'--road-width'")
     car = load_vehicle(vehicle, vehicles_dir, max_steer_deg=max_steer)
     plan = plan_turn(car, road_width, clearance=clearance, max_moves=max_moves).with_motion(speed, accel, steer_rate)
+    # an infeasible turn writes every output too, of the moves tried (drawn to show why), as park and shift do
     path = plan.trajectory
-    if path is not None:
-        write_trajectory(path, trajectory)
-    if plan.feasible and csv is not None:
+    write_trajectory(path, trajectory)
+    if csv is not None:
         from ffplan.output import route_columns, write_csv
 
         write_csv(route_columns(plan.route, car, step), csv)
-    if plan.feasible and png is not None:
+    if plan.feasible:
+        title = f"{car.name} turns round in a {road_width:.2f} m road: {plan.moves} moves"
+    else:
+        tried = f"{plan.moves} move{'' if plan.moves == 1 else 's'} driven" if plan.moves else "no move fits"
+        title = f"infeasible: {car.name} cannot turn round in a {road_width:.2f} m road ({tried})"
+    if png is not None:
         from ffplan import plotting
         from ffplan.plotting.tight import plot_moves
 
         figure = plotting.new_figure(8.0, 6.0)
-        plot_moves(plan, title=f"{car.name} turns round in a {road_width:.2f} m road: {plan.moves} moves",
-                   ax=figure.gca())
+        plot_moves(plan, title=title, ax=figure.gca())
         plotting.save_figure(figure, png)
-    if gif is not None and path is not None:
-        write_animation("turn", plan, path, gif, playback,
-                        f"{car.name} turns round in a {road_width:.2f} m road: {plan.moves} moves")
+    if gif is not None:
+        write_animation("turn", plan, path, gif, playback, title)
     data = plan.as_dict()
     if json:
         from ffplan.output import dumps_json
@@ -203,6 +206,8 @@ def turn(
         if plan.feasible:
             out.print(moves_table_turn(plan))
             out.print(motion_table(plan.motion, "Trajectory (eq. 7)"))
+        elif plan.legs_info:
+            out.print(moves_table_turn(plan))
     if not plan.feasible:
         sys.stderr.write(f"ffplan: infeasible: {plan.reason}\n")
         raise typer.Exit(EXIT_INFEASIBLE)
@@ -213,6 +218,8 @@ def moves_table_turn(plan: Any):
 
     rows = [[str(leg["move"]), leg["gear"], leg["shape"], fmt(leg["length"]), _signed(leg['start']['steer_deg']),
              str(leg["closest"]).replace("_", " "), fmt(leg["clearance"])] for leg in plan.legs_info]
-    return table(f"Moves ({plan.moves}; final heading off by {plan.final_heading_error_deg:.3f}°)",
+    title = (f"Moves ({plan.moves}; final heading off by {plan.final_heading_error_deg:.3f}°)" if plan.feasible
+             else f"Moves tried ({plan.moves}; the turn stopped there)")
+    return table(title,
                  ["move", ("gear", "left"), ("shape", "left"), "length [m]", "steer [°]", ("closest", "left"),
                   "clearance [m]"], rows)

@@ -39,7 +39,12 @@ _FAR = 1.0e4
 
 @record(repr=False)
 class TurnPlan(PlotMixin):
-    """A turn: feasible or why not, the moves and legs (scene frame above), obstacles (the kerbs)."""
+    """A turn: feasible or why not, the moves and legs (scene frame above), obstacles (the kerbs).
+
+    An infeasible turn keeps the moves tried before the planner stopped (``moves``, ``route``, ``legs_info``;
+    where none could be driven, ``route`` is the vehicle standing at its start, ``moves`` 0), so that its
+    CSV, picture, animation and trajectory show why, as an infeasible park's do.
+    """
 
     vehicle: Vehicle
     feasible: bool
@@ -74,7 +79,7 @@ class TurnPlan(PlotMixin):
 
     @property
     def trajectory(self):
-        """The trajectory along every move (:func:`ffplan.motion.plan_motion`); None when infeasible."""
+        """The trajectory along every move (:func:`ffplan.motion.plan_motion`): infeasible, along the moves tried."""
         if self.route is None:
             return None
         from ffplan.motion import plan_motion
@@ -163,16 +168,28 @@ def plan_turn(vehicle: Vehicle, road_width: float, *, clearance: float = 0.0,
         raise FieldError("max_moves", f"must be a whole number of moves >= 1, got {max_moves!r}")
     span = (-vehicle.length - 1.0, 2.0 * vehicle.r_min + vehicle.length + 1.0)  # drawn; the planner's kerbs are endless
     obstacles = (Rect("near_kerb", *span, -0.3, 0.0), Rect("far_kerb", *span, road_width, road_width + 0.3))
+    frame = _Frame(0.0, start_side(vehicle, clearance), half_turn=False)
     if road_width < vehicle.width + 2 * clearance:
-        return TurnPlan(vehicle, False, f"the road ({road_width:.3f} m) is narrower than the vehicle and its "
-                        f"clearances ({vehicle.width + 2 * clearance:.3f} m)", road_width, clearance, 0, None, (),
-                        obstacles, (), None, None, max_moves)
+        return _attempt(vehicle, f"the road ({road_width:.3f} m) is narrower than the vehicle and its clearances "
+                        f"({vehicle.width + 2 * clearance:.3f} m)", road_width, clearance, [], obstacles, max_moves,
+                        frame)
     escape = _turn_escape(vehicle, road_width, clearance, max_moves)
+    items = escape_legs(vehicle, escape, frame, reverse_in_time=False)
     if not escape.feasible:
-        return TurnPlan(vehicle, False, f"{escape.reason} in a {road_width:.3f} m road (tried {max_moves} move{'' if max_moves == 1 else 's'})",
-                        road_width, clearance, escape.moves, None, (), obstacles, (), None, None, max_moves)
-    items = escape_legs(vehicle, escape, _Frame(0.0, start_side(vehicle, clearance), half_turn=False),
-                        reverse_in_time=False)
+        return _attempt(vehicle, f"{escape.reason} in a {road_width:.3f} m road (tried {max_moves} "
+                        f"move{'' if max_moves == 1 else 's'})", road_width, clearance, items, obstacles, max_moves,
+                        frame)
+    info = _legs_info(vehicle, items, obstacles, clearance)
+    route = Route([leg for _, leg in items])
+    heading_error = abs((math.degrees(route.end_pose.heading) - 180.0 + 180.0) % 360.0 - 180.0)
+    kind = "U-turn" if escape.moves == 1 else f"{escape.moves}-point turn" if escape.moves == 3 else f"{escape.moves} moves"
+    return TurnPlan(vehicle, True, f"{kind} at full lock in a {road_width:.3f} m road", road_width, clearance,
+                    escape.moves, route, tuple(m for m, _ in items), obstacles, tuple(info), heading_error,
+                    route.length, max_moves)
+
+
+def _legs_info(vehicle: Vehicle, items, obstacles, clearance: float) -> list[dict[str, object]]:
+    """The ``legs`` of ``--json``: move, gear, shape, length, start and end poses, clearance and closest kerb."""
     info = []
     for move, leg in items:
         s = leg.sample(vehicle.wheelbase, count=2)
@@ -182,12 +199,27 @@ def plan_turn(vehicle: Vehicle, road_width: float, *, clearance: float = 0.0,
                      "length": leg.arc_length(), "start": _pose_dict((start.x, start.y, start.heading), float(s.steer[0])),
                      "end": _pose_dict((end.x, end.y, end.heading), float(s.steer[-1])), "clearance": value,
                      "closest": name})
-    route = Route([leg for _, leg in items])
-    heading_error = abs((math.degrees(route.end_pose.heading) - 180.0 + 180.0) % 360.0 - 180.0)
-    kind = "U-turn" if escape.moves == 1 else f"{escape.moves}-point turn" if escape.moves == 3 else f"{escape.moves} moves"
-    return TurnPlan(vehicle, True, f"{kind} at full lock in a {road_width:.3f} m road", road_width, clearance,
-                    escape.moves, route, tuple(m for m, _ in items), obstacles, tuple(info), heading_error,
-                    route.length, max_moves)
+    return info
+
+
+def _attempt(vehicle: Vehicle, reason: str, road_width: float, clearance: float, items, obstacles,
+             max_moves: int, frame) -> TurnPlan:
+    """An infeasible turn, with the moves tried before the planner stopped: drawn, sampled and timed to show why.
+
+    Where no move could be driven (the road is too narrow to start), the route is the vehicle standing at
+    its start pose (one leg of length 0), so that the picture shows it against the kerbs.
+    """
+    from ffplan.route import Leg, Straight
+
+    if items:
+        legs = [leg for _, leg in items]
+        info = _legs_info(vehicle, items, obstacles, clearance)
+    else:
+        legs = [Leg(Straight(0.0), origin=(frame.x0, frame.y0), label="start (no move fits)")]
+        info = []
+    moves = max((move for move, _ in items), default=0)
+    return TurnPlan(vehicle, False, reason, road_width, clearance, moves, Route(legs),
+                    tuple(move for move, _ in items) or (0,), obstacles, tuple(info), None, None, max_moves)
 
 
 def smallest_road(vehicle: Vehicle, moves: int, *, clearance: float = 0.0, tol: float = 1e-3) -> float:

@@ -68,5 +68,6 @@ def plot_moves(plan: Any, *, title: str, ax: Any = None) -> dict[str, Any]:
     ax.set_ylabel("y [m]")
     ax.grid(True, alpha=0.25)
     ax.set_title(title, fontsize="medium")
-    ax.legend(fontsize="x-small", loc="best", ncol=2)
+    if ax.get_legend_handles_labels()[0]:  # an infeasible turn that drove no move has nothing to list
+        ax.legend(fontsize="x-small", loc="best", ncol=2)
     return drawn

@@ -145,14 +145,14 @@ def test_matlab_wrong_units_and_inconsistent_length(tmp_path, ffplan):
 
 
 def test_a_mapped_value_fails_the_native_checks_like_a_profile():
-    # Each Autoware part is a fine length, but the width they add up to is beyond ffplan's 10 km range.
+    # The steering limit is a fine Autoware value (below pi/2 rad), but in degrees beyond ffplan's 89.9999.
     data = {"/**": {"ros__parameters": {"wheel_base": 2.79, "front_overhang": 1.0, "rear_overhang": 1.1,
-                                        "wheel_tread": 9000.0, "left_overhang": 900.0, "right_overhang": 900.0,
-                                        "max_steer_angle": 0.7}}}
+                                        "wheel_tread": 1.6, "left_overhang": 0.1, "right_overhang": 0.1,
+                                        "max_steer_angle": 1.570795}}}
     with pytest.raises(ProfileError) as info:
-        formats.import_vehicle(data, "wide.yaml")
-    assert info.value.field == "width"
-    assert "left_overhang + wheel_tread + right_overhang" in str(info.value) and "10000" in str(info.value)
+        formats.import_vehicle(data, "steep.yaml")
+    assert info.value.field == "max_steer_deg"
+    assert "from max_steer_angle (radians → degrees)" in str(info.value) and "89.9999" in str(info.value)
 
 
 # --------------------------------------------------------------------------- show and import

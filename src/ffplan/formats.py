@@ -27,7 +27,14 @@ Three formats are recognised from their content (never from the file name):
     FrontOverhang + Wheelbase + RearOverhang within 1 mm. The table holds no
     steering limit: φmax defaults to 40°, the limit of all three vehicles of
     the paper's Table I (override it with ``--max-steer``). ``Height``,
-    ``RearAxleRatio`` and the like are ignored.
+    ``RearAxleRatio`` and the like are ignored. A MATLAB *script* that builds
+    the vehicle with a literal ``vehicleDimensions(...)`` call is read as that
+    table (:func:`matlab_script`: read, never run), with MATLAB's defaults.
+
+A length over :data:`MAX_LENGTH` (100 m) is no road vehicle's and is refused,
+with a hint where it looks like millimetres (a 2790 m wheelbase). A CommonRoad
+``trailer`` is not planned (one rigid body: the tractor) and is reported as
+ignored (:attr:`Imported.ignored`), not dropped silently.
 
 What a format does not hold gets a stated default: the profile ``name`` from
 the file name, the transfer ``offset`` Y = 1.5 × the width (the paper's car:
@@ -82,6 +89,9 @@ _AUTOWARE_FIELDS = ("wheel_base", "front_overhang", "rear_overhang", "wheel_trea
                     "right_overhang", "max_steer_angle")
 _MATLAB_FIELDS = ("Length", "Width", "Wheelbase", "FrontOverhang", "RearOverhang")
 _LENGTH_TOLERANCE = 1e-3  # m
+#: The longest length, m, of a vehicle file of another tool: they describe road vehicles (a rigid truck is
+#: about 12 m; the longest road trains, several bodies, about 50 m). Longer is a unit mistake, not a vehicle.
+MAX_LENGTH = 100.0
 _UNSAFE = re.compile(r"[^A-Za-z0-9_.-]+")
 
 
@@ -101,11 +111,15 @@ class Imported:
         For each profile field, where its value came from: ``"from X"`` (read),
         ``"default: ..."`` (the format does not hold it) or ``"assumed: ..."``
         (derived under a stated assumption).
+    ignored : tuple of (str, str)
+        Parts of the file that describe the vehicle but are not planned, and why (a CommonRoad
+        ``trailer``): ``vehicles show`` reports them rather than dropping them silently.
     """
 
     format: str
     profile: dict[str, object]
     notes: dict[str, str]
+    ignored: tuple[tuple[str, str], ...] = ()
 
     @property
     def format_name(self) -> str:
@@ -118,9 +132,9 @@ class Imported:
         return [k for k, v in self.notes.items() if v.startswith(("default", "assumed"))]
 
     def as_dict(self) -> dict[str, object]:
-        """``format``, ``format_name``, ``notes`` and ``defaulted``, for ``vehicles show --json``."""
+        """``format``, ``format_name``, ``notes``, ``defaulted`` and ``ignored``, for ``vehicles show --json``."""
         return {"format": self.format, "format_name": self.format_name, "notes": dict(self.notes),
-                "defaulted": self.defaulted}
+                "defaulted": self.defaulted, "ignored": dict(self.ignored)}
 
 
 # --------------------------------------------------------------------------- recognition
@@ -162,11 +176,241 @@ def detect(data: object) -> str | None:
     return None
 
 
+# --------------------------------------------------------------------------- MATLAB scripts
+
+#: vehicleDimensions' properties (MATLAB matches their names without regard to case).
+_MATLAB_PROPERTIES = ("Length", "Width", "Height", "FrontOverhang", "RearOverhang", "Wheelbase", "WorldUnits")
+#: What MATLAB's vehicleDimensions gives a property the call does not set (its default passenger car).
+MATLAB_DEFAULTS = {"Length": 4.7, "Width": 1.8, "Height": 1.4, "FrontOverhang": 0.9, "RearOverhang": 1.0,
+                   "WorldUnits": "meters"}
+_CALL_RE = re.compile(r"\bvehicleDimensions\b(\s*\()?")
+_NUMBER_RE = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
+_NAME_VALUE_RE = re.compile(r"([A-Za-z]\w*)\s*=(?!=)")
+
+
+class MatlabScript(dict):
+    """A MATLAB script's ``vehicleDimensions(...)`` call read as a table: ``{"vehicleDimensions": {...}}``.
+
+    ``notes``: for each property, where its value came from (``'Wheelbase', 2.8 on line 3``, MATLAB's
+    default, or derived as vehicleDimensions derives it).
+    """
+
+    def __init__(self, table: dict[str, object], notes: dict[str, str]) -> None:
+        super().__init__(vehicleDimensions=table)
+        self.notes = notes
+
+
+def _code_lines(text: str) -> list[str]:
+    """The script's lines without comments (``%``, ``%{ ... %}``) and with ``...`` continuations cut, strings kept."""
+    lines, block = [], 0
+    for raw in text.splitlines():
+        stripped = raw.strip()
+        if stripped == "%{":
+            block += 1
+            lines.append("")
+            continue
+        if block:
+            block -= stripped == "%}"
+            lines.append("")
+            continue
+        out, i, previous = [], 0, ""
+        while i < len(raw):
+            char = raw[i]
+            if char == '"' or (char == "'" and (not previous or previous in "=(,[{;+-*/ \t")):
+                end = i + 1
+                while end < len(raw):
+                    if raw[end] == char:
+                        if end + 1 < len(raw) and raw[end + 1] == char:  # '' inside '...': one quote
+                            end += 2
+                            continue
+                        break
+                    end += 1
+                out.append(raw[i:end + 1])
+                i, previous = end + 1, char
+                continue
+            if char == "%" or raw.startswith("...", i):
+                break
+            out.append(char)
+            if not char.isspace():
+                previous = char
+            i += 1
+        lines.append("".join(out))
+    return lines
+
+
+def _literal(token: str):
+    """A literal number or text of MATLAB source, or None when ``token`` is anything else (a name, an expression)."""
+    token = token.strip()
+    if _NUMBER_RE.fullmatch(token):
+        return float(token)
+    if len(token) >= 2 and token[0] == token[-1] and token[0] in "'\"":
+        return token[1:-1].replace(token[0] * 2, token[0])
+    return None
+
+
+def _split_arguments(text: str, start: int) -> tuple[list[str], int]:
+    """The comma-separated arguments of the call whose '(' is at ``start - 1``, and the index after its ')'."""
+    args, depth, current, i = [], 0, [], start
+    while i < len(text):
+        char = text[i]
+        if char in "'\"" and (char == '"' or not "".join(current).strip() or current[-1] in "=(, "):
+            end = text.find(char, i + 1)
+            while end != -1 and text[end + 1:end + 2] == char:
+                end = text.find(char, end + 2)
+            end = len(text) - 1 if end == -1 else end
+            current.append(text[i:end + 1])
+            i = end + 1
+            continue
+        if char in "([{":
+            depth += 1
+        elif char in ")]}":
+            if depth == 0:
+                if "".join(current).strip():
+                    args.append("".join(current))
+                return args, i + 1
+            depth -= 1
+        elif char == "," and depth == 0:
+            args.append("".join(current))
+            current = []
+            i += 1
+            continue
+        current.append(char)
+        i += 1
+    return args, -1
+
+
+def matlab_script(text: str, source: str | Path) -> MatlabScript | None:
+    """The ``vehicleDimensions(...)`` call of a MATLAB script, read as a table; None when it has none.
+
+    Read, never run: the call's literal arguments — three leading numbers (length, width, height), then
+    name-value pairs (``'Wheelbase', 2.8`` or ``Wheelbase=2.8``), names in any case — and assignments of
+    literal values to the variable it is assigned to (``dims.RearOverhang = 1.0;``). A property the script
+    does not set gets MATLAB's default (:data:`MATLAB_DEFAULTS`), the wheelbase being derived as
+    vehicleDimensions derives it, Length − FrontOverhang − RearOverhang (or, given the wheelbase and not the
+    length, the length from it). Anything else in the call — a variable, an expression — is bad input
+    naming it, the line and what would be read.
+
+    Raises
+    ------
+    ProfileError
+        For a call that is not of literals, a second call, an unknown or repeated property.
+    """
+    if "vehicleDimensions" not in text:
+        return None
+    source = str(source)
+    lines = _code_lines(text)
+    code = "\n".join(lines)
+    calls = list(_CALL_RE.finditer(code))
+    if not calls:
+        return None
+    line_of = lambda index: code.count("\n", 0, index) + 1  # noqa: E731
+    if len(calls) > 1:
+        raise ProfileError(source, None, f"holds {len(calls)} vehicleDimensions(...) calls (lines "
+                                         f"{', '.join(str(line_of(c.start())) for c in calls[:5])}); ffplan reads "
+                                         "a script with one")
+    call = calls[0]
+    line = line_of(call.start())
+    args, end = _split_arguments(code, call.end()) if call.group(1) else ([], call.end())  # no (): no arguments
+    if end < 0:
+        raise ProfileError(source, None, f"line {line}: the vehicleDimensions( call has no closing ')'")
+    where = f"vehicleDimensions(...) on line {line}"
+    canonical = {name.lower(): name for name in _MATLAB_PROPERTIES}
+    given: dict[str, object] = {}
+    said: dict[str, str] = {}
+
+    def put(name: str, value: object, how: str) -> None:
+        key = canonical.get(name.lower())
+        if key is None:
+            raise ProfileError(source, name[:60], f"unknown property of vehicleDimensions ({where}); its properties "
+                                                  f"are {', '.join(_MATLAB_PROPERTIES)}")
+        if key in given:
+            raise ProfileError(source, key, f"given twice ({where} and after it); give it once")
+        given[key] = value
+        said[key] = how
+
+    def not_literal(number: int, token: str) -> ProfileError:
+        return ProfileError(source, None, f"argument {number} of {where}, {quote(token.strip())}, is not a literal "
+                                          "number or text: ffplan reads the call's literal values and never runs "
+                                          "the script; write the value itself")
+
+    values = [(_NAME_VALUE_RE.match(a.strip()), a) for a in args]
+    positional = 0
+    while positional < len(values) and values[positional][0] is None \
+            and isinstance(_literal(values[positional][1]), float):
+        positional += 1
+    if positional not in (0, 3):
+        raise ProfileError(source, None, f"{where} starts with {positional} number{'s' if positional != 1 else ''}; "
+                                         "vehicleDimensions takes three (length, width, height) or none before "
+                                         "its name-value pairs")
+    for number, name in zip(range(positional), ("Length", "Width", "Height")):
+        put(name, _literal(values[number][1]), f"the call's argument {number + 1}, {values[number][1].strip()} "
+                                               f"(line {line})")
+    i = positional
+    while i < len(values):
+        match, token = values[i]
+        if match is not None:  # Name=Value (R2021a syntax)
+            value = _literal(token.strip()[match.end():])
+            if value is None:
+                raise not_literal(i + 1, token)
+            put(match.group(1), value, f"{token.strip()} (line {line})")
+            i += 1
+            continue
+        name = _literal(token)
+        if not isinstance(name, str):
+            raise not_literal(i + 1, token)
+        if i + 1 >= len(values):
+            raise ProfileError(source, name[:60], f"{where} gives the name {quote(name)} without a value")
+        value = _literal(values[i + 1][1])
+        if value is None:
+            raise not_literal(i + 2, values[i + 1][1])
+        put(name, value, f"{token.strip()}, {values[i + 1][1].strip()} (line {line})")
+        i += 2
+    assigned = re.match(r"\s*([A-Za-z]\w*)\s*=\s*$", code[code.rfind("\n", 0, call.start()) + 1:call.start()])
+    if assigned is not None:
+        variable = assigned.group(1)
+        for number, text_line in enumerate(lines[line:], start=line + 1):
+            for prop, rhs in re.findall(rf"\b{re.escape(variable)}\s*\.\s*([A-Za-z]\w*)\s*=(?!=)\s*([^;,]*)",
+                                        text_line):
+                value = _literal(rhs)
+                if value is None:
+                    raise ProfileError(source, prop[:60], f"{variable}.{prop} = {quote(rhs.strip())} on line {number} "
+                                                          "is not a literal number or text: ffplan reads literal "
+                                                          "values and never runs the script")
+                put(prop, value, f"{variable}.{prop} = {rhs.strip()} (line {number})")
+    table: dict[str, object] = {}
+    notes: dict[str, str] = {}
+    for name in ("Length", "Width", "FrontOverhang", "RearOverhang", "WorldUnits"):
+        if name in given:
+            table[name], notes[name] = given[name], f"from {said[name]}"
+        elif name == "Length" and "Wheelbase" in given:
+            continue
+        else:
+            table[name] = MATLAB_DEFAULTS[name]
+            notes[name] = f"default: {MATLAB_DEFAULTS[name]:g} m, MATLAB's vehicleDimensions default (not set)" \
+                if name != "WorldUnits" else "default: meters"
+    overhangs = float(table["FrontOverhang"]) + float(table["RearOverhang"])  # type: ignore[arg-type]
+    if "Wheelbase" in given:
+        table["Wheelbase"], notes["Wheelbase"] = given["Wheelbase"], f"from {said['Wheelbase']}"
+        if "Length" not in table and isinstance(given["Wheelbase"], float):
+            table["Length"] = given["Wheelbase"] + overhangs
+            notes["Length"] = "derived: FrontOverhang + Wheelbase + RearOverhang"
+    elif isinstance(table["Length"], float):
+        table["Wheelbase"] = table["Length"] - overhangs
+        notes["Wheelbase"] = "derived: Length - FrontOverhang - RearOverhang, as vehicleDimensions derives it"
+    if "Length" not in table:
+        table["Length"] = given.get("Length")
+    return MatlabScript(table, notes)
+
+
 # --------------------------------------------------------------------------- helpers
 
 
 def _metres(table: dict, key: str, source: str, shown: str | None = None, *, zero: bool = False) -> float:
-    """``table[key]`` as a finite number of metres (> 0, or ≥ 0 with ``zero``), else ProfileError naming it."""
+    """``table[key]`` as a finite number of metres (> 0, or ≥ 0 with ``zero``), else ProfileError naming it.
+
+    A length over :data:`MAX_LENGTH` is no road vehicle's: refused, and where it is a plausible length in
+    millimetres (or centimetres) the message says so, as a steering limit in degrees is named.
+    """
     shown = shown or key
     if key not in table:
         raise ProfileError(source, shown, "missing (the format defines it; ffplan needs it)")
@@ -175,7 +419,20 @@ def _metres(table: dict, key: str, source: str, shown: str | None = None, *, zer
     if not math.isfinite(number) or number < 0.0 or (number == 0.0 and not zero):
         bound = ">= 0" if zero else "> 0"
         raise ProfileError(source, shown, f"must be a finite number of metres {bound}, got {quote(value)}")
+    if number > MAX_LENGTH:
+        raise ProfileError(source, shown, f"must be a length of a road vehicle, at most {MAX_LENGTH:g} m, got "
+                                          f"{quote(value)}{_unit_hint(number)}")
     return number
+
+
+def _unit_hint(number: float) -> str:
+    """`` (2790 looks like millimetres: ...)`` for a length too long in metres but plausible in a smaller unit."""
+    if not 100.0 < number <= 1000.0 * MAX_LENGTH:
+        return ""
+    if number >= 1000.0:
+        return f" ({number:g} looks like millimetres: the format gives metres, e.g. {number / 1000:.4g})"
+    return (f" ({number:g} looks like centimetres or millimetres: the format gives metres, e.g. "
+            f"{number / 100:.4g} or {number / 1000:.4g})")
 
 
 def _read_number(value: object, source: str, shown: str, what: str) -> float:
@@ -205,7 +462,7 @@ def _radians(table: dict, key: str, source: str, shown: str) -> float:
 
 def _default_name(source: str | Path) -> str:
     stem = Path(str(source)).name
-    for suffix in (".yaml", ".yml", ".json"):
+    for suffix in (".yaml", ".yml", ".json", ".m"):
         if stem.lower().endswith(suffix):
             stem = stem[: -len(suffix)]
             break
@@ -271,10 +528,12 @@ def _commonroad(data: dict, source: str) -> tuple[dict[str, object], dict[str, s
 
 def _matlab(data: dict, source: str) -> tuple[dict[str, object], dict[str, str]]:
     table = _matlab_table(data) or {}
-    prefix = "vehicleDimensions." if table is not data else ""
+    script = data if isinstance(data, MatlabScript) else None
+    prefix = "vehicleDimensions." if table is not data and script is None else ""
     units = table.get("WorldUnits")
     if units is not None and (not isinstance(units, str) or units.strip().lower() not in ("meters", "metres", "m")):
-        raise ProfileError(source, prefix + "WorldUnits", f"must be 'meters' (ffplan plans in metres), got {quote(units)}")
+        raise ProfileError(source, prefix + "WorldUnits", f"must be 'meters' (ffplan plans in metres; convert the "
+                                                          f"lengths to metres), got {quote(units)}")
     length = _metres(table, "Length", source, prefix + "Length")
     width = _metres(table, "Width", source, prefix + "Width")
     L = _metres(table, "Wheelbase", source, prefix + "Wheelbase")
@@ -293,10 +552,30 @@ def _matlab(data: dict, source: str) -> tuple[dict[str, object], dict[str, str]]
         "max_steer_deg": f"default: {DEFAULT_MAX_STEER_DEG:g}°, the paper's Table I limit (vehicleDimensions "
                          "holds no steering limit; set it with --max-steer)",
     }
+    if script is not None:  # where each value of the script came from: the call, an assignment, MATLAB's default
+        for field, name in (("wheelbase", "Wheelbase"), ("front_overhang", "FrontOverhang"),
+                            ("rear_overhang", "RearOverhang"), ("width", "Width")):
+            notes[field] = script.notes[name]
     return profile, notes
 
 
 _CONVERTERS = {"autoware": _autoware, "commonroad": _commonroad, "matlab": _matlab}
+
+
+def _ignored(kind: str, data: dict) -> tuple[tuple[str, str], ...]:
+    """The parts of a file that describe the vehicle but are not planned, each with why (see :class:`Imported`)."""
+    if kind != "commonroad" or "trailer" not in data:
+        return ()
+    trailer = data["trailer"]
+    sizes = []
+    if isinstance(trailer, dict):
+        for key in ("l", "w", "l_hitch", "l_total", "l_wb"):
+            value = trailer.get(key)
+            if isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value):
+                sizes.append(f"{key} {value:g} m")
+    what = f"a trailer ({', '.join(sizes)})" if sizes else "a trailer"
+    return (("trailer", f"{what}: not planned; ffplan plans one rigid body, here the tractor alone (l, w, a, b), "
+                        "and does not check the trailer's sweep"),)
 
 
 def convert(data: object, source: str | Path, *, name: str | None = None, name_note: str | None = None) -> Imported:
@@ -347,7 +626,7 @@ def convert(data: object, source: str | Path, *, name: str | None = None, name_n
     }
     if "track" not in profile:
         notes["track"] = "default: the width (not in the format)"
-    return Imported(kind, full, notes)
+    return Imported(kind, full, notes, _ignored(kind, data))
 
 
 def import_vehicle(data: object, source: str | Path, *, name: str | None = None,
@@ -394,6 +673,7 @@ def profile_text(vehicle, imported: Imported | None = None, source: str | Path |
         head.append(f"# An ffplan vehicle profile, imported from {imported.format_name}"
                     + (f": {source}" if source is not None else ""))
         head.append("# Lengths in metres, the steering limit in degrees.")
+        head.extend(f"# Ignored: {part}: {why}" for part, why in imported.ignored)
     lines = [
         *head,
         line("name", yaml_text(vehicle.name)),

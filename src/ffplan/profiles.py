@@ -260,14 +260,44 @@ def _read_yaml(path: Path) -> object:
     except OSError as exc:
         raise ProfileError(path, None, f"cannot read it ({exc.strerror or exc.__class__.__name__})") from None
     try:
-        return yaml.load(text, Loader=_StrictLoader)  # noqa: S506 - a SafeLoader subclass
+        data = yaml.load(text, Loader=_StrictLoader)  # noqa: S506 - a SafeLoader subclass
     except yaml.YAMLError as exc:
+        script = _matlab_script(text, path)
+        if script is not None:
+            return script
         mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+        if path.suffix == ".m":
+            raise ProfileError(path, None, f"a MATLAB script without a vehicleDimensions(...) call (and not YAML: "
+                                           f"{escape(_cut(str(problem)))}{where}); ffplan reads the literal call, "
+                                           "or a vehicleDimensions table as YAML or JSON") from None
         raise ProfileError(path, None, f"malformed YAML{where}: {escape(_cut(str(problem)))}") from None
     except (ValueError, RecursionError, MemoryError, OverflowError) as exc:  # a YAML value PyYAML cannot hold
         raise ProfileError(path, None, f"malformed YAML: {type(exc).__name__}: {escape(_cut(str(exc)))}") from None
+    if not isinstance(data, dict) or ("name" not in data and "vehicleDimensions" in text and not _known(data)):
+        script = _matlab_script(text, path)  # a one-line script reads as YAML text
+        if script is not None:
+            return script
+        if path.suffix == ".m":
+            raise ProfileError(path, None, "a MATLAB script without a vehicleDimensions(...) call; ffplan reads the "
+                                           "literal call, or a vehicleDimensions table as YAML or JSON")
+    return data
+
+
+def _matlab_script(text: str, path: Path):  # -> ffplan.formats.MatlabScript | None
+    """A MATLAB script's vehicleDimensions call as a table (:func:`ffplan.formats.matlab_script`), or None."""
+    if "vehicleDimensions" not in text:
+        return None
+    from ffplan.formats import matlab_script
+
+    return matlab_script(text, path)
+
+
+def _known(data: dict) -> bool:
+    from ffplan.formats import detect
+
+    return detect(data) is not None
 
 
 def _cut(text: str, limit: int = 120) -> str:

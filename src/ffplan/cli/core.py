@@ -320,7 +320,8 @@ def vehicles_show(
         f"Vehicle {car.name}, mapped from {imported.format_name}",
         [("field", "left"), "value", ("meaning", "left"), ("where the value comes from", "left")], rows,
         caption=f"Defaulted or assumed (not in the file): {', '.join(imported.defaulted)}. "
-                "Lengths in metres, angles in degrees"
+                + "".join(f"Ignored: {part}, {why}. " for part, why in imported.ignored)
+                + "Lengths in metres, angles in degrees"
                 + (" (the file's radians converted)." if imported.format != "matlab" else "."),
     ))
 
@@ -337,7 +338,8 @@ def _imported(spec: str, car):  # -> ffplan.formats.Imported | None
 @vehicles_app.command("import", epilog="Example: ffplan vehicles import vehicle_info.param.yaml --name ego -o ego.yaml")
 def vehicles_import(
     file: Annotated[Path, typer.Argument(metavar="FILE", readable=False, help="An Autoware vehicle_info.param.yaml, a CommonRoad "
-                                         "vehicle parameter YAML, a MATLAB vehicleDimensions table (YAML or JSON), "
+                                         "vehicle parameter YAML, a MATLAB vehicleDimensions table (YAML or JSON) or a "
+                                         "script with a literal vehicleDimensions(...) call, "
                                          "or an ffplan profile.")],
     name: Annotated[Optional[str], typer.Option("--name", metavar="N",
                                                 help="Profile name (default: the name of the -o file, else of FILE, without extension).")] = None,

@@ -217,7 +217,7 @@ VehicleOpt = Annotated[
         help=(
             "Vehicle profile: a built-in name (car, truck, robot), a name in --vehicles-dir, or a file: an ffplan "
             "YAML profile, Autoware vehicle_info.param.yaml, CommonRoad vehicle parameters or MATLAB "
-            "vehicleDimensions (YAML/JSON), recognised from the content (see 'ffplan vehicles show FILE')."
+            "vehicleDimensions (a YAML/JSON table or a .m script's literal call), recognised from the content (see 'ffplan vehicles show FILE')."
         ),
     ),
 ]

@@ -50,6 +50,22 @@ def judge(category: str, run, extra: str | None = None) -> None:
     assert problem is None, (problem, run.code, run.err[:2000])
 
 
+def cli_commands():
+    """(the words of the command, its click command) for every command of the application, groups walked."""
+    import typer
+
+    from ffplan.cli.app import app
+
+    def walk(command, path):
+        if hasattr(command, "commands"):
+            for name, sub in command.commands.items():
+                yield from walk(sub, [*path, name])
+        else:
+            yield path, command
+
+    return list(walk(typer.main.get_command(app), []))
+
+
 def strict(call):
     """Run ``call()`` with every numpy floating-point event numpy would print (not underflow) and every RuntimeWarning turned into an error.
 

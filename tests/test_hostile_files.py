@@ -221,20 +221,10 @@ def test_a_jobs_file_name_the_system_cannot_have_is_bad_input_about_the_name(ffp
 
 
 def _path_parameters():
-    import typer
+    from hostile import cli_commands
 
-    from ffplan.cli.app import app
-
-    def walk(command, path):
-        if hasattr(command, "commands"):
-            for name, sub in command.commands.items():
-                yield from walk(sub, [*path, name])
-        else:
-            for param in command.params:
-                if getattr(param.type, "name", None) == "path":  # click's Path type (typer vendors click)
-                    yield " ".join(path), param
-
-    return list(walk(typer.main.get_command(app), []))
+    return [(" ".join(path), param) for path, command in cli_commands() for param in command.params
+            if getattr(param.type, "name", None) == "path"]  # click's Path type (typer vendors click)
 
 
 def test_no_file_option_or_argument_asks_the_system_whether_it_may_read_the_file():
@@ -347,13 +337,9 @@ def test_as_a_user_without_permissions_reads_say_cannot_read_and_write_only_outp
 
 
 def _commands_with(*names):
-    import typer
+    from hostile import cli_commands
 
-    from ffplan.cli.app import app
-
-    group = typer.main.get_command(app)
-    return [name for name, command in group.commands.items()
-            if {p.name for p in getattr(command, "params", ())} >= set(names)]
+    return [" ".join(path) for path, command in cli_commands() if {p.name for p in command.params} >= set(names)]
 
 
 _NEEDS = {"park": ["--gap", "6.2"], "turn": ["--road-width", "8"], "lanechange": ["--speed", "5"],

@@ -15,6 +15,7 @@ import json
 import pytest
 
 from conftest import assert_input_error
+from hostile import cli_commands
 
 #: The longest error line accepted: the message's own words, a bounded value (60) and a bounded path (80).
 LINE_LIMIT = 400
@@ -117,21 +118,6 @@ def test_a_long_profile_name_that_does_not_match_its_file_is_quoted_bounded(ffpl
     _bounded(ffplan("vehicles", "--vehicles-dir", str(shelf)), "vehicles listing")
 
 
-def _commands():
-    import typer
-
-    from ffplan.cli.app import app
-
-    def walk(command, path):
-        if hasattr(command, "commands"):
-            for name, sub in command.commands.items():
-                yield from walk(sub, [*path, name])
-        else:
-            yield path, command
-
-    yield from walk(typer.main.get_command(app), [])
-
-
 #: What a command needs besides the option under test (by option, or '' for its argument), so that the
 #: option is what is judged.
 _REQUIRED = {"park": {"--gap": ["--gap", "6.2"]}, "turn": {"--road-width": ["--road-width", "8"]},
@@ -142,7 +128,7 @@ _REQUIRED = {"park": {"--gap": ["--gap", "6.2"]}, "turn": {"--road-width": ["--r
 @pytest.mark.hostile
 def test_huge_values_in_every_option_and_argument_give_a_bounded_message(ffplan):
     checked = 0
-    for path, command in _commands():
+    for path, command in cli_commands():
         for param in command.params:
             if param.name == "help" or getattr(param, "is_flag", False):
                 continue

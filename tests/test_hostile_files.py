@@ -43,6 +43,7 @@ def _profile_name(ffplan, path: Path) -> str:
 
 
 @pytest.mark.hostile
+@pytest.mark.slow
 @_SETTINGS
 @given(name=names)
 @example(name="yes")
@@ -60,6 +61,13 @@ def test_an_imported_profile_keeps_its_name_whatever_yaml_would_read_it_as(ffpla
     assert found.code == 0, found.err
     assert yaml.safe_load(target.read_text())["name"] == name  # any YAML reader, not only ffplan's
     target.unlink()
+
+
+@pytest.mark.parametrize("name", ["yes", "null", "0x10", "2001-01-01", "1.5", "car"])
+def test_the_name_option_loads_back(ffplan, tmp_path, name):
+    out = tmp_path / f"{name}.yaml"
+    assert ffplan("vehicles", "import", str(AUTOWARE), "--name", name, "-o", str(out)).code == 0
+    assert _profile_name(ffplan, out) == name
 
 
 @pytest.mark.hostile
@@ -277,6 +285,7 @@ def _as_nobody() -> list[str] | None:
 
 
 @pytest.mark.hostile
+@pytest.mark.slow
 def test_as_a_user_without_permissions_reads_say_cannot_read_and_write_only_outputs_are_written():
     """The real thing, where root can drop its privileges: a profile of mode 000, a profile directory that
     may not be searched, a batch file of mode 000, outputs of mode 0222."""

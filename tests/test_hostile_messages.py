@@ -88,6 +88,7 @@ def _bounded(run, what: str) -> None:
 
 
 @pytest.mark.hostile
+@pytest.mark.slow
 def test_huge_values_in_every_field_of_every_format_give_a_bounded_message(ffplan, tmp_path):
     checked = 0
     for what, data in _cases():
@@ -126,6 +127,7 @@ _REQUIRED = {"park": {"--gap": ["--gap", "6.2"]}, "turn": {"--road-width": ["--r
 
 
 @pytest.mark.hostile
+@pytest.mark.slow
 def test_huge_values_in_every_option_and_argument_give_a_bounded_message(ffplan):
     checked = 0
     for path, command in cli_commands():
@@ -151,6 +153,7 @@ def test_huge_values_in_every_option_and_argument_give_a_bounded_message(ffplan)
 
 
 @pytest.mark.hostile
+@pytest.mark.slow
 def test_huge_values_in_every_facade_parameter_give_a_bounded_exception():
     import ffplan
 

@@ -213,6 +213,7 @@ lengths = st.floats(min_value=0.05, max_value=20.0, allow_nan=False).map(lambda 
 
 
 @pytest.mark.hostile
+@pytest.mark.slow
 @settings(max_examples=40, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(wheelbase=lengths, front=lengths, rear=lengths, width=lengths, style=st.sampled_from(
     ["pairs", "Name=Value", "positional", "assignments"]), quote=st.sampled_from(["'", '"']),

@@ -251,15 +251,16 @@ def _literal(token: str):
 def _split_arguments(text: str, start: int) -> tuple[list[str], int]:
     """The comma-separated arguments of the call whose '(' is at ``start - 1``, and the index after its ')'."""
     args, depth, current, i = [], 0, [], start
+    last = ""  # the last character of the argument so far that is not a blank ("": none yet)
     while i < len(text):
         char = text[i]
-        if char in "'\"" and (char == '"' or not "".join(current).strip() or current[-1] in "=(, "):
+        if char in "'\"" and (char == '"' or last in ("", "=", "(", ",")):  # else ' is MATLAB's transpose
             end = text.find(char, i + 1)
             while end != -1 and text[end + 1:end + 2] == char:
                 end = text.find(char, end + 2)
             end = len(text) - 1 if end == -1 else end
             current.append(text[i:end + 1])
-            i = end + 1
+            i, last = end + 1, char
             continue
         if char in "([{":
             depth += 1
@@ -271,10 +272,12 @@ def _split_arguments(text: str, start: int) -> tuple[list[str], int]:
             depth -= 1
         elif char == "," and depth == 0:
             args.append("".join(current))
-            current = []
+            current, last = [], ""
             i += 1
             continue
         current.append(char)
+        if not char.isspace():
+            last = char
         i += 1
     return args, -1
 

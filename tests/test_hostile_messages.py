@@ -193,3 +193,18 @@ def test_a_batch_vehicles_dir_cell_the_system_cannot_name_is_an_error_row(ffplan
     assert "file name too long" in rows[0]["error"] and "internal error" not in rows[0]["error"]
     assert "no such directory" in rows[1]["error"]
     assert all(len(r["error"]) <= LINE_LIMIT for r in rows)
+
+
+@pytest.mark.hostile
+def test_batch_headers_and_keys_are_quoted_bounded(ffplan, tmp_path):
+    name = "h" * 100  # the longest header name a batch reads
+    cases = {"twice.csv": f"command,{name},{name}\nxmin,1,2\n",
+             "nocommand.csv": ",".join(["g" * 90] * 40) + "\n1\n",
+             "twice.jsonl": json.dumps({"command": "xmin"})[:-1] + f', "{LONG}": 1, "{LONG}": 2}}\n'}
+    for file, text in cases.items():
+        (tmp_path / file).write_text(text)
+        run = ffplan("batch", str(tmp_path / file), "-o", str(tmp_path / "out.csv"))
+        assert run.code in (1, 2), (file, run.err)
+        assert all(len(line) <= LINE_LIMIT for line in run.err_lines), (file, run.err[:300])
+        if (tmp_path / "out.csv").exists():
+            assert all(len(line) <= 2 * LINE_LIMIT for line in (tmp_path / "out.csv").read_text().splitlines())

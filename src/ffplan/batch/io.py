@@ -72,6 +72,7 @@ from ffplan.batch.core import (
 from ffplan.batch.registry import COMMANDS, is_empty, unique_stable
 from ffplan.errors import InputError
 from ffplan.jsonable import to_jsonable
+from ffplan.validation import quote
 
 __all__ = ["FORMATS", "Chunk", "read_csv", "read_jsonl", "decode", "csv_header", "format_csv", "format_jsonl",
            "format_chunk"]
@@ -269,15 +270,14 @@ def _checked_header(cells: list[str], name: str) -> tuple[str, ...]:
     seen: set[str] = set()
     for column in header:
         if column in seen:
-            raise InputError(f"{name}: header names column {column!r} twice")
+            raise InputError(f"{name}: header names column {quote(column)} twice")
         seen.add(column)
     if COMMAND not in header:
-        shown = ",".join(header)
-        shown = shown if len(shown) <= 200 else shown[:200] + "..."
+        shown = quote(",".join(header))
         hint = "; JSON Lines are read with --input-format jsonl" if header and header[0].lstrip().startswith(("{", "[")) \
             else ""
         raise InputError(f"{name}: the header has no 'command' column; the first line must name the columns, "
-                         f"e.g. command,vehicle,gap (got {shown!r}){hint}")
+                         f"e.g. command,vehicle,gap (got {shown}){hint}")
     return header
 
 
@@ -456,7 +456,7 @@ def _long_cell(cells, names) -> str | None:
     """Why a row with a cell longer than :data:`MAX_CELL` is not a job, or None."""
     for name, cell in zip(names, cells):
         if isinstance(cell, str) and len(cell) > MAX_CELL:
-            return f"column {name!r}: a cell of {len(cell)} characters (at most {MAX_CELL})"
+            return f"column {quote(name)}: a cell of {len(cell)} characters (at most {MAX_CELL})"
     return None
 
 
@@ -470,7 +470,7 @@ def _object(pairs: list[tuple[str, object]]) -> dict[str, object]:
     if len(value) != len(pairs):
         seen: set[str] = set()
         twice = next(key for key, _ in pairs if key in seen or seen.add(key))
-        raise _DuplicateKey(f"column {twice[:100]!r} given twice")
+        raise _DuplicateKey(f"column {quote(twice)} given twice")
     return value
 
 

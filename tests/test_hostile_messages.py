@@ -206,9 +206,11 @@ def test_batch_headers_and_keys_are_quoted_bounded(ffplan, tmp_path):
         run = ffplan("batch", str(tmp_path / file), "-o", str(tmp_path / "out.csv"))
         assert run.code in (1, 2), (file, run.err)
         assert all(len(line) <= LINE_LIMIT for line in run.err_lines), (file, run.err[:300])
+        assert not any(c * 61 in run.err for c in "hgx"), (file, run.err[:300])  # a value quoted in at most 60
         if (tmp_path / "out.csv").exists():  # the row's error column
             import csv
 
             rows = list(csv.DictReader((tmp_path / "out.csv").open()))
-            assert rows and all(len(row["error"]) <= LINE_LIMIT for row in rows), (file, rows[0]["error"][:300])
+            assert rows and all(len(row["error"]) <= LINE_LIMIT and "x" * 61 not in row["error"] for row in rows), \
+                (file, rows[0]["error"][:300])
             (tmp_path / "out.csv").unlink()

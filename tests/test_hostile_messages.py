@@ -84,7 +84,7 @@ def _bounded(run, what: str) -> None:
     if run.code == 2:
         assert_input_error(run)
         assert len(run.err_lines[0]) <= LINE_LIMIT, (what, len(run.err_lines[0]), run.err[:300])
-    assert "x" * 100 not in run.err and "9" * 100 not in run.err, what
+    assert "x" * 61 not in run.err and "9" * 61 not in run.err, what  # a value is quoted in at most 60
 
 
 @pytest.mark.hostile
@@ -147,7 +147,7 @@ def test_huge_values_in_every_option_and_argument_give_a_bounded_message(ffplan)
                 assert run.code in (0, 1, 2), (what, run.code, run.err[:300])
                 if run.code == 2:
                     assert len(run.err_lines) == 1 and len(run.err_lines[0]) <= LINE_LIMIT, (what, run.err[:300])
-                assert "x" * 100 not in run.err, what
+                assert "x" * 61 not in run.err, what
                 checked += 1
     assert checked > 150
 

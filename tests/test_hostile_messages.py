@@ -173,7 +173,7 @@ def test_huge_values_in_every_facade_parameter_give_a_bounded_exception():
             try:
                 function(**args)
             except ffplan.FfplanError as exc:
-                assert len(str(exc)) <= LINE_LIMIT, (name, param.name, str(exc)[:200])
+                assert len(str(exc)) <= LINE_LIMIT and "x" * 61 not in str(exc), (name, param.name, str(exc)[:200])
             checked += 1
     assert checked > 40
 

@@ -26,7 +26,7 @@ AUTOWARE = DATA / "vehicle_info.param.yaml"
 _SETTINGS = settings(max_examples=40, suppress_health_check=[HealthCheck.function_scoped_fixture])
 
 #: Words YAML 1.1 (PyYAML) reads as a bool, nothing, a number or a date, all of them valid profile names.
-YAML_WORDS = ["yes", "Yes", "YES", "no", "No", "on", "On", "ON", "off", "Off", "true", "True", "false", "FALSE",
+YAML_WORDS = ["y", "n", "Y", "yes", "Yes", "YES", "no", "No", "on", "On", "ON", "off", "Off", "true", "True", "false", "FALSE",
               "null", "Null", "NULL", "123", "0", "007", "1.5", "1e3", "1.5e3", "0x10", "0o17", "0b101", "1_000",
               "1_000.5", "2001-01-01", "2001-02-30", "9" * 120, "1" * 60]
 
@@ -60,6 +60,8 @@ def test_an_imported_profile_keeps_its_name_whatever_yaml_would_read_it_as(ffpla
     found = ffplan("xmin", "--vehicles-dir", str(shelf), "--vehicle", name, "--curve", "cubic", "--json")
     assert found.code == 0, found.err
     assert yaml.safe_load(target.read_text())["name"] == name  # any YAML reader, not only ffplan's
+    if name[:1].isdigit() or name.lower() in ("y", "n"):  # YAML 1.2 would read 1e3 as a number
+        assert f'name: "{name}"' in target.read_text()
     target.unlink()
 
 

@@ -223,12 +223,15 @@ def yaml_text(text: str) -> str:
     Plain where YAML reads the plain word as text (``car``, ``ego-2``); else in double quotes
     (JSON's escapes, which YAML reads too): YAML 1.1 reads ``yes``, ``no``, ``on``, ``off``,
     ``true``, ``null``, ``~``, ``123``, ``0x10``, ``1_000``, ``1.5`` and ``2001-01-01`` as a bool,
-    nothing, a number or a date, so a profile named so must be written ``name: "yes"``.
+    nothing, a number or a date, so a profile named so must be written ``name: "yes"``. So that
+    every YAML reader agrees (YAML 1.2 reads ``1e3`` as a number, other YAML 1.1 readers ``y`` and
+    ``n`` as bools), a word that starts with a digit, and ``y`` and ``n``, are quoted too.
     """
     import json
 
     tag = yaml.resolver.Resolver().resolve(yaml.ScalarNode, text, (True, False))
-    plain = (tag == "tag:yaml.org,2002:str" and text == text.strip() and _PLAIN_RE.match(text) is not None)
+    plain = (tag == "tag:yaml.org,2002:str" and text == text.strip() and _PLAIN_RE.match(text) is not None
+             and not text[:1].isdigit() and text not in ("y", "Y", "n", "N"))
     return text if plain else json.dumps(text, ensure_ascii=True)
 
 

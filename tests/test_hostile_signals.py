@@ -88,3 +88,36 @@ def test_python_m_ffplan_handles_them_too(tmp_path):
         proc.kill()
     assert proc.returncode == 130, err
     assert err.decode().splitlines() == ["ffplan: interrupted"]
+
+
+_DURING_IMPORTS = """
+import importlib.abc, os, signal, sys
+
+class SignalWhileImporting(importlib.abc.MetaPathFinder):
+    # the signal arrives while the command line's modules are being imported, before any command runs
+    def find_spec(self, name, path, target=None):
+        if name == "ffplan.cli":
+            os.kill(os.getpid(), signal.{signame})
+        return None
+
+sys.meta_path.insert(0, SignalWhileImporting())
+sys.argv = ["ffplan", *{args!r}]
+from ffplan.__main__ import main
+main()
+"""
+
+
+@pytest.mark.hostile
+@pytest.mark.parametrize("signame, args, code, line", [
+    ("SIGINT", ["xmin"], 130, "ffplan: interrupted"),
+    ("SIGTERM", ["xmin"], 143, "ffplan: terminated by signal 15"),
+    ("SIGTERM", ["batch", "jobs.csv"], 130, "ffplan: interrupted"),  # batch: every signal is an interruption
+])
+def test_a_signal_during_start_up_is_answered_as_one_during_the_command(tmp_path, signame, args, code, line):
+    import sys
+
+    proc = subprocess.run([sys.executable, "-c", _DURING_IMPORTS.format(signame=signame, args=args)], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=120,
+                          preexec_fn=lambda: signal.signal(getattr(signal, signame), signal.SIG_DFL))
+    assert proc.returncode == code, proc.stderr
+    assert proc.stderr.splitlines() == [line]

@@ -16,6 +16,9 @@ def main() -> None:
         from ffplan.cli import main as run
     except signals.Stopped as exc:
         signals.settle()
+        if sys.argv[1:2] == ["batch"]:  # batch answers every one of its signals as an interruption: 130
+            sys.stderr.write("ffplan: interrupted\n")
+            sys.exit(130)
         sys.stderr.write(f"ffplan: {exc.message}\n")
         sys.exit(exc.exit_code)
     run()

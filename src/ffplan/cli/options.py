@@ -263,11 +263,15 @@ def load_vehicle(
     """The vehicle named by ``--vehicle``, with ``--offset`` / ``--max-steer`` applied."""
     from ffplan.profiles import resolve_vehicle
 
-    if spec:
-        validation.check_path(spec, option)
     try:
+        if spec:
+            validation.check_path(spec, option)
         vehicle = resolve_vehicle(spec, vehicles_dir)
-    except FieldError as exc:
+    except (FieldError, OptionError) as exc:
+        if not option.startswith("-"):  # an argument (vehicles show NAME), not an option
+            from ffplan.errors import InputError
+
+            raise InputError(f"argument {option}: {exc.message}") from None
         raise OptionError(option, exc.message) from None
     return vehicle.with_overrides(offset=offset, max_steer_deg=max_steer_deg)
 

@@ -370,7 +370,7 @@ def test_exit_0_when_every_row_is_ok_or_infeasible(ffplan, tmp_path):
         ({"command": "xmin", "max-steer": "30"}, ["column 'max-steer'", "did you mean 'max_steer'?"]),
         ({"command": "park", "gap": "6", "png": "a.png"}, ["column 'png' is not available in batch"]),
         ({"command": "moveoff", "gap": "6"}, ["column 'gap' is not an option of moveoff"]),
-        ({"command": "xmin", "vehicle": "bus"}, ["column 'vehicle'", "no vehicle 'bus'", "known: car, robot, truck"]),
+        ({"command": "xmin", "vehicle": "bus"}, ["column 'vehicle'", "no vehicle 'bus'", "known: benchmark-car, car, robot, truck"]),
         ({"command": "park", "gap": "6", "parked_vehicle": "bus"}, ["column 'parked_vehicle'", "no vehicle 'bus'"]),
         ({"command": "xmin", "vehicles_dir": "nowhere"}, ["column 'vehicles_dir'", "no such directory 'nowhere'"]),
         ({"command": "pakr", "gap": "6"}, ["unknown command 'pakr'; did you mean 'park'?"]),

@@ -66,7 +66,7 @@ def test_xmin_overrides_and_alias(ffplan):
         (["--max-steer", "90"], ["--max-steer", "between 0 and 90"]),
         (["--max-steer", "0"], ["--max-steer", "between 0 and 90"]),
         (["--curve", "spline"], ["--curve", "quintic", "cosine"]),
-        (["--vehicle", "bus"], ["--vehicle", "known: car, robot, truck"]),
+        (["--vehicle", "bus"], ["--vehicle", "known: benchmark-car, car, robot, truck"]),
         (["--vehicle", "nowhere.yaml"], ["--vehicle", "no such profile file"]),
         (["--vehicles-dir", "/no/such/dir"], ["--vehicles-dir", "no such directory"]),
         (["--frobnicate"], ["--frobnicate"]),
@@ -92,7 +92,7 @@ def test_environment_directory_of_profiles(ffplan_sub, tmp_path):
     assert run.code == 0, run.err
     assert json.loads(run.out)[0]["vehicle"] == "van"
     listing = ffplan_sub("vehicles", "--json", env={"FFPLAN_VEHICLES": str(d)})
-    assert {v["name"] for v in json.loads(listing.out)} == {"car", "robot", "truck", "van"}
+    assert {v["name"] for v in json.loads(listing.out)} == {"benchmark-car", "car", "robot", "truck", "van"}
 
 
 def test_vehicles_list_with_bad_profiles_is_one_line_and_exit_2(ffplan, tmp_path):

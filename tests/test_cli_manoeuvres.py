@@ -115,7 +115,7 @@ def test_infeasible_answers_exit_1_with_the_reason_in_numbers(ffplan):
         (["lanechange", "--speed", "20", "--lane-width", "0"], ["--lane-width", "metres"]),
         (["lanechange", "--speed", "20", "--png", "x.jpg"], ["--png", ".png, .svg or .pdf"]),
         (["lanechange", "--speed", "20", "--trajectory", "/no/such/dir/t.csv"], ["--trajectory", "does not exist"]),
-        (["lanechange", "--speed", "20", "--vehicle", "bus"], ["--vehicle", "known: car, robot, truck"]),
+        (["lanechange", "--speed", "20", "--vehicle", "bus"], ["--vehicle", "known: benchmark-car, car, robot, truck"]),
         (["overtake"], ["--obstacle-length"]),
         (["overtake", "--obstacle-length", "4", "--obstacle-speed", "-1"], ["--obstacle-speed", "m/s"]),
         (["overtake", "--obstacle-length", "4", "--clearance", "-0.1"], ["--clearance", ">= 0"]),

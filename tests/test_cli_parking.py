@@ -125,7 +125,7 @@ def test_park_png_feasible_and_infeasible(ffplan_sub, tmp_path):
         (["--gap", "6", "--start", "inf"], ["--start", "finite"]),
         (["--gap", "6", "--length", "0"], ["--length", "positive"]),
         (["--gap", "6", "--curve", "spline"], ["--curve", "auto"]),
-        (["--gap", "6", "--parked-vehicle", "bus"], ["--parked-vehicle", "known: car, robot, truck"]),
+        (["--gap", "6", "--parked-vehicle", "bus"], ["--parked-vehicle", "known: benchmark-car, car, robot, truck"]),
         (["--gap", "6", "--png", "out.jpg"], ["--png", ".png, .svg or .pdf"]),
         (["--gap", "6", "--max-steer", "95"], ["--max-steer"]),
     ],

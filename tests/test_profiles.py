@@ -47,7 +47,7 @@ def test_builtins_have_the_table_one_dimensions(name):
 
 
 def test_builtin_names():
-    assert builtin_names() == ["car", "robot", "truck"]
+    assert builtin_names() == ["benchmark-car", "car", "robot", "truck"]
 
 
 def test_builtin_profiles_ship_inside_the_installed_package():
@@ -86,11 +86,11 @@ def test_a_user_profile_shadows_a_builtin_of_the_same_name(tmp_path):
     assert not errors
     by_name = {v.name: v for v in found}
     assert by_name["car"].wheelbase == 3.3
-    assert sorted(by_name) == ["car", "robot", "truck"]
+    assert sorted(by_name) == ["benchmark-car", "car", "robot", "truck"]
 
 
 def test_unknown_vehicle_lists_the_known_names():
-    with pytest.raises(FieldError, match=r"no vehicle 'cart'; did you mean 'car'\? known: car, robot, truck"):
+    with pytest.raises(FieldError, match=r"no vehicle 'cart'; did you mean 'car'\? known: benchmark-car, car, robot, truck"):
         resolve_vehicle("cart")
 
 

@@ -1,0 +1,301 @@
+"""Reeds–Shepp paths: the shortest paths of a car that drives forwards and in reverse.
+
+After J. A. Reeds and L. A. Shepp, "Optimal paths for a car that goes both
+forwards and backwards", Pacific J. Math. 145 (1990) 367-393. For a turning
+radius R (the vehicle's R_min = L / tan φmax, paper eq. 3) the shortest path
+between two poses is one of 48 words of at most five pieces, each a left arc
+``L``, a right arc ``R`` or a straight ``S`` driven forwards or in reverse
+(their §8 lists them as nine families). Every word is a base word of one of
+the families, solved in closed form (§8.1-8.11, in the unit-radius frame of
+the start), or one of its images under three symmetries of the problem:
+
+* *time-flip* (x, y, φ) ↦ (−x, y, −φ): every piece driven in the other gear;
+* *reflection* (x, y, φ) ↦ (x, −y, −φ): left and right exchanged;
+* *backwards* (x, y, φ) ↦ (x cos φ + y sin φ, x sin φ − y cos φ, φ): the
+  pieces in the opposite order.
+
+Each candidate is driven from the start by the closed-form motion of its
+pieces and kept only if it ends on the goal (to 1e-9 of R), so a slip in a
+formula can cost optimality but never give a path that misses. Lengths are
+signed: positive forwards, negative in reverse; arcs in radians of the unit
+circle (metres once multiplied by R). Everything is vectorised over many
+goals at once, which is what the search's heuristic needs.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+__all__ = ["ReedsSheppPath", "candidates", "shortest", "shortest_lengths", "drive", "LETTERS"]
+
+FloatArray = NDArray[np.float64]
+
+#: The letters of the pieces: a left arc, a straight, a right arc.
+LETTERS = "LSR"
+_HALF_PI = 0.5 * math.pi
+#: A candidate must end within this of the goal (unit-radius frame) to be kept.
+_ENDS_ON_GOAL = 1e-9
+_SWAP = str.maketrans("LR", "RL")
+
+
+def _wrap(angle: FloatArray) -> FloatArray:
+    """An arc's signed length (radians of the unit circle) as its representative in (−π, π]: the same end pose."""
+    wrapped = np.remainder(angle + math.pi, 2.0 * math.pi) - math.pi
+    return np.where(wrapped == -math.pi, math.pi, wrapped)
+
+
+def _tau_omega(u, v, xi, eta, phi):
+    """The first and last arcs (τ, ω) of the four-arc words given the middle two (u, v) (Reeds–Shepp §8.7)."""
+    delta = _wrap(u - v)
+    a = np.sin(u) - np.sin(delta)
+    b = np.cos(u) - np.cos(delta) - 1.0
+    t1 = np.arctan2(eta * a - xi * b, xi * a + eta * b)
+    t2 = 2.0 * (np.cos(delta) - np.cos(v) - np.cos(u)) + 3.0
+    tau = np.where(t2 < 0.0, _wrap(t1 + math.pi), _wrap(t1))
+    return tau, _wrap(tau - u + v - phi)
+
+
+# Base words. Each takes goals (x, y, φ) in the unit-radius frame of the start (arrays of one shape) and
+# returns (valid mask, tuple of signed piece lengths); values where the mask is False are arbitrary.
+
+def _csc_same(x, y, phi):
+    """L S L (§8.1): both arcs on left circles; the straight joins their centres."""
+    u, t = np.hypot(x - np.sin(phi), y - 1.0 + np.cos(phi)), np.arctan2(y - 1.0 + np.cos(phi), x - np.sin(phi))
+    return np.ones_like(x, dtype=bool), (t, u, _wrap(phi - t))
+
+
+def _csc_opposite(x, y, phi):
+    """L S R (§8.2): a left and a right circle joined by their inner tangent (centres ≥ 2 apart)."""
+    px, py = x + np.sin(phi), y - 1.0 - np.cos(phi)
+    d2 = px * px + py * py
+    ok = d2 >= 4.0
+    u = np.sqrt(np.maximum(d2 - 4.0, 0.0))
+    t = _wrap(np.arctan2(py, px) + np.arctan2(2.0, u))
+    return ok, (t, u, _wrap(t - phi))
+
+
+def _ccc(x, y, phi):
+    """L R L with a cusp before and after the middle arc (§8.3-8.4): three circles in a chain (centres ≤ 4 apart)."""
+    xi, eta = x - np.sin(phi), y - 1.0 + np.cos(phi)
+    d = np.hypot(xi, eta)
+    ok = d <= 4.0
+    u = -2.0 * np.arcsin(np.minimum(0.25 * d, 1.0))
+    t = _wrap(np.arctan2(eta, xi) + 0.5 * u + math.pi)
+    return ok, (t, u, _wrap(phi - t + u))
+
+
+def _cccc_a(x, y, phi):
+    """L R | L R with equal middle arcs (§8.7)."""
+    xi, eta = x + np.sin(phi), y - 1.0 - np.cos(phi)
+    rho = 0.25 * (2.0 + np.hypot(xi, eta))
+    ok = rho <= 1.0
+    u = np.arccos(np.minimum(rho, 1.0))
+    t, v = _tau_omega(u, -u, xi, eta, phi)
+    return ok, (t, u, -u, v)
+
+
+def _cccc_b(x, y, phi):
+    """L | R L | R with equal middle arcs (§8.8)."""
+    xi, eta = x + np.sin(phi), y - 1.0 - np.cos(phi)
+    rho = (20.0 - xi * xi - eta * eta) / 16.0
+    ok = (rho >= 0.0) & (rho <= 1.0)
+    u = -np.arccos(np.clip(rho, 0.0, 1.0))
+    ok &= u >= -_HALF_PI
+    t, v = _tau_omega(u, u, xi, eta, phi)
+    return ok, (t, u, u, v)
+
+
+def _ccsc_same(x, y, phi):
+    """L | R(π/2) S L (§8.9): a quarter arc between the first arc and the straight."""
+    xi, eta = x - np.sin(phi), y - 1.0 + np.cos(phi)
+    rho = np.hypot(xi, eta)
+    ok = rho >= 2.0
+    r = np.sqrt(np.maximum(rho * rho - 4.0, 0.0))
+    t = _wrap(np.arctan2(eta, xi) + np.arctan2(r, -2.0))
+    return ok, (t, np.full_like(x, -_HALF_PI), 2.0 - r, _wrap(phi - _HALF_PI - t))
+
+
+def _ccsc_opposite(x, y, phi):
+    """L | R(π/2) S R (§8.10)."""
+    xi, eta = x + np.sin(phi), y - 1.0 - np.cos(phi)
+    rho = np.hypot(-eta, xi)
+    ok = rho >= 2.0
+    t = np.arctan2(xi, -eta)
+    return ok, (t, np.full_like(x, -_HALF_PI), 2.0 - rho, _wrap(t + _HALF_PI - phi))
+
+
+def _ccscc(x, y, phi):
+    """L | R(π/2) S L(π/2) | R (§8.11)."""
+    xi, eta = x + np.sin(phi), y - 1.0 - np.cos(phi)
+    rho = np.hypot(xi, eta)
+    ok = rho >= 2.0
+    # the centre of the goal's right circle seen from the start's left one is
+    # (4 − u)(sin t, −cos t) − 2(cos t, sin t); solved for u (the root with 4 − u ≥ 0) and t
+    a = np.sqrt(np.maximum(rho * rho - 4.0, 0.0))
+    u = 4.0 - a
+    t = _wrap(np.arctan2(a * xi - 2.0 * eta, -2.0 * xi - a * eta))
+    quarter = np.full_like(x, -_HALF_PI)
+    return ok, (t, quarter, u, quarter, _wrap(t - phi))
+
+
+#: (base word, letters, whether its backwards image is another word of the 48)
+_BASE_WORDS = (
+    (_csc_same, "LSL", False), (_csc_opposite, "LSR", False), (_ccc, "LRL", True),
+    (_cccc_a, "LRLR", False), (_cccc_b, "LRLR", False), (_ccsc_same, "LRSL", True),
+    (_ccsc_opposite, "LRSR", True), (_ccscc, "LRSLR", False),
+)
+
+
+def _words():
+    """The 48 words: (base, letters of the image, backwards, time-flipped, reflected)."""
+    out = []
+    for base, letters, has_backwards in _BASE_WORDS:
+        for backwards in ((False, True) if has_backwards else (False,)):
+            for flip in (False, True):
+                for reflect in (False, True):
+                    word = letters.translate(_SWAP) if reflect else letters
+                    out.append((base, word[::-1] if backwards else word, backwards, flip, reflect))
+    return tuple(out)
+
+
+_WORDS = _words()
+
+
+def drive(letters: str, lengths: ArrayLike, x=0.0, y=0.0, heading=0.0):
+    """End pose after driving the pieces ``letters`` with signed ``lengths`` (unit radius, shape (..., k)).
+
+    The closed-form motion of each piece: an arc of signed length t turns the heading by ±t about its
+    circle's centre; a straight moves t along the heading.
+    """
+    lengths = np.asarray(lengths, dtype=float)
+    x = np.zeros(lengths.shape[:-1]) + x
+    y = np.zeros(lengths.shape[:-1]) + y
+    h = np.zeros(lengths.shape[:-1]) + heading
+    for i, letter in enumerate(letters):
+        t = lengths[..., i]
+        if letter == "S":
+            x, y = x + t * np.cos(h), y + t * np.sin(h)
+        elif letter == "L":
+            x, y, h = x + np.sin(h + t) - np.sin(h), y - np.cos(h + t) + np.cos(h), h + t
+        else:
+            x, y, h = x - np.sin(h - t) + np.sin(h), y + np.cos(h - t) - np.cos(h), h - t
+    return x, y, h
+
+
+def _all_words(x: FloatArray, y: FloatArray, phi: FloatArray):
+    """Every word's signed lengths for goals (x, y, φ) (unit radius), only those that end on the goal.
+
+    Yields (letters, lengths of shape (n, k), mask of shape (n,)).
+    """
+    c, s = np.cos(phi), np.sin(phi)
+    xb, yb = x * c + y * s, x * s - y * c
+    for base, letters, backwards, flip, reflect in _WORDS:
+        bx, by = (xb, yb) if backwards else (x, y)
+        qx = -bx if flip else bx
+        qy = -by if reflect else by
+        qphi = -phi if flip != reflect else phi
+        ok, pieces = base(qx, qy, qphi)
+        lengths = np.stack(pieces, axis=-1)
+        if flip:
+            lengths = -lengths
+        if backwards:
+            lengths = lengths[..., ::-1]
+        ex, ey, eh = drive(letters, lengths)
+        miss = np.maximum(np.hypot(ex - x, ey - y), np.abs(_wrap(eh - phi)))
+        ok = ok & (miss <= _ENDS_ON_GOAL * np.maximum(1.0, np.hypot(x, y)))
+        yield letters, lengths, ok
+
+
+def _relative(start, goal, radius: float):
+    """Goals in the unit-radius frame of the starts: arrays (x, y, φ)."""
+    sx, sy, sh = (np.asarray(v, dtype=float) for v in start)
+    gx, gy, gh = (np.asarray(v, dtype=float) for v in goal)
+    dx, dy = gx - sx, gy - sy
+    c, s = np.cos(sh), np.sin(sh)
+    return (c * dx + s * dy) / radius, (-s * dx + c * dy) / radius, _wrap(gh - sh)
+
+
+def shortest_lengths(start, goal, radius: float) -> FloatArray:
+    """The length of the shortest Reeds–Shepp path from each start to each goal (broadcast arrays of x, y, heading), m.
+
+    Parameters
+    ----------
+    start, goal : tuple of array_like
+        (x, y, heading) of the rear-axle midpoint, m and radians; broadcast together.
+    radius : float
+        Turning radius R > 0, m.
+    """
+    x, y, phi = np.broadcast_arrays(*_relative(start, goal, radius))
+    x, y, phi = (np.array(a, dtype=float) for a in (x, y, phi))
+    best = np.full(x.shape, np.inf)
+    for _, lengths, ok in _all_words(x, y, phi):
+        total = np.abs(lengths).sum(axis=-1)
+        best = np.where(ok & (total < best), total, best)
+    return best * radius
+
+
+@dataclass(frozen=True)
+class ReedsSheppPath:
+    """One Reeds–Shepp path: its pieces as (letter, signed length in metres), in driving order.
+
+    Attributes
+    ----------
+    pieces : tuple of (str, float)
+        ``L``/``S``/``R`` and the signed length (positive forwards, negative in reverse), m.
+    radius : float
+        The turning radius of the arcs, m.
+    """
+
+    pieces: tuple[tuple[str, float], ...]
+    radius: float
+
+    @property
+    def length(self) -> float:
+        """The distance driven, m."""
+        return float(sum(abs(s) for _, s in self.pieces))
+
+    @property
+    def gears(self) -> tuple[int, ...]:
+        """+1/−1 for each piece driven (pieces of zero length left out)."""
+        return tuple(1 if s > 0 else -1 for _, s in self.pieces if s != 0.0)
+
+    @property
+    def moves(self) -> int:
+        """Drives between changes of gear (1 for a path without a cusp)."""
+        g = self.gears
+        return 0 if not g else 1 + sum(1 for a, b in zip(g, g[1:]) if a != b)
+
+    def curvatures(self) -> tuple[float, ...]:
+        """dθ/ds per unit of signed distance of each piece, 1/m: +1/R for ``L``, −1/R for ``R``, 0 for ``S``."""
+        return tuple({"L": 1.0, "S": 0.0, "R": -1.0}[letter] / self.radius for letter, _ in self.pieces)
+
+
+def candidates(start: tuple[float, float, float], goal: tuple[float, float, float], radius: float,
+               *, min_piece: float = 1e-9) -> list[ReedsSheppPath]:
+    """Every Reeds–Shepp word that joins ``start`` to ``goal`` (poses (x, y, heading), m and radians), shortest first.
+
+    Pieces shorter than ``min_piece`` (m) are dropped. Duplicate paths (the same pieces from two words) are
+    kept once.
+    """
+    if not radius > 0.0 or not math.isfinite(radius):
+        raise ValueError(f"radius must be a positive finite number, got {radius!r}")
+    x, y, phi = (np.atleast_1d(a) for a in _relative(start, goal, radius))
+    found: dict[tuple, ReedsSheppPath] = {}
+    for letters, lengths, ok in _all_words(x, y, phi):
+        if not ok[0]:
+            continue
+        pieces = tuple((letter, float(t) * radius) for letter, t in zip(letters, lengths[0])
+                       if abs(float(t)) * radius > min_piece)
+        key = tuple((letter, round(t, 9)) for letter, t in pieces)
+        if key not in found:
+            found[key] = ReedsSheppPath(pieces, float(radius))
+    return sorted(found.values(), key=lambda p: p.length)
+
+
+def shortest(start: tuple[float, float, float], goal: tuple[float, float, float], radius: float) -> ReedsSheppPath:
+    """The shortest Reeds–Shepp path from ``start`` to ``goal`` (see :func:`candidates`)."""
+    return candidates(start, goal, radius)[0]

@@ -150,19 +150,8 @@ _BASE_WORDS = (
 )
 
 
-def _words():
-    """The 48 words: (base, letters of the image, backwards, time-flipped, reflected)."""
-    out = []
-    for base, letters, has_backwards in _BASE_WORDS:
-        for backwards in ((False, True) if has_backwards else (False,)):
-            for flip in (False, True):
-                for reflect in (False, True):
-                    word = letters.translate(_SWAP) if reflect else letters
-                    out.append((base, word[::-1] if backwards else word, backwards, flip, reflect))
-    return tuple(out)
-
-
-_WORDS = _words()
+#: The symmetry images of a base word: (backwards, time-flipped, reflected).
+_IMAGES = tuple((b, f, r) for b in (False, True) for f in (False, True) for r in (False, True))
 
 
 def drive(letters: str, lengths: ArrayLike, x=0.0, y=0.0, heading=0.0):
@@ -186,28 +175,36 @@ def drive(letters: str, lengths: ArrayLike, x=0.0, y=0.0, heading=0.0):
     return x, y, h
 
 
-def _all_words(x: FloatArray, y: FloatArray, phi: FloatArray):
-    """Every word's signed lengths for goals (x, y, φ) (unit radius), only those that end on the goal.
+def _all_words(x: FloatArray, y: FloatArray, phi: FloatArray, verify: bool = True):
+    """Every word's signed lengths for goals (x, y, φ) (unit radius, 1-D arrays), only those that end on the goal.
 
-    Yields (letters, lengths of shape (n, k), mask of shape (n,)).
+    Each base word is solved once for all its images at once: the goals are mapped by the symmetries
+    (stacked on a first axis), solved and checked in the base word's own frame (the symmetries are exact,
+    so a base solution that reaches the mapped goal is an image that reaches the goal), then mapped back.
+    Yields (images, letters of each image, lengths of shape (images, n, k), mask of shape (images, n)).
     """
     c, s = np.cos(phi), np.sin(phi)
     xb, yb = x * c + y * s, x * s - y * c
-    for base, letters, backwards, flip, reflect in _WORDS:
-        bx, by = (xb, yb) if backwards else (x, y)
-        qx = -bx if flip else bx
-        qy = -by if reflect else by
-        qphi = -phi if flip != reflect else phi
+    for base, letters, has_backwards in _BASE_WORDS:
+        images = [im for im in _IMAGES if has_backwards or not im[0]]
+        qx = np.stack([(-1.0 if f else 1.0) * (xb if b else x) for b, f, r in images])
+        qy = np.stack([(-1.0 if r else 1.0) * (yb if b else y) for b, f, r in images])
+        qphi = np.stack([-phi if f != r else phi for b, f, r in images])
         ok, pieces = base(qx, qy, qphi)
         lengths = np.stack(pieces, axis=-1)
-        if flip:
-            lengths = -lengths
-        if backwards:
-            lengths = lengths[..., ::-1]
-        ex, ey, eh = drive(letters, lengths)
-        miss = np.maximum(np.hypot(ex - x, ey - y), np.abs(_wrap(eh - phi)))
-        ok = ok & (miss <= _ENDS_ON_GOAL * np.maximum(1.0, np.hypot(x, y)))
-        yield letters, lengths, ok
+        if verify:
+            ex, ey, eh = drive(letters, lengths)
+            miss = np.maximum(np.hypot(ex - qx, ey - qy), np.abs(_wrap(eh - qphi)))
+            ok = ok & (miss <= _ENDS_ON_GOAL * np.maximum(1.0, np.hypot(qx, qy)))
+        words = []
+        for i, (b, f, r) in enumerate(images):
+            if f:
+                lengths[i] = -lengths[i]
+            if b:
+                lengths[i] = lengths[i][..., ::-1]
+            word = letters.translate(_SWAP) if r else letters
+            words.append(word[::-1] if b else word)
+        yield words, lengths, ok
 
 
 def _relative(start, goal, radius: float):
@@ -219,7 +216,7 @@ def _relative(start, goal, radius: float):
     return (c * dx + s * dy) / radius, (-s * dx + c * dy) / radius, _wrap(gh - sh)
 
 
-def shortest_lengths(start, goal, radius: float) -> FloatArray:
+def shortest_lengths(start, goal, radius: float, *, verify: bool = True) -> FloatArray:
     """The length of the shortest Reeds–Shepp path from each start to each goal (broadcast arrays of x, y, heading), m.
 
     Parameters
@@ -228,13 +225,18 @@ def shortest_lengths(start, goal, radius: float) -> FloatArray:
         (x, y, heading) of the rear-axle midpoint, m and radians; broadcast together.
     radius : float
         Turning radius R > 0, m.
+    verify : bool
+        Drive every candidate to check that it ends on the goal (False: trust the formulae, about a third
+        faster; for a search heuristic, where a slip would only mislead).
     """
     x, y, phi = np.broadcast_arrays(*_relative(start, goal, radius))
-    x, y, phi = (np.array(a, dtype=float) for a in (x, y, phi))
+    shape = x.shape
+    x, y, phi = (np.array(a, dtype=float).ravel() for a in (x, y, phi))
     best = np.full(x.shape, np.inf)
-    for _, lengths, ok in _all_words(x, y, phi):
-        total = np.abs(lengths).sum(axis=-1)
-        best = np.where(ok & (total < best), total, best)
+    for _, lengths, ok in _all_words(x, y, phi, verify):
+        total = np.where(ok, np.abs(lengths).sum(axis=-1), np.inf).min(axis=0)
+        best = np.minimum(best, total)
+    best = best.reshape(shape)
     return best * radius
 
 
@@ -283,16 +285,17 @@ def candidates(start: tuple[float, float, float], goal: tuple[float, float, floa
     """
     if not radius > 0.0 or not math.isfinite(radius):
         raise ValueError(f"radius must be a positive finite number, got {radius!r}")
-    x, y, phi = (np.atleast_1d(a) for a in _relative(start, goal, radius))
+    x, y, phi = (np.atleast_1d(np.asarray(a, dtype=float)).ravel()[:1] for a in _relative(start, goal, radius))
     found: dict[tuple, ReedsSheppPath] = {}
-    for letters, lengths, ok in _all_words(x, y, phi):
-        if not ok[0]:
-            continue
-        pieces = tuple((letter, float(t) * radius) for letter, t in zip(letters, lengths[0])
-                       if abs(float(t)) * radius > min_piece)
-        key = tuple((letter, round(t, 9)) for letter, t in pieces)
-        if key not in found:
-            found[key] = ReedsSheppPath(pieces, float(radius))
+    for words, lengths, ok in _all_words(x, y, phi):
+        for letters, row, good in zip(words, lengths[:, 0], ok[:, 0]):
+            if not good:
+                continue
+            pieces = tuple((letter, float(t) * radius) for letter, t in zip(letters, row)
+                           if abs(float(t)) * radius > min_piece)
+            key = tuple((letter, round(t, 9)) for letter, t in pieces)
+            if key not in found:
+                found[key] = ReedsSheppPath(pieces, float(radius))
     return sorted(found.values(), key=lambda p: p.length)
 
 

@@ -1,0 +1,400 @@
+"""The vehicle's body in a scene: where it may be, and how far it stays from everything along a leg.
+
+Body frame (as :mod:`ffplan.footprint`): ``a`` forward from the rear-axle
+midpoint, ``l`` to the left; the body is the rectangle −TB ≤ a ≤ L + TF,
+|l| ≤ W/2 (paper Fig. 8). A pose (x, y, θ) places it in the scene's local
+frame. What the body must keep a clearance c from are the *blockers*: every
+obstacle polygon and the outside of the boundary (the drivable area's
+complement, named ``"boundary"``).
+
+Three levels of answer, from fast to exact:
+
+* :meth:`Collision.free` decides many poses at once for the search. A
+  distance grid (``scipy.ndimage.distance_transform_edt`` over cells of side
+  g whose centres lie within g/√2 of a blocker) gives, for any point p, a
+  lower bound D − g√2 and an upper bound D + g√2 of its distance to the
+  blockers (D: the grid distance of p's cell). The body is covered by k discs
+  on its axis: a pose is certainly free when every disc's centre clears its
+  radius plus c by the lower bound, certainly blocked when some blocker lies,
+  by the upper bound, inside a disc inscribed in the body. The few poses left
+  are decided exactly, by GEOS (a Shapely ``STRtree`` query of the body
+  polygons, ``dwithin`` c). The answer is never "free" for a pose whose body
+  comes within c of a blocker.
+* :meth:`Collision.pose_distances` gives the exact distance from the body at
+  given poses to each blocker near them (GEOS).
+* :meth:`Collision.leg_clearance` gives the exact clearance of a whole leg,
+  with a certificate: see its docstring.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ffplan.route import Leg
+from ffplan.vehicle import Vehicle
+
+__all__ = ["Body", "Collision", "LegClearance", "BOUNDARY"]
+
+FloatArray = NDArray[np.float64]
+
+#: The name of the drivable area's outside among the blockers.
+BOUNDARY = "boundary"
+#: Most cells of the distance grid: its side grows with the scene beyond this.
+_MAX_CELLS = 160_000
+#: Finest side of a grid cell, m.
+_FINEST_CELL = 0.05
+
+
+@dataclass(frozen=True)
+class Body:
+    """The body rectangle of a vehicle: ``front`` = L + TF ahead of the rear axle, ``rear`` = TB behind, half width."""
+
+    front: float
+    rear: float
+    half_width: float
+
+    @classmethod
+    def of(cls, vehicle: Vehicle) -> "Body":
+        return cls(vehicle.wheelbase + vehicle.front_overhang, vehicle.rear_overhang, 0.5 * vehicle.width)
+
+    @property
+    def corners(self) -> FloatArray:
+        """Body-frame corners (4, 2), counter-clockwise: front right, front left, rear left, rear right."""
+        f, r, w = self.front, self.rear, self.half_width
+        return np.array([[f, -w], [f, w], [-r, w], [-r, -w]])
+
+    @property
+    def reach(self) -> float:
+        """The largest distance of a body point from the rear-axle midpoint, m: √(max(front, rear)² + (W/2)²)."""
+        return math.hypot(max(self.front, self.rear), self.half_width)
+
+    def place(self, x: Any, y: Any, heading: Any) -> FloatArray:
+        """The corners at poses (arrays of shape s): shape s + (4, 2)."""
+        x = np.asarray(x, dtype=float)[..., None]
+        y = np.asarray(y, dtype=float)[..., None]
+        h = np.asarray(heading, dtype=float)[..., None]
+        c, s = np.cos(h), np.sin(h)
+        a, l = self.corners[:, 0], self.corners[:, 1]
+        return np.stack([x + c * a - s * l, y + s * a + c * l], axis=-1)
+
+    def discs(self, count: int) -> tuple[FloatArray, float, FloatArray]:
+        """``count`` discs on the axis that together cover the body: centres ``a`` (count,), their radius, and
+        for each the radius of the largest disc about the same centre inside the body."""
+        length = self.front + self.rear
+        step = length / count
+        a = -self.rear + step * (np.arange(count) + 0.5)
+        radius = math.hypot(0.5 * step, self.half_width)
+        inner = np.minimum(self.half_width, np.minimum(a + self.rear, self.front - a))
+        return a, radius, inner
+
+
+@dataclass(frozen=True)
+class LegClearance:
+    """The clearance of a leg: the least distance from the body to any blocker while driving it.
+
+    Attributes
+    ----------
+    value : float
+        The smallest distance found, m (0 where the body touches or overlaps a blocker).
+    lower_bound : float
+        A certified lower bound of the true minimum over the whole leg, m (see
+        :meth:`Collision.leg_clearance`).
+    closest : int or str
+        The obstacle's index, or ``"boundary"``.
+    at : float
+        Where along the leg (frame x of its shape), m.
+    """
+
+    value: float
+    lower_bound: float
+    closest: int | str
+    at: float
+
+
+class Collision:
+    """The blockers of a scene for one vehicle and clearance, with the grid and tree that answer fast.
+
+    Parameters
+    ----------
+    polygons : sequence of shapely Polygon
+        The obstacles (local coordinates), indexed as in the scene.
+    area : shapely Polygon
+        The drivable area (local coordinates).
+    vehicle : Vehicle
+    clearance : float
+        c, m: the body must stay at least this far from every blocker.
+    discs : int
+        How many discs cover the body in the fast check.
+    """
+
+    def __init__(self, polygons, area, vehicle: Vehicle, clearance: float, *, discs: int = 10) -> None:
+        import shapely
+
+        self.vehicle = vehicle
+        self.body = Body.of(vehicle)
+        self.clearance = float(clearance)
+        self.area = area
+        bounds = np.array(area.bounds, dtype=float)
+        span = max(bounds[2] - bounds[0], bounds[3] - bounds[1], 1.0)
+        outer = shapely.box(*(bounds + np.array([-1, -1, 1, 1]) * (span + 10.0 * self.body.reach)))
+        self.outside = outer.difference(area)
+        self.polygons = tuple(polygons)
+        blockers = list(self.polygons) + [self.outside]
+        self.blockers = np.array(blockers, dtype=object)
+        self.names: tuple[int | str, ...] = tuple(range(len(self.polygons))) + (BOUNDARY,)
+        self.tree = shapely.STRtree(self.blockers)
+        for geometry in blockers:
+            shapely.prepare(geometry)
+        self.disc_a, self.disc_radius, self.disc_inner = self.body.discs(discs)
+        self._grid(bounds)
+
+    def with_clearance(self, clearance: float) -> "Collision":
+        """The same blockers, grid and tree with another clearance (nothing is rebuilt)."""
+        other = object.__new__(Collision)
+        other.__dict__.update(self.__dict__)
+        other.clearance = float(clearance)
+        return other
+
+    # -- the distance grid ----------------------------------------------------
+    def _grid(self, bounds: FloatArray) -> None:
+        import shapely
+        from scipy import ndimage
+
+        width, height = bounds[2] - bounds[0], bounds[3] - bounds[1]
+        g = max(_FINEST_CELL, math.sqrt(max(width * height, 1e-9) / _MAX_CELLS))
+        pad = 2.0 * g
+        x0, y0 = bounds[0] - pad, bounds[1] - pad
+        nx = int(math.ceil((width + 2 * pad) / g)) + 1
+        ny = int(math.ceil((height + 2 * pad) / g)) + 1
+        xs = x0 + g * np.arange(nx)
+        ys = y0 + g * np.arange(ny)
+        gx, gy = np.meshgrid(xs, ys, indexing="ij")
+        half_diagonal = g / math.sqrt(2.0)
+        inside = shapely.buffer(self.area, -half_diagonal)
+        occupied = ~shapely.contains_xy(inside, gx, gy) if not inside.is_empty else np.ones(gx.shape, dtype=bool)
+        if self.polygons:
+            near = shapely.union_all([shapely.buffer(p, half_diagonal) for p in self.polygons])
+            shapely.prepare(near)
+            occupied |= shapely.contains_xy(near, gx, gy)
+        self.cell = g
+        self.grid_origin = (x0, y0)
+        self.grid_shape = (nx, ny)
+        self.occupied = occupied
+        self.distance = ndimage.distance_transform_edt(~occupied).astype(float) * g if (~occupied).any() \
+            else np.zeros(occupied.shape)
+
+    def grid_distance(self, px: Any, py: Any) -> FloatArray:
+        """D at points (any shape): the grid distance of the cell containing each point (0 outside the grid), m."""
+        i = np.floor((np.asarray(px) - self.grid_origin[0]) / self.cell + 0.5).astype(np.int64)
+        j = np.floor((np.asarray(py) - self.grid_origin[1]) / self.cell + 0.5).astype(np.int64)
+        ok = (i >= 0) & (i < self.grid_shape[0]) & (j >= 0) & (j < self.grid_shape[1])
+        out = np.zeros(np.shape(i))
+        out[ok] = self.distance[i[ok], j[ok]]
+        return out
+
+    @property
+    def grid_error(self) -> float:
+        """How far the grid distance D may be from a point's true distance to the blockers: g√2, m."""
+        return self.cell * math.sqrt(2.0)
+
+    # -- poses ----------------------------------------------------------------
+    def free(self, x: Any, y: Any, heading: Any, *, clearance: float | None = None) -> NDArray[np.bool_]:
+        """Whether the body at each pose keeps ``clearance`` (default: the model's c) from every blocker.
+
+        Exact (module docstring): the grid decides the poses it can, GEOS the rest. Shape of the inputs.
+        """
+        c = self.clearance if clearance is None else float(clearance)
+        x, y, heading = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (x, y, heading)))
+        shape = x.shape
+        x, y, h = x.ravel(), y.ravel(), heading.ravel()
+        cos, sin = np.cos(h), np.sin(h)
+        cx = x[:, None] + cos[:, None] * self.disc_a[None, :]
+        cy = y[:, None] + sin[:, None] * self.disc_a[None, :]
+        d = self.grid_distance(cx, cy)
+        err = self.grid_error
+        sure_free = np.all(d - err >= self.disc_radius + c, axis=1)
+        sure_blocked = np.any(d + err < self.disc_inner[None, :] + c, axis=1)
+        result = sure_free.copy()
+        todo = np.flatnonzero(~sure_free & ~sure_blocked)
+        if todo.size:
+            result[todo] = self.exact_free(x[todo], y[todo], h[todo], clearance=c)
+        return result.reshape(shape)
+
+    def bodies(self, x: Any, y: Any, heading: Any) -> NDArray[np.object_]:
+        """The body polygons at poses (1-D arrays), Shapely."""
+        import shapely
+
+        return shapely.polygons(self.body.place(x, y, heading))
+
+    def exact_free(self, x: Any, y: Any, heading: Any, *, clearance: float | None = None) -> NDArray[np.bool_]:
+        """:meth:`free` decided by GEOS alone (1-D arrays)."""
+        c = self.clearance if clearance is None else float(clearance)
+        polys = self.bodies(x, y, heading)
+        if c > 0.0:
+            hits = self.tree.query(polys, predicate="dwithin", distance=c)
+        else:
+            hits = self.tree.query(polys, predicate="intersects")
+        ok = np.ones(len(polys), dtype=bool)
+        ok[hits[0]] = False
+        return ok
+
+    def pose_distances(self, x: Any, y: Any, heading: Any, *, reach: float | None = None) -> tuple[FloatArray, list]:
+        """Exact distances from the body at poses (1-D arrays) to the blockers within ``reach`` of any of them.
+
+        Returns (distances of shape (n, m), the m blockers' names); m ≥ 1 (the boundary's outside is always
+        among them). Distances are 0 where the body touches or overlaps a blocker.
+        """
+        import shapely
+
+        x, y, heading = (np.atleast_1d(np.asarray(v, dtype=float)) for v in (x, y, heading))
+        polys = self.bodies(x, y, heading)
+        reach = 1.0 if reach is None else reach
+        corners = self.body.place(x, y, heading).reshape(-1, 2)
+        box = shapely.box(*corners.min(axis=0), *corners.max(axis=0)).buffer(reach)
+        near = np.union1d(self.tree.query(box, predicate="dwithin", distance=0.0), [len(self.blockers) - 1])
+        distances = shapely.distance(polys[:, None], self.blockers[near][None, :])
+        return distances, [self.names[i] for i in near]
+
+    def pose_clearance(self, x: float, y: float, heading: float) -> tuple[float, int | str]:
+        """The exact clearance of the body at one pose and the closest blocker (its index or "boundary")."""
+        d, names = self.pose_distances([x], [y], [heading], reach=max(1.0, 4.0 * self.body.reach))
+        j = int(np.argmin(d[0]))
+        return float(d[0, j]), names[j]
+
+    def overlapped(self, x: float, y: float, heading: float, clearance: float) -> list[int | str]:
+        """The blockers (indexes, "boundary") that the body at one pose overlaps or comes within ``clearance`` of."""
+        d, names = self.pose_distances([x], [y], [heading], reach=clearance + 1.0)
+        return [n for n, v in zip(names, d[0]) if v < clearance or v == 0.0]
+
+    # -- legs -----------------------------------------------------------------
+    def lipschitz(self, kappa_max: float) -> float:
+        """Λ = 1 + |κ|max·ρ: how fast the body's distance to anything changes per metre driven, at most.
+
+        A body point at distance ≤ ρ (:attr:`Body.reach`) from the rear-axle midpoint moves at most
+        (1 + |κ|ρ) m per metre the midpoint travels (its velocity is the midpoint's plus the rotation
+        θ̇ = u·κ times its lever), and a distance between sets changes no faster than the points move.
+        """
+        return 1.0 + abs(kappa_max) * self.body.reach
+
+    def nearest(self, x: Any, y: Any, heading: Any) -> tuple[FloatArray, NDArray[np.int_]]:
+        """The exact distance from the body at each pose (1-D arrays) to the nearest blocker, and which (its
+        position in :attr:`blockers`): GEOS's nearest-neighbour query of the tree."""
+        polys = self.bodies(np.atleast_1d(x), np.atleast_1d(y), np.atleast_1d(heading))
+        (i, j), d = self.tree.query_nearest(polys, return_distance=True, all_matches=False)
+        out_d = np.full(len(polys), np.inf)
+        out_j = np.zeros(len(polys), dtype=np.int64)
+        out_d[i] = d
+        out_j[i] = j
+        return out_d, out_j
+
+    def leg_clearance(self, leg: Leg, *, kappa_max: float, target: float | None = None) -> LegClearance:
+        """:meth:`clearances` of one leg."""
+        return self.clearances([leg], kappa_max=[kappa_max], target=target)[0]
+
+    def clearances(self, legs: list[Leg], *, kappa_max: Any, target: float | None = None, step: float = 0.02,
+                   finest: float = 1e-6) -> list[LegClearance]:
+        """The clearance of the body over each whole leg, found densely and certified.
+
+        The distance d(s) from the body to the nearest blocker is sampled every ``step`` m of arc length
+        s (at least 9 samples a leg). Between two samples s_i < s_j it is Λ-Lipschitz
+        (:meth:`lipschitz`, Λ from the leg's largest curvature ``kappa_max``), so on [s_i, s_j] it is at
+        least (d_i + d_j − Λ(s_j − s_i))/2. Every interval whose bound is below ``target`` (default: the
+        model's c) is halved until its bound reaches the target, a sample falls below it, or it is
+        ``finest`` long; so ``lower_bound`` is a guarantee over the whole leg, never a sample, within
+        Λ·finest/2 (about 1e-6 m) of the true minimum where the minimum is at the target. The smallest
+        sample is then refined by a golden-section search between its neighbours (``value``). With the
+        default step the bound before refinement lies within Λ·1 cm of the samples (2.3 cm for the
+        benchmark car). All legs are sampled and refined together (vectorised GEOS queries).
+        """
+        target = self.clearance if target is None else float(target)
+        kappa_max = np.broadcast_to(np.asarray(kappa_max, dtype=float), (len(legs),))
+        wheelbase = self.vehicle.wheelbase
+        maps, frames = [], []
+        for leg in legs:
+            samples = leg.sample(wheelbase, count=129)
+            maps.append((samples.x_frame, samples.s))
+            length = float(samples.s[-1])
+            count = max(9, int(math.ceil(length / step)) + 1)
+            xf = np.interp(np.linspace(0.0, length, count), samples.s, samples.x_frame)
+            xf[0], xf[-1] = leg.shape.x_start, leg.shape.x_end
+            frames.append(xf)
+
+        def evaluate(which: list[int], xs: list[FloatArray]) -> list[tuple[FloatArray, NDArray[np.int_]]]:
+            sizes = [x.size for x in xs]
+            if not sum(sizes):
+                return [(np.zeros(0), np.zeros(0, dtype=np.int64)) for _ in xs]
+            poses = [legs[i].poses(x) for i, x in zip(which, xs)]
+            px = np.concatenate([p[0] for p in poses])
+            py = np.concatenate([p[1] for p in poses])
+            ph = np.concatenate([p[2] for p in poses])
+            d, j = self.nearest(px, py, ph)
+            cuts = np.cumsum(sizes)[:-1]
+            return list(zip(np.split(d, cuts), np.split(j, cuts)))
+
+        values = evaluate(list(range(len(legs))), frames)
+        fx = [f.copy() for f in frames]
+        fd = [v[0] for v in values]
+        fj = [v[1] for v in values]
+        lam = np.array([self.lipschitz(k) for k in kappa_max])
+        for _ in range(60):
+            which, mids = [], []
+            for i in range(len(legs)):
+                s = np.interp(fx[i], *maps[i])
+                ds = np.diff(s)
+                bound = 0.5 * (fd[i][:-1] + fd[i][1:] - lam[i] * ds)
+                need = np.flatnonzero((bound < target) & (ds > finest) & (np.minimum(fd[i][:-1], fd[i][1:]) >= target))
+                if need.size:
+                    which.append(i)
+                    mids.append(0.5 * (fx[i][need] + fx[i][need + 1]))
+            if not which:
+                break
+            for i, m, (d, j) in zip(which, mids, evaluate(which, mids)):
+                x = np.concatenate([fx[i], m])
+                order = np.argsort(x, kind="stable")
+                fx[i] = x[order]
+                fd[i] = np.concatenate([fd[i], d])[order]
+                fj[i] = np.concatenate([fj[i], j])[order]
+        lower = []
+        for i in range(len(legs)):
+            s = np.interp(fx[i], *maps[i])
+            bound = 0.5 * (fd[i][:-1] + fd[i][1:] - lam[i] * np.diff(s))
+            lower.append(float(min(bound.min(), fd[i].min())))
+        # golden-section refinement of each leg's smallest sample, all legs at once
+        best = [int(np.argmin(d)) for d in fd]
+        lo = np.array([fx[i][max(b - 1, 0)] for i, b in enumerate(best)])
+        hi = np.array([fx[i][min(b + 1, fx[i].size - 1)] for i, b in enumerate(best)])
+        bx = np.array([fx[i][b] for i, b in enumerate(best)])
+        bd = np.array([fd[i][b] for i, b in enumerate(best)])
+        bj = np.array([fj[i][b] for i, b in enumerate(best)])
+        ratio = (math.sqrt(5.0) - 1.0) / 2.0
+        active = list(np.flatnonzero((bd > 0.0) & (hi > lo)))
+        if active:
+            idx = np.array(active)
+            a, b = lo[idx].copy(), hi[idx].copy()
+            for _ in range(24):
+                c1 = b - ratio * (b - a)
+                c2 = a + ratio * (b - a)
+                res = evaluate(list(idx) * 2, [np.array([v]) for v in np.concatenate([c1, c2])])
+                d1 = np.array([r[0][0] for r in res[: idx.size]])
+                d2 = np.array([r[0][0] for r in res[idx.size:]])
+                j1 = np.array([r[1][0] for r in res[: idx.size]])
+                j2 = np.array([r[1][0] for r in res[idx.size:]])
+                for k, i in enumerate(idx):
+                    for cx, cd, cj in ((c1[k], d1[k], j1[k]), (c2[k], d2[k], j2[k])):
+                        if cd < bd[i]:
+                            bx[i], bd[i], bj[i] = cx, cd, cj
+                left = d1 < d2
+                b = np.where(left, c2, b)
+                a = np.where(left, a, c1)
+                if np.all(b - a < 1e-9):
+                    break
+        return [LegClearance(float(bd[i]), min(lower[i], float(bd[i])), self.names[int(bj[i])], float(bx[i]))
+                for i in range(len(legs))]
+
+    def _index(self, name: int | str) -> int:
+        return len(self.blockers) - 1 if name == BOUNDARY else int(name)

@@ -1,0 +1,563 @@
+"""Hybrid A* over (x, y, heading): the search that finds a drivable way through a scene.
+
+Nodes are poses of the rear-axle midpoint reached by *primitives*: arcs of one
+length at a few steering values (straight, half and full lock to either side)
+in both gears, driven by the kinematic model ẋ = u cos θ, ẏ = u sin θ,
+θ̇ = u tan φ / L (paper eq. 1-3) in closed form. A node is kept when every
+sample of its primitive is free (:meth:`~ffplan.scenes.collision.Collision.free`,
+exact) and it is the cheapest yet in its cell of (x, y, heading).
+
+* Cost: the distance driven, reverse weighted by ``reverse_cost``, plus
+  ``gear_cost`` per change of gear and small terms for steering and for
+  changing it (smoother paths need less smoothing).
+* Heuristic: the larger of the obstacle-free Reeds–Shepp length to the goal
+  (:mod:`ffplan.scenes.reeds_shepp`) and a 2-D distance around the obstacles
+  (Dijkstra over a grid of the places the rear-axle midpoint can be, from the
+  goal), weighted by ``greed`` (weighted A*: faster, at most that factor from
+  the cheapest path the primitives can make).
+* Analytic expansion: from promising nodes, the Reeds–Shepp paths to the goal
+  and the fitted connect curve (the quintic of eq. 9-10 in the chord frame),
+  checked for collisions; the first free one within the move limit ends the
+  search.
+* Batches: a few of the best nodes are expanded at once, all their primitives
+  and samples in one numpy call (vectorised expansion and collision checks).
+
+The search is complete only up to its resolution (cell sizes, primitive
+length, steering values); :func:`search_schedule` runs several resolutions,
+from coarse to fine, and both directions (from the start, and from the goal
+with the kinematics reversed in time, which is exact for this model: the
+path driven backwards with every gear flipped), interleaved, until one
+answers or the time runs out.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import numpy as np
+from numpy.typing import NDArray
+
+from ffplan.route import wrap_angle
+from ffplan.scenes import reeds_shepp
+from ffplan.scenes.collision import Collision
+
+__all__ = ["Resolution", "Segment", "Solution", "Search", "resolutions", "search_schedule"]
+
+FloatArray = NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class Resolution:
+    """The resolution of one search.
+
+    Attributes
+    ----------
+    cell : float
+        Side of a position cell, m.
+    headings : int
+        Heading cells in a full turn.
+    step : float
+        Arc length of a primitive, m.
+    steers : int
+        Steering values on each side of straight (2: half and full lock).
+    margin : float
+        Kept beyond the clearance c while searching, m (room for the smoothing).
+    check : float
+        Collision samples along a primitive at most this far apart, m.
+    """
+
+    cell: float
+    headings: int
+    step: float
+    steers: int
+    margin: float
+    check: float
+
+
+def resolutions(vehicle_length: float) -> tuple[Resolution, ...]:
+    """The schedule's resolutions, coarse to fine, scaled to the vehicle (a car of 4.7 m: 0.5 m cells first)."""
+    k = min(3.0, max(0.3, vehicle_length / 4.7))
+    return (
+        Resolution(0.5 * k, 72, 0.9 * k, 2, 0.08 * k, 0.25 * k),
+        Resolution(0.3 * k, 96, 0.5 * k, 2, 0.04 * k, 0.15 * k),
+        Resolution(0.15 * k, 144, 0.25 * k, 3, 0.01, 0.08 * k),
+    )
+
+
+@dataclass(frozen=True)
+class Segment:
+    """A piece of a searched path: a constant-curvature arc (or straight), or a sampled curve.
+
+    Attributes
+    ----------
+    gear : int
+        +1 forwards, −1 in reverse.
+    length : float
+        Distance driven, m (> 0).
+    k : float or ndarray
+        dθ/ds per metre of signed travel (tan φ / L, + left), 1/m: a constant, or samples at equal
+        spacing over the piece (first and last at its ends) for a curve.
+    """
+
+    gear: int
+    length: float
+    k: Any
+
+    @property
+    def constant(self) -> bool:
+        return np.ndim(self.k) == 0
+
+    def reversed(self) -> "Segment":
+        """The same piece driven backwards in time: the other gear, the same curvature, in the reverse order."""
+        return Segment(-self.gear, self.length, self.k if self.constant else np.asarray(self.k)[::-1].copy())
+
+
+@dataclass
+class Solution:
+    """A searched path from the start to the goal: its segments in driving order, and how it was found."""
+
+    segments: list[Segment]
+    expansions: int
+    resolution: Resolution
+    direction: str  # "forward" (searched from the start) or "backward" (from the goal)
+    analytic: str  # "reeds-shepp" or "connect"
+
+
+def advance(x, y, h, gear, k, t):
+    """Poses after driving distance t ≥ 0 in ``gear`` at curvature k from (x, y, h): broadcast arrays.
+
+    The chord of an arc: the midpoint moves u·sinc(ku/2) along h + ku/2 (u = gear·t), exact for k = 0 too.
+    """
+    u = gear * t
+    half = 0.5 * k * u
+    chord = u * np.sinc(half / math.pi)
+    mid = h + half
+    return x + chord * np.cos(mid), y + chord * np.sin(mid), h + 2.0 * half
+
+
+def rs_segments(path: reeds_shepp.ReedsSheppPath) -> list[Segment]:
+    """A Reeds–Shepp path's pieces as :class:`Segment` objects."""
+    out = []
+    for (letter, s), k in zip(path.pieces, path.curvatures()):
+        if s != 0.0:
+            out.append(Segment(1 if s > 0 else -1, abs(s), k))
+    return out
+
+
+def segment_poses(x: float, y: float, h: float, segments: list[Segment], spacing: float):
+    """Poses along segments from (x, y, h), at most ``spacing`` apart, and the end pose: (xs, ys, hs), end."""
+    xs, ys, hs = [], [], []
+    for seg in segments:
+        n = max(1, int(math.ceil(seg.length / spacing)))
+        t = seg.length * np.arange(1, n + 1) / n
+        if seg.constant:
+            px, py, ph = advance(x, y, h, seg.gear, seg.k, t)
+        else:
+            px, py, ph = _integrate_curve(x, y, h, seg, t)
+        xs.append(px)
+        ys.append(py)
+        hs.append(ph)
+        x, y, h = float(px[-1]), float(py[-1]), float(ph[-1])
+    if not xs:
+        return np.zeros(0), np.zeros(0), np.zeros(0), (x, y, h)
+    return np.concatenate(xs), np.concatenate(ys), np.concatenate(hs), (x, y, h)
+
+
+def _integrate_curve(x: float, y: float, h: float, seg: Segment, t: FloatArray):
+    """Poses along a sampled-curvature segment at distances t (trapezoidal in θ, midpoint chords)."""
+    k = np.asarray(seg.k, dtype=float)
+    s = np.linspace(0.0, seg.length, k.size)
+    fine = np.linspace(0.0, seg.length, max(k.size, int(math.ceil(seg.length / 0.005)) + 1))
+    kf = np.interp(fine, s, k)
+    ds = np.diff(fine)
+    theta = h + seg.gear * np.concatenate([[0.0], np.cumsum(0.5 * (kf[1:] + kf[:-1]) * ds)])
+    mid = 0.5 * (theta[1:] + theta[:-1])
+    step_len = seg.gear * ds * np.sinc(0.5 * np.diff(theta) / math.pi)
+    px = x + np.concatenate([[0.0], np.cumsum(step_len * np.cos(mid))])
+    py = y + np.concatenate([[0.0], np.cumsum(step_len * np.sin(mid))])
+    return np.interp(t, fine, px), np.interp(t, fine, py), np.interp(t, fine, theta)
+
+
+#: The heuristic uses the Reeds–Shepp length within this many turning radii of the target.
+_RS_NEAR = 3.0
+_TURN = 2.0 * math.pi
+
+
+class Heuristic:
+    """max(obstacle-free Reeds–Shepp length, 2-D distance around the obstacles) to one target pose."""
+
+    def __init__(self, collision: Collision, target: tuple[float, float, float], radius: float,
+                 clearance: float) -> None:
+        from scipy.sparse import coo_matrix
+        from scipy.sparse.csgraph import dijkstra
+
+        self.target = target
+        self.radius = radius
+        area = collision.area
+        x0, y0, x1, y1 = area.bounds
+        n_target = 40_000.0
+        cell = max(0.25, math.sqrt(max((x1 - x0) * (y1 - y0), 1e-9) / n_target))
+        nx = int(math.ceil((x1 - x0) / cell)) + 1
+        ny = int(math.ceil((y1 - y0) / cell)) + 1
+        xs = x0 + cell * np.arange(nx)
+        ys = y0 + cell * np.arange(ny)
+        gx, gy = np.meshgrid(xs, ys, indexing="ij")
+        body = collision.body
+        # the rear-axle midpoint carries a disc of this radius inside the body: nothing can be nearer to it
+        inner = min(body.half_width, body.rear, body.front)
+        d = collision.grid_distance(gx, gy)
+        blocked = d + collision.grid_error + 0.75 * cell < 0.9 * inner + clearance
+        ti = int(np.clip(round((target[0] - x0) / cell), 0, nx - 1))
+        tj = int(np.clip(round((target[1] - y0) / cell), 0, ny - 1))
+        blocked[ti, tj] = False
+        idx = np.arange(nx * ny).reshape(nx, ny)
+        rows, cols, weights = [], [], []
+        for di, dj in ((1, 0), (0, 1), (1, 1), (1, -1)):
+            a_sl = (slice(0, nx - di) if di >= 0 else slice(-di, nx), slice(0, ny - dj) if dj >= 0 else slice(-dj, ny))
+            b_sl = (slice(di, nx) if di >= 0 else slice(0, nx + di), slice(dj, ny) if dj >= 0 else slice(0, ny + dj))
+            a = idx[a_sl].ravel()
+            b = idx[b_sl].ravel()
+            ok = ~blocked.ravel()[a] & ~blocked.ravel()[b]
+            w = cell * math.hypot(di, dj)
+            rows.append(a[ok])
+            cols.append(b[ok])
+            weights.append(np.full(int(ok.sum()), w))
+        r = np.concatenate(rows)
+        c = np.concatenate(cols)
+        w = np.concatenate(weights)
+        graph = coo_matrix((np.concatenate([w, w]), (np.concatenate([r, c]), np.concatenate([c, r]))),
+                           shape=(nx * ny, nx * ny)).tocsr()
+        dist = dijkstra(graph, directed=False, indices=int(idx[ti, tj]))
+        self.grid = dist.reshape(nx, ny)
+        self.origin = (x0, y0)
+        self.cell = cell
+        self.shape = (nx, ny)
+
+    def grid_value(self, x: FloatArray, y: FloatArray) -> FloatArray:
+        i = np.clip(np.rint((x - self.origin[0]) / self.cell).astype(np.int64), 0, self.shape[0] - 1)
+        j = np.clip(np.rint((y - self.origin[1]) / self.cell).astype(np.int64), 0, self.shape[1] - 1)
+        return self.grid[i, j]
+
+    def __call__(self, x: FloatArray, y: FloatArray, h: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """(heuristic, a lower bound of the Reeds–Shepp length) at poses (1-D arrays), m.
+
+        The Reeds–Shepp length itself is computed near the target (within :data:`_RS_NEAR` turning radii),
+        where the heading matters; farther away its lower bound max(distance, R·|Δθ|) (an arc turns the
+        heading by its length over R) stands in for it, the grid distance dominating there anyway.
+        """
+        tx, ty, th = self.target
+        euclid = np.hypot(x - tx, y - ty)
+        rs = np.maximum(euclid, self.radius * np.abs(wrap_angle(h - th)))
+        near = np.flatnonzero(euclid < _RS_NEAR * self.radius)
+        if near.size:
+            rs[near] = reeds_shepp.shortest_lengths((x[near], y[near], h[near]), self.target, self.radius,
+                                                    verify=False)
+        grid = self.grid_value(x, y)
+        grid = np.where(np.isfinite(grid), np.maximum(grid - 1.5 * self.cell, 0.0), rs + 1e3)
+        return np.maximum(rs, grid), rs
+
+
+@dataclass
+class _Costs:
+    reverse: float = 1.2
+    gear: float = 4.0
+    steer: float = 0.05
+    steer_change: float = 0.3
+    greed: float = 1.6
+
+
+class Search:
+    """One Hybrid A* from ``start`` to ``goal`` at one resolution; :meth:`run` advances it a little at a time.
+
+    Parameters
+    ----------
+    collision : Collision
+        The blockers, with the clearance to keep while searching (c + the resolution's margin).
+    start, goal : tuple of float
+        Poses (x, y, heading), local coordinates.
+    resolution : Resolution
+    max_moves : int
+    reverse_gear : int
+        The gear whose driving costs ``reverse_cost`` more: −1 searching forwards in time, +1 searching
+        backwards (the gears of a backward search are flipped in the answer).
+    heuristic : Heuristic
+        To ``goal``.
+    """
+
+    def __init__(self, collision: Collision, start, goal, resolution: Resolution, *, max_moves: int,
+                 reverse_gear: int, heuristic: Heuristic, direction: str, costs: _Costs | None = None,
+                 batch: int = 12) -> None:
+        self.collision = collision
+        self.goal = tuple(float(v) for v in goal)
+        self.start = tuple(float(v) for v in start)
+        self.res = resolution
+        self.max_moves = int(max_moves)
+        self.reverse_gear = reverse_gear
+        self.heuristic = heuristic
+        self.direction = direction
+        self.costs = costs or _Costs()
+        self.batch = batch
+        vehicle = collision.vehicle
+        self.kappa = vehicle.kappa_max
+        self.radius = vehicle.r_min
+        n = resolution.steers
+        levels = np.linspace(-1.0, 1.0, 2 * n + 1) * self.kappa
+        gears = np.repeat([1, -1], levels.size)
+        self.prim_gear = gears.astype(float)
+        self.prim_k = np.tile(levels, 2)
+        m = max(1, int(math.ceil(resolution.step / resolution.check)))
+        self.prim_t = resolution.step * np.arange(1, m + 1) / m
+        # nodes
+        self.x: list[float] = []
+        self.y: list[float] = []
+        self.h: list[float] = []
+        self.g: list[float] = []
+        self.parent: list[int] = []
+        self.gear: list[int] = []
+        self.k: list[float] = []
+        self.moves: list[int] = []
+        self.rs: list[float] = []
+        self.best: dict[tuple[int, int, int], float] = {}
+        self.closed: set[tuple[int, int, int]] = set()
+        self.open: list[tuple[float, int, int]] = []
+        self.expansions = 0
+        self.exhausted = False
+        self._counter = 0
+        self._since_analytic = 0
+        hs, rs = heuristic(np.array([self.start[0]]), np.array([self.start[1]]), np.array([self.start[2]]))
+        self._add(self.start[0], self.start[1], self.start[2], 0.0, -1, 0, 0.0, 0, float(hs[0]), float(rs[0]))
+
+    # -- bookkeeping ----------------------------------------------------------
+    def _cell(self, x: float, y: float, h: float) -> tuple[int, int, int]:
+        r = self.res
+        return (int(math.floor(x / r.cell)), int(math.floor(y / r.cell)),
+                int(math.floor((h % _TURN) / _TURN * r.headings)) % r.headings)
+
+    def _add(self, x, y, h, g, parent, gear, k, moves, hval, rs) -> int:
+        i = len(self.x)
+        self.x.append(x)
+        self.y.append(y)
+        self.h.append(h)
+        self.g.append(g)
+        self.parent.append(parent)
+        self.gear.append(gear)
+        self.k.append(k)
+        self.moves.append(moves)
+        self.rs.append(rs)
+        self._counter += 1
+        heapq.heappush(self.open, (g + self.costs.greed * hval, self._counter, i))
+        return i
+
+    def path_to(self, i: int) -> list[Segment]:
+        """The segments from the search's start to node ``i``."""
+        out = []
+        while self.parent[i] >= 0:
+            out.append(Segment(self.gear[i], self.res.step, self.k[i]))
+            i = self.parent[i]
+        return out[::-1]
+
+    # -- analytic expansion ---------------------------------------------------
+    def _analytic(self, i: int) -> tuple[list[Segment], str] | None:
+        """A free Reeds–Shepp path (or connect curve) from node ``i`` to the goal within the move limit, or None."""
+        start = (self.x[i], self.y[i], self.h[i])
+        gear, moves = self.gear[i], self.moves[i]
+        options: list[tuple[float, list[Segment], str]] = []
+        for path in reeds_shepp.candidates(start, self.goal, self.radius)[:8]:
+            segs = rs_segments(path)
+            if not segs:
+                continue
+            total = moves + path.moves - (1 if gear != 0 and segs[0].gear == gear else 0)
+            if total > self.max_moves:
+                continue
+            options.append((self._cost(segs, gear), segs, "reeds-shepp"))
+        connect = self._connect(i)
+        if connect is not None:
+            segs = [connect]
+            total = moves + (0 if gear == connect.gear else 1)
+            if total <= self.max_moves:
+                options.append((self._cost(segs, gear), segs, "connect"))
+        options.sort(key=lambda o: o[0])
+        spacing = self.res.check
+        for _, segs, kind in options[:4]:
+            xs, ys, hs, _ = segment_poses(*start, segs, spacing)
+            if xs.size and bool(np.all(self.collision.free(xs, ys, hs))):
+                return segs, kind
+        return None
+
+    def _cost(self, segs: list[Segment], gear: int) -> float:
+        c = self.costs
+        total, last = 0.0, gear
+        for s in segs:
+            total += s.length * (c.reverse if s.gear == self.reverse_gear else 1.0)
+            if last != 0 and s.gear != last:
+                total += c.gear
+            last = s.gear
+        return total
+
+    def _connect(self, i: int) -> Segment | None:
+        """The quintic of eq. 9-10 from node ``i`` to the goal in the node's gear, in the chord frame: its
+        curvature continues the node's at the start and is 0 at the goal; None where it does not fit."""
+        x, y, h = self.x[i], self.y[i], self.h[i]
+        gear = self.gear[i] or 1
+        gx, gy, gh = self.goal
+        dx, dy = gx - x, gy - y
+        chord = math.hypot(dx, dy)
+        if chord < 1e-3:
+            return None
+        angle = math.atan2(dy, dx)
+        travel0 = h if gear > 0 else h + math.pi
+        travel1 = gh if gear > 0 else gh + math.pi
+        psi0 = float(wrap_angle(travel0 - angle))
+        psi1 = float(wrap_angle(travel1 - angle))
+        if abs(psi0) > 1.0 or abs(psi1) > 1.0:
+            return None
+        from ffplan.manoeuvres.connect import quintic_through
+
+        k0 = self.k[i] if self.gear[i] else 0.0
+        # curvature along the travel: κ = gear·k (k is dθ per metre of signed travel)
+        kt0 = gear * k0
+        shape = quintic_through(chord, 0.0, 0.0, math.tan(psi0), math.tan(psi1), kt0 / math.cos(psi0) ** 3, 0.0)
+        xf = np.linspace(0.0, chord, 129)
+        d1, d2 = shape.dy(xf), shape.d2y(xf)
+        kappa = d2 / (1.0 + d1 * d1) ** 1.5
+        if np.abs(kappa).max() > self.kappa * (1.0 - 1e-6):
+            return None
+        speed = np.sqrt(1.0 + d1 * d1)
+        s = np.concatenate([[0.0], np.cumsum(0.5 * (speed[1:] + speed[:-1]) * np.diff(xf))])
+        uniform = np.linspace(0.0, s[-1], 129)
+        return Segment(gear, float(s[-1]), gear * np.interp(uniform, s, kappa))
+
+    # -- expansion ------------------------------------------------------------
+    def run(self, deadline: float, accept: Callable[[list[Segment], str], bool], batches: int = 4) -> list[Segment] | None:
+        """Advance by up to ``batches`` batches (stopping at ``deadline``, a perf_counter time).
+
+        Returns the whole path when an analytic expansion is accepted by ``accept`` (which smooths and
+        checks it), else None; :attr:`exhausted` tells that the open set ran out.
+        """
+        c = self.costs
+        for _ in range(batches):
+            if time.perf_counter() > deadline:
+                return None
+            popped: list[int] = []
+            while self.open and len(popped) < self.batch:
+                _, _, i = heapq.heappop(self.open)
+                cell = self._cell(self.x[i], self.y[i], self.h[i])
+                if cell in self.closed or self.best.get(cell, math.inf) < self.g[i] - 1e-12:
+                    if i != 0:
+                        continue
+                self.closed.add(cell)
+                popped.append(i)
+            if not popped:
+                self.exhausted = True
+                return None
+            # analytic expansion from the most promising of the batch: every batch near the goal, every few
+            # batches farther away (one every batch per two turning radii of distance)
+            self._since_analytic += 1
+            best = min(popped, key=lambda j: self.rs[j])
+            if self._since_analytic > min(6, int(self.rs[best] / (2.0 * self.radius))) or len(self.x) < 3:
+                self._since_analytic = 0
+                found = self._analytic(best)
+                if found is not None:
+                    segs, kind = found
+                    path = self.path_to(best) + segs
+                    self.kind = kind
+                    if accept(path, kind):
+                        return path
+            self.expansions += len(popped)
+            idx = np.array(popped)
+            bx = np.array([self.x[j] for j in idx])
+            by = np.array([self.y[j] for j in idx])
+            bh = np.array([self.h[j] for j in idx])
+            G = self.prim_gear[None, :, None]
+            K = self.prim_k[None, :, None]
+            T = self.prim_t[None, None, :]
+            px, py, ph = advance(bx[:, None, None], by[:, None, None], bh[:, None, None], G, K, T)
+            ok = self.collision.free(px, py, ph).all(axis=2)
+            nb, npr = ok.shape
+            ex, ey, eh = px[:, :, -1], py[:, :, -1], ph[:, :, -1]
+            sel = np.argwhere(ok)
+            if sel.size == 0:
+                continue
+            cx, cy, chh = ex[sel[:, 0], sel[:, 1]], ey[sel[:, 0], sel[:, 1]], eh[sel[:, 0], sel[:, 1]]
+            hv, rv = self.heuristic(cx, cy, chh)
+            step = self.res.step
+            for n, (a, p) in enumerate(sel):
+                j = int(idx[a])
+                gear = int(self.prim_gear[p])
+                k = float(self.prim_k[p])
+                moves = self.moves[j] + (1 if gear != self.gear[j] else 0)
+                if moves > self.max_moves:
+                    continue
+                g = self.g[j] + step * (c.reverse if gear == self.reverse_gear else 1.0)
+                g += c.steer * step * abs(k) / self.kappa
+                if self.gear[j] != 0:
+                    if gear != self.gear[j]:
+                        g += c.gear
+                    else:
+                        g += c.steer_change * abs(k - self.k[j]) / self.kappa
+                x, y, h = float(cx[n]), float(cy[n]), float(chh[n])
+                cell = self._cell(x, y, h)
+                if cell in self.closed:
+                    continue
+                if self.best.get(cell, math.inf) <= g:
+                    continue
+                self.best[cell] = g
+                self._add(x, y, h, g, j, gear, k, moves, float(hv[n]), float(rv[n]))
+        return None
+
+
+def search_schedule(collision_for: Callable[[float], Collision], start, goal, *, max_moves: int, deadline: float,
+                    accept: Callable[[list[Segment], str, Resolution, str], bool], vehicle_length: float,
+                    clearance: float, heuristics: dict[str, Heuristic]) -> tuple[Solution | None, int, str]:
+    """Run the searches of :func:`resolutions`, forwards and backwards, interleaved, until one is accepted.
+
+    ``collision_for(margin)`` gives the blockers with clearance c + margin; ``heuristics`` the heuristic to
+    the goal (``"forward"``) and to the start (``"backward"``). Returns (solution or None, expansions, why
+    none: "exhausted" or "time").
+    """
+    begin = time.perf_counter()
+    total = max(deadline - begin, 1e-6)
+    levels = resolutions(vehicle_length)
+    active: list[Search] = []
+    started = 0
+    expansions_done = 0
+
+    def start_level(level: int) -> None:
+        res = levels[level]
+        collision = collision_for(res.margin)
+        for direction, a, b, rev in (("forward", start, goal, -1), ("backward", goal, start, 1)):
+            active.append(Search(collision, a, b, res, max_moves=max_moves, reverse_gear=rev,
+                                 heuristic=heuristics[direction], direction=direction))
+
+    start_level(0)
+    started = 1
+    result: list[Solution] = []
+    while True:
+        now = time.perf_counter()
+        if now > deadline:
+            return None, expansions_done + sum(s.expansions for s in active), "time"
+        running = [s for s in active if not s.exhausted]
+        level_due = started < len(levels) and (not running or now - begin > total * (0.12 if started == 1 else 0.35))
+        if level_due:
+            start_level(started)
+            started += 1
+            continue
+        if not running:
+            return None, sum(s.expansions for s in active), "exhausted"
+        for search in running:
+            def take(path: list[Segment], kind: str, search=search) -> bool:
+                segs = path if search.direction == "forward" else [s.reversed() for s in path[::-1]]
+                if accept(segs, kind, search.res, search.direction):
+                    result.append(Solution(segs, 0, search.res, search.direction, kind))
+                    return True
+                return False
+
+            found = search.run(deadline, take, batches=2)
+            if found is not None:
+                solution = result[-1]
+                solution.expansions = sum(s.expansions for s in active)
+                return solution, solution.expansions, ""

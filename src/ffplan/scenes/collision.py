@@ -93,6 +93,80 @@ class Body:
         return a, radius, inner
 
 
+class LegSet:
+    """Many legs evaluated at once: poses at (leg, frame x) pairs in a few numpy operations.
+
+    Quintic and other polynomial shapes (:class:`~ffplan.manoeuvres.connect.PolynomialPath`), arcs
+    (:class:`~ffplan.manoeuvres.tight.Arc`) and straights are evaluated from their closed forms, side by
+    side; any other shape through its own methods.
+    """
+
+    def __init__(self, legs: list[Leg]) -> None:
+        from ffplan.manoeuvres.connect import PolynomialPath
+        from ffplan.manoeuvres.tight import Arc
+        from ffplan.route import Straight
+
+        n = len(legs)
+        self.legs = legs
+        self.kind = np.full(n, 3)
+        self.coef = np.zeros((n, 6))
+        self.length = np.ones(n)
+        self.radius = np.ones(n)
+        self.sign = np.zeros(n)
+        for i, leg in enumerate(legs):
+            shape = leg.shape
+            if isinstance(shape, PolynomialPath) and np.size(shape.coefficients_u) <= 6:
+                self.kind[i] = 0
+                self.coef[i, : np.size(shape.coefficients_u)] = shape.coefficients_u
+                self.length[i] = shape.length
+            elif isinstance(shape, Arc):
+                self.kind[i] = 1
+                self.radius[i] = shape.radius
+                self.sign[i] = shape.sign
+            elif isinstance(shape, Straight):
+                self.kind[i] = 2
+        self.ox = np.array([leg.origin[0] for leg in legs], dtype=float)
+        self.oy = np.array([leg.origin[1] for leg in legs], dtype=float)
+        self.angle = np.array([leg.angle for leg in legs], dtype=float)
+        self.turn = np.array([math.pi if leg.reverse else 0.0 for leg in legs])
+        self.x_start = np.array([leg.shape.x_start for leg in legs], dtype=float)
+        self.x_end = np.array([leg.shape.x_end for leg in legs], dtype=float)
+        self._slope = self.coef[:, 1:] * np.arange(1, 6)[None, :]
+
+    def poses(self, which: NDArray[np.int_], xf: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+        """Rear-axle midpoint and heading of leg ``which[k]`` at frame x ``xf[k]`` (1-D arrays)."""
+        which = np.asarray(which, dtype=np.int64)
+        xf = np.asarray(xf, dtype=float)
+        kind = self.kind[which]
+        y = np.zeros(xf.size)
+        dy = np.zeros(xf.size)
+        q = kind == 0
+        if q.any():
+            d = self.length[which[q]]
+            u = xf[q] / d
+            c = self.coef[which[q]]
+            y[q] = ((((c[:, 5] * u + c[:, 4]) * u + c[:, 3]) * u + c[:, 2]) * u + c[:, 1]) * u + c[:, 0]
+            g = self._slope[which[q]]
+            dy[q] = ((((g[:, 4] * u + g[:, 3]) * u + g[:, 2]) * u + g[:, 1]) * u + g[:, 0]) / d
+        a = kind == 1
+        if a.any():
+            r = self.radius[which[a]]
+            root = np.sqrt(np.maximum(r * r - xf[a] ** 2, 1e-300))
+            sign = self.sign[which[a]]
+            y[a] = sign * (r - root)
+            dy[a] = sign * xf[a] / root
+        other = np.flatnonzero(kind == 3)
+        for k in other:
+            shape = self.legs[int(which[k])].shape
+            y[k] = float(shape.y(xf[k]))
+            dy[k] = float(shape.dy(xf[k]))
+        ang = self.angle[which]
+        c, s = np.cos(ang), np.sin(ang)
+        x_out = self.ox[which] + c * xf - s * y
+        y_out = self.oy[which] + s * xf + c * y
+        return x_out, y_out, ang + np.arctan(dy) + self.turn[which]
+
+
 @dataclass(frozen=True)
 class LegClearance:
     """The clearance of a leg: the least distance from the body to any blocker while driving it.
@@ -151,7 +225,11 @@ class Collision:
         for geometry in blockers:
             shapely.prepare(geometry)
         self.disc_a, self.disc_radius, self.disc_inner = self.body.discs(discs)
-        self._grid(bounds)
+        self._bounds = bounds
+        self._shared = {"exact": 0}  # shared with the views of other clearances: the grid, once built
+
+    #: Poses decided by GEOS alone before the distance grid is built (it pays for itself beyond them).
+    GRID_AFTER = 20_000
 
     def with_clearance(self, clearance: float) -> "Collision":
         """The same blockers, grid and tree with another clearance (nothing is rebuilt)."""
@@ -161,6 +239,15 @@ class Collision:
         return other
 
     # -- the distance grid ----------------------------------------------------
+    @property
+    def has_grid(self) -> bool:
+        return "distance" in self._shared
+
+    def build_grid(self) -> None:
+        """Build the distance grid now (it is otherwise built once GEOS has decided :attr:`GRID_AFTER` poses)."""
+        if not self.has_grid:
+            self._grid(self._bounds)
+
     def _grid(self, bounds: FloatArray) -> None:
         import shapely
         from scipy import ndimage
@@ -181,26 +268,26 @@ class Collision:
             near = shapely.union_all([shapely.buffer(p, half_diagonal) for p in self.polygons])
             shapely.prepare(near)
             occupied |= shapely.contains_xy(near, gx, gy)
-        self.cell = g
-        self.grid_origin = (x0, y0)
-        self.grid_shape = (nx, ny)
-        self.occupied = occupied
-        self.distance = ndimage.distance_transform_edt(~occupied).astype(float) * g if (~occupied).any() \
+        distance = ndimage.distance_transform_edt(~occupied).astype(float) * g if (~occupied).any() \
             else np.zeros(occupied.shape)
+        self._shared.update(cell=g, origin=(x0, y0), shape=(nx, ny), distance=distance)
 
     def grid_distance(self, px: Any, py: Any) -> FloatArray:
         """D at points (any shape): the grid distance of the cell containing each point (0 outside the grid), m."""
-        i = np.floor((np.asarray(px) - self.grid_origin[0]) / self.cell + 0.5).astype(np.int64)
-        j = np.floor((np.asarray(py) - self.grid_origin[1]) / self.cell + 0.5).astype(np.int64)
-        ok = (i >= 0) & (i < self.grid_shape[0]) & (j >= 0) & (j < self.grid_shape[1])
+        self.build_grid()
+        grid = self._shared
+        i = np.floor((np.asarray(px) - grid["origin"][0]) / grid["cell"] + 0.5).astype(np.int64)
+        j = np.floor((np.asarray(py) - grid["origin"][1]) / grid["cell"] + 0.5).astype(np.int64)
+        ok = (i >= 0) & (i < grid["shape"][0]) & (j >= 0) & (j < grid["shape"][1])
         out = np.zeros(np.shape(i))
-        out[ok] = self.distance[i[ok], j[ok]]
+        out[ok] = grid["distance"][i[ok], j[ok]]
         return out
 
     @property
     def grid_error(self) -> float:
         """How far the grid distance D may be from a point's true distance to the blockers: g√2, m."""
-        return self.cell * math.sqrt(2.0)
+        self.build_grid()
+        return self._shared["cell"] * math.sqrt(2.0)
 
     # -- poses ----------------------------------------------------------------
     def free(self, x: Any, y: Any, heading: Any, *, clearance: float | None = None) -> NDArray[np.bool_]:
@@ -212,6 +299,10 @@ class Collision:
         x, y, heading = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (x, y, heading)))
         shape = x.shape
         x, y, h = x.ravel(), y.ravel(), heading.ravel()
+        if not self.has_grid:
+            self._shared["exact"] += x.size
+            if self._shared["exact"] <= self.GRID_AFTER:
+                return self.exact_free(x, y, h, clearance=c).reshape(shape)
         cos, sin = np.cos(h), np.sin(h)
         cx = x[:, None] + cos[:, None] * self.disc_a[None, :]
         cy = y[:, None] + sin[:, None] * self.disc_a[None, :]
@@ -307,94 +398,90 @@ class Collision:
         model's c) is halved until its bound reaches the target, a sample falls below it, or it is
         ``finest`` long; so ``lower_bound`` is a guarantee over the whole leg, never a sample, within
         Λ·finest/2 (about 1e-6 m) of the true minimum where the minimum is at the target. The smallest
-        sample is then refined by a golden-section search between its neighbours (``value``). With the
-        default step the bound before refinement lies within Λ·1 cm of the samples (2.3 cm for the
-        benchmark car). All legs are sampled and refined together (vectorised GEOS queries).
+        sample is then refined by a golden-section search between its neighbours (``value``, to about
+        1e-10 m). With the default step the bound before refinement lies within Λ·1 cm of the samples
+        (2.3 cm for the benchmark car). All legs are sampled and refined together (:class:`LegSet`, one
+        GEOS nearest-neighbour query a round).
         """
         target = self.clearance if target is None else float(target)
-        kappa_max = np.broadcast_to(np.asarray(kappa_max, dtype=float), (len(legs),))
+        n = len(legs)
+        kappa_max = np.broadcast_to(np.asarray(kappa_max, dtype=float), (n,))
+        lam = 1.0 + np.abs(kappa_max) * self.body.reach
+        batch = LegSet(legs)
         wheelbase = self.vehicle.wheelbase
-        maps, frames = [], []
-        for leg in legs:
-            samples = leg.sample(wheelbase, count=129)
-            maps.append((samples.x_frame, samples.s))
-            length = float(samples.s[-1])
+        maps, which, frames = [], [], []
+        for i, leg in enumerate(legs):
+            fine = leg.sample(wheelbase, count=129)
+            maps.append((fine.x_frame, fine.s))
+            length = float(fine.s[-1])
             count = max(9, int(math.ceil(length / step)) + 1)
-            xf = np.interp(np.linspace(0.0, length, count), samples.s, samples.x_frame)
+            xf = np.interp(np.linspace(0.0, length, count), fine.s, fine.x_frame)
             xf[0], xf[-1] = leg.shape.x_start, leg.shape.x_end
             frames.append(xf)
+            which.append(np.full(count, i))
+        leg_of = np.concatenate(which)
+        xf = np.concatenate(frames)
 
-        def evaluate(which: list[int], xs: list[FloatArray]) -> list[tuple[FloatArray, NDArray[np.int_]]]:
-            sizes = [x.size for x in xs]
-            if not sum(sizes):
-                return [(np.zeros(0), np.zeros(0, dtype=np.int64)) for _ in xs]
-            poses = [legs[i].poses(x) for i, x in zip(which, xs)]
-            px = np.concatenate([p[0] for p in poses])
-            py = np.concatenate([p[1] for p in poses])
-            ph = np.concatenate([p[2] for p in poses])
-            d, j = self.nearest(px, py, ph)
-            cuts = np.cumsum(sizes)[:-1]
-            return list(zip(np.split(d, cuts), np.split(j, cuts)))
+        def evaluate(w: NDArray[np.int_], x: FloatArray) -> tuple[FloatArray, NDArray[np.int_]]:
+            if not x.size:
+                return np.zeros(0), np.zeros(0, dtype=np.int64)
+            return self.nearest(*batch.poses(w, x))
 
-        values = evaluate(list(range(len(legs))), frames)
-        fx = [f.copy() for f in frames]
-        fd = [v[0] for v in values]
-        fj = [v[1] for v in values]
-        lam = np.array([self.lipschitz(k) for k in kappa_max])
+        d, j = evaluate(leg_of, xf)
+        s = np.concatenate([np.interp(f, *m) for f, m in zip(frames, maps)])
         for _ in range(60):
-            which, mids = [], []
-            for i in range(len(legs)):
-                s = np.interp(fx[i], *maps[i])
-                ds = np.diff(s)
-                bound = 0.5 * (fd[i][:-1] + fd[i][1:] - lam[i] * ds)
-                need = np.flatnonzero((bound < target) & (ds > finest) & (np.minimum(fd[i][:-1], fd[i][1:]) >= target))
-                if need.size:
-                    which.append(i)
-                    mids.append(0.5 * (fx[i][need] + fx[i][need + 1]))
-            if not which:
+            order = np.lexsort((s, leg_of))
+            leg_of, xf, s, d, j = leg_of[order], xf[order], s[order], d[order], j[order]
+            same = leg_of[1:] == leg_of[:-1]
+            ds = np.diff(s)
+            bound = 0.5 * (d[:-1] + d[1:] - lam[leg_of[:-1]] * ds)
+            need = np.flatnonzero(same & (bound < target) & (ds > finest) & (np.minimum(d[:-1], d[1:]) >= target))
+            if need.size == 0:
                 break
-            for i, m, (d, j) in zip(which, mids, evaluate(which, mids)):
-                x = np.concatenate([fx[i], m])
-                order = np.argsort(x, kind="stable")
-                fx[i] = x[order]
-                fd[i] = np.concatenate([fd[i], d])[order]
-                fj[i] = np.concatenate([fj[i], j])[order]
-        lower = []
-        for i in range(len(legs)):
-            s = np.interp(fx[i], *maps[i])
-            bound = 0.5 * (fd[i][:-1] + fd[i][1:] - lam[i] * np.diff(s))
-            lower.append(float(min(bound.min(), fd[i].min())))
-        # golden-section refinement of each leg's smallest sample, all legs at once
-        best = [int(np.argmin(d)) for d in fd]
-        lo = np.array([fx[i][max(b - 1, 0)] for i, b in enumerate(best)])
-        hi = np.array([fx[i][min(b + 1, fx[i].size - 1)] for i, b in enumerate(best)])
-        bx = np.array([fx[i][b] for i, b in enumerate(best)])
-        bd = np.array([fd[i][b] for i, b in enumerate(best)])
-        bj = np.array([fj[i][b] for i, b in enumerate(best)])
+            mid_leg = leg_of[need]
+            mid_x = 0.5 * (xf[need] + xf[need + 1])
+            mid_s = 0.5 * (s[need] + s[need + 1])
+            md, mj = evaluate(mid_leg, mid_x)
+            leg_of = np.concatenate([leg_of, mid_leg])
+            xf = np.concatenate([xf, mid_x])
+            s = np.concatenate([s, mid_s])
+            d = np.concatenate([d, md])
+            j = np.concatenate([j, mj])
+        order = np.lexsort((s, leg_of))
+        leg_of, xf, s, d, j = leg_of[order], xf[order], s[order], d[order], j[order]
+        same = leg_of[1:] == leg_of[:-1]
+        bound = 0.5 * (d[:-1] + d[1:] - lam[leg_of[:-1]] * np.diff(s))
+        lower = np.full(n, np.inf)
+        np.minimum.at(lower, leg_of[:-1][same], bound[same])
+        np.minimum.at(lower, leg_of, d)
+        # each leg's smallest sample, refined by golden sections between its neighbours, all legs at once
+        first = np.searchsorted(leg_of, np.arange(n), side="left")
+        last = np.searchsorted(leg_of, np.arange(n), side="right") - 1
+        best = np.array([first[i] + int(np.argmin(d[first[i]:last[i] + 1])) for i in range(n)])
+        lo = xf[np.maximum(best - 1, first)]
+        hi = xf[np.minimum(best + 1, last)]
+        bx, bd, bj = xf[best].copy(), d[best].copy(), j[best].copy()
         ratio = (math.sqrt(5.0) - 1.0) / 2.0
-        active = list(np.flatnonzero((bd > 0.0) & (hi > lo)))
-        if active:
-            idx = np.array(active)
-            a, b = lo[idx].copy(), hi[idx].copy()
-            for _ in range(24):
-                c1 = b - ratio * (b - a)
-                c2 = a + ratio * (b - a)
-                res = evaluate(list(idx) * 2, [np.array([v]) for v in np.concatenate([c1, c2])])
-                d1 = np.array([r[0][0] for r in res[: idx.size]])
-                d2 = np.array([r[0][0] for r in res[idx.size:]])
-                j1 = np.array([r[1][0] for r in res[: idx.size]])
-                j2 = np.array([r[1][0] for r in res[idx.size:]])
-                for k, i in enumerate(idx):
-                    for cx, cd, cj in ((c1[k], d1[k], j1[k]), (c2[k], d2[k], j2[k])):
-                        if cd < bd[i]:
-                            bx[i], bd[i], bj[i] = cx, cd, cj
-                left = d1 < d2
-                b = np.where(left, c2, b)
-                a = np.where(left, a, c1)
-                if np.all(b - a < 1e-9):
-                    break
-        return [LegClearance(float(bd[i]), min(lower[i], float(bd[i])), self.names[int(bj[i])], float(bx[i]))
-                for i in range(len(legs))]
+        active = np.flatnonzero((bd > 0.0) & (hi > lo))
+        a, b = lo[active], hi[active]
+        for _ in range(16):
+            if not active.size:
+                break
+            c1 = b - ratio * (b - a)
+            c2 = a + ratio * (b - a)
+            dd, jj = evaluate(np.concatenate([active, active]), np.concatenate([c1, c2]))
+            d1, d2 = dd[: active.size], dd[active.size:]
+            j1, j2 = jj[: active.size], jj[active.size:]
+            for cx, cd, cj in ((c1, d1, j1), (c2, d2, j2)):
+                better = cd < bd[active]
+                bx[active[better]] = cx[better]
+                bd[active[better]] = cd[better]
+                bj[active[better]] = cj[better]
+            left = d1 < d2
+            b = np.where(left, c2, b)
+            a = np.where(left, a, c1)
+        return [LegClearance(float(bd[i]), float(min(lower[i], bd[i])), self.names[int(bj[i])], float(bx[i]))
+                for i in range(n)]
 
     def _index(self, name: int | str) -> int:
         return len(self.blockers) - 1 if name == BOUNDARY else int(name)

@@ -456,7 +456,8 @@ def plan_scene(scene: Scene | Any, vehicle: Vehicle | str | None = None, clearan
     accepted: dict[str, Any] = {}
 
     def accept(segments, kind, resolution, direction) -> bool:
-        found = _smooth_and_check(segments, start, goal, collision, vehicle, clearance, sigma, deadline)
+        found = _smooth_and_check(segments, start, goal, collision, vehicle, clearance, sigma, deadline,
+                                  resolution.margin)
         if found is None:
             return False
         accepted.update(found, kind=kind, resolution=resolution, direction=direction)
@@ -477,9 +478,12 @@ def plan_scene(scene: Scene | Any, vehicle: Vehicle | str | None = None, clearan
 
 
 def _smooth_and_check(segments, start: Pose, goal: Pose, collision: Collision, vehicle: Vehicle, clearance: float,
-                      sigma: float, deadline: float) -> dict[str, Any] | None:
-    """Smooth every move and check the legs (module docstring); the legs and their figures, or None."""
-    from ffplan.scenes.smoothing import SHORTEST_SHRINK, moves_of, smooth_move
+                      sigma: float, deadline: float, margin: float) -> dict[str, Any] | None:
+    """Smooth every move and check the legs (module docstring); the legs and their figures, or None.
+
+    ``margin``: the room the search kept beyond the clearance, which the smoothing may use.
+    """
+    from ffplan.scenes.smoothing import SHRINKS, moves_of, smooth_move
 
     wheelbase, max_steer = vehicle.wheelbase, vehicle.max_steer
     kappa = vehicle.kappa_max
@@ -488,18 +492,16 @@ def _smooth_and_check(segments, start: Pose, goal: Pose, collision: Collision, v
     leg_moves: list[int] = []
     for number, move in enumerate(moves, start=1):
         label = f"move {number} {'forward' if move.gear > 0 else 'reverse'}"
-        shrink = 1.0
         done = None
-        while done is None:
+        for shrink in SHRINKS:
             if time.perf_counter() > deadline:
                 return None
-            candidate = smooth_move(move, wheelbase, max_steer, sigma, shrink, label=label)
+            candidate = smooth_move(move, wheelbase, max_steer, sigma, shrink, label=label, deviation=margin)
             if candidate is not None and _dense_free(candidate, collision, wheelbase):
                 done = candidate
                 break
-            if shrink <= SHORTEST_SHRINK:
-                return None
-            shrink *= 0.5
+        if done is None:
+            return None
         legs.extend(done)
         leg_moves.extend([number] * len(done))
     # exact checks: steering, continuity, clearance
@@ -517,7 +519,7 @@ def _smooth_and_check(segments, start: Pose, goal: Pose, collision: Collision, v
                 moves=len(moves))
 
 
-def _dense_free(legs: list[Leg], collision: Collision, wheelbase: float, spacing: float = 0.02) -> bool:
+def _dense_free(legs: list[Leg], collision: Collision, wheelbase: float, spacing: float = 0.05) -> bool:
     """Whether the body keeps the clearance at samples every ``spacing`` m of every leg (a quick check first)."""
     xs, ys, hs = [], [], []
     for leg in legs:

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-__all__ = ["ReedsSheppPath", "candidates", "shortest", "shortest_lengths", "drive", "LETTERS"]
+__all__ = ["ReedsSheppPath", "candidates", "candidates_many", "shortest", "shortest_lengths", "drive", "LETTERS"]
 
 FloatArray = NDArray[np.float64]
 
@@ -297,6 +297,38 @@ def candidates(start: tuple[float, float, float], goal: tuple[float, float, floa
             if key not in found:
                 found[key] = ReedsSheppPath(pieces, float(radius))
     return sorted(found.values(), key=lambda p: p.length)
+
+
+def candidates_many(starts, goal: tuple[float, float, float], radius: float, *, min_piece: float = 1e-9,
+                    best: int = 8) -> list[list[ReedsSheppPath]]:
+    """:func:`candidates` from each of many starts (arrays x, y, heading) to one goal, the ``best`` shortest of
+    each, shortest first: all the words solved in one vectorised pass, only the chosen made into paths."""
+    if not radius > 0.0 or not math.isfinite(radius):
+        raise ValueError(f"radius must be a positive finite number, got {radius!r}")
+    x, y, phi = (np.atleast_1d(np.asarray(a, dtype=float)).ravel() for a in _relative(starts, goal, radius))
+    words: list[str] = []
+    pieces: list[FloatArray] = []
+    totals: list[FloatArray] = []
+    for image_words, lengths, ok in _all_words(x, y, phi):
+        for k, letters in enumerate(image_words):
+            words.append(letters)
+            pieces.append(lengths[k])
+            totals.append(np.where(ok[k], np.abs(lengths[k]).sum(axis=-1), np.inf))
+    table = np.stack(totals, axis=1)  # (n, words)
+    order = np.argsort(table, axis=1, kind="stable")
+    out: list[list[ReedsSheppPath]] = []
+    for i in range(x.size):
+        found: dict[tuple, ReedsSheppPath] = {}
+        for w in order[i]:
+            if not np.isfinite(table[i, w]) or len(found) >= best:
+                break
+            made = tuple((letter, float(t) * radius) for letter, t in zip(words[w], pieces[w][i])
+                         if abs(float(t)) * radius > min_piece)
+            key = tuple((letter, round(t, 9)) for letter, t in made)
+            if key not in found:
+                found[key] = ReedsSheppPath(made, float(radius))
+        out.append(list(found.values()))
+    return out
 
 
 def shortest(start: tuple[float, float, float], goal: tuple[float, float, float], radius: float) -> ReedsSheppPath:

@@ -148,6 +148,12 @@ def rs_segments(path: reeds_shepp.ReedsSheppPath) -> list[Segment]:
     return out
 
 
+def _arcs_meet(segments: list[Segment]) -> bool:
+    """Whether two arcs of opposite turn follow each other in one gear."""
+    return any(a.gear == b.gear and a.constant and b.constant and float(a.k) * float(b.k) < 0.0
+               for a, b in zip(segments, segments[1:]))
+
+
 def segment_poses(x: float, y: float, h: float, segments: list[Segment], spacing: float):
     """Poses along segments from (x, y, h), at most ``spacing`` apart, and the end pose: (xs, ys, hs), end."""
     xs, ys, hs = [], [], []
@@ -185,6 +191,8 @@ def _integrate_curve(x: float, y: float, h: float, seg: Segment, t: FloatArray):
 #: The heuristic uses the Reeds–Shepp length within this many turning radii of the target.
 _RS_NEAR = 3.0
 _TURN = 2.0 * math.pi
+#: The analytic expansion's Reeds–Shepp paths of R_min times this (a steering 11 % below the limit).
+_ROOMY = 1.12
 
 
 class Heuristic:
@@ -207,10 +215,19 @@ class Heuristic:
         ys = y0 + cell * np.arange(ny)
         gx, gy = np.meshgrid(xs, ys, indexing="ij")
         body = collision.body
-        # the rear-axle midpoint carries a disc of this radius inside the body: nothing can be nearer to it
+        # The rear-axle midpoint carries a disc of radius `inner` inside the body, so it is never nearer than
+        # inner + c to a blocker. A cell is blocked when its centre is nearer than 0.9·inner + c − 0.75·cell:
+        # a cell that a feasible midpoint passes through has its centre no nearer than inner + c − cell/√2,
+        # so no feasible way is cut, and a goal that no chain of open cells reaches is truly enclosed.
         inner = min(body.half_width, body.rear, body.front)
-        d = collision.grid_distance(gx, gy)
-        blocked = d + collision.grid_error + 0.75 * cell < 0.9 * inner + clearance
+        reach = 0.9 * inner + clearance - 0.75 * cell
+        blocked = np.zeros(gx.shape, dtype=bool)
+        if reach > 0.0:
+            import shapely
+
+            near = shapely.union_all([shapely.buffer(b, reach) for b in collision.blockers])
+            shapely.prepare(near)
+            blocked = shapely.contains_xy(near, gx, gy)
         ti = int(np.clip(round((target[0] - x0) / cell), 0, nx - 1))
         tj = int(np.clip(round((target[1] - y0) / cell), 0, ny - 1))
         blocked[ti, tj] = False
@@ -361,31 +378,37 @@ class Search:
         return out[::-1]
 
     # -- analytic expansion ---------------------------------------------------
-    def _analytic(self, i: int) -> tuple[list[Segment], str] | None:
-        """A free Reeds–Shepp path (or connect curve) from node ``i`` to the goal within the move limit, or None."""
-        start = (self.x[i], self.y[i], self.h[i])
-        gear, moves = self.gear[i], self.moves[i]
-        options: list[tuple[float, list[Segment], str]] = []
-        for path in reeds_shepp.candidates(start, self.goal, self.radius)[:8]:
-            segs = rs_segments(path)
-            if not segs:
-                continue
-            total = moves + path.moves - (1 if gear != 0 and segs[0].gear == gear else 0)
-            if total > self.max_moves:
-                continue
-            options.append((self._cost(segs, gear), segs, "reeds-shepp"))
-        connect = self._connect(i)
-        if connect is not None:
-            segs = [connect]
-            total = moves + (0 if gear == connect.gear else 1)
-            if total <= self.max_moves:
-                options.append((self._cost(segs, gear), segs, "connect"))
+    def _analytic(self, nodes: list[int]) -> tuple[int, list[Segment], str] | None:
+        """A free Reeds–Shepp path (or connect curve) to the goal from one of ``nodes`` within the move limit:
+        the cheapest completions first (the node's cost plus the path's), the first free one; or None."""
+        starts = (np.array([self.x[i] for i in nodes]), np.array([self.y[i] for i in nodes]),
+                  np.array([self.h[i] for i in nodes]))
+        options: list[tuple[float, int, list[Segment], str]] = []
+        # Paths of a radius a little larger than R_min leave the smoothing headroom; R_min's own are kept
+        # where no move of theirs joins two arcs directly (full lock one way, then the other: a joint that no
+        # continuous steering within the limit can round off nearby).
+        by_radius = [(r, reeds_shepp.candidates_many(starts, self.goal, r, best=6))
+                     for r in (self.radius * _ROOMY, self.radius)]
+        for n, i in enumerate(nodes):
+            gear, moves = self.gear[i], self.moves[i]
+            for radius, found in by_radius:
+                for path in found[n]:
+                    segs = rs_segments(path)
+                    if not segs or (radius == self.radius and _arcs_meet(segs)):
+                        continue
+                    total = moves + path.moves - (1 if gear != 0 and segs[0].gear == gear else 0)
+                    if total > self.max_moves:
+                        continue
+                    options.append((self.g[i] + self._cost(segs, gear), i, segs, "reeds-shepp"))
+            connect = self._connect(i)
+            if connect is not None and moves + (0 if gear == connect.gear else 1) <= self.max_moves:
+                options.append((self.g[i] + self._cost([connect], gear), i, [connect], "connect"))
         options.sort(key=lambda o: o[0])
         spacing = self.res.check
-        for _, segs, kind in options[:4]:
-            xs, ys, hs, _ = segment_poses(*start, segs, spacing)
+        for _, i, segs, kind in options[:6]:
+            xs, ys, hs, _ = segment_poses(self.x[i], self.y[i], self.h[i], segs, spacing)
             if xs.size and bool(np.all(self.collision.free(xs, ys, hs))):
-                return segs, kind
+                return i, segs, kind
         return None
 
     def _cost(self, segs: list[Segment], gear: int) -> float:
@@ -458,13 +481,12 @@ class Search:
             # batches farther away (one every batch per two turning radii of distance)
             self._since_analytic += 1
             best = min(popped, key=lambda j: self.rs[j])
-            if self._since_analytic > min(6, int(self.rs[best] / (2.0 * self.radius))) or len(self.x) < 3:
+            if self._since_analytic > min(6, int(self.rs[best] / (2.0 * self.radius))):
                 self._since_analytic = 0
-                found = self._analytic(best)
+                found = self._analytic(sorted(popped, key=lambda j: self.rs[j])[:3])
                 if found is not None:
-                    segs, kind = found
-                    path = self.path_to(best) + segs
-                    self.kind = kind
+                    node, segs, kind = found
+                    path = self.path_to(node) + segs
                     if accept(path, kind):
                         return path
             self.expansions += len(popped)

@@ -8,14 +8,17 @@ the steering must be continuous. Per move, from its start pose A to its end
 pose B:
 
 1. The steering profile φ(s) along the distance driven s is the searched
-   one, a step function, averaged over a window of length w (a moving
-   average: |φ| stays within φmax, as every average of values within it does,
-   and |dφ/ds| ≤ Δφ/w, so w = Δφ/σ keeps the bound σ of the fitted curves
-   wherever that is possible).
+   one, a step function, with every jump replaced by a linear ramp centred
+   on the joint: a blend of the two pieces' steering, so |φ| stays within
+   φmax, and |dφ/ds| = Δφ/w, so a ramp w = Δφ/σ long keeps the bound σ of
+   the fitted curves wherever the pieces are long enough (and the room the
+   search kept allows: a ramp moves the path sideways by about Δκ·w²/24).
 2. The path of that profile (the kinematic model, θ' = tan φ / L per metre of
-   signed travel) ends near but not on B: a correction δφ(s) = h(s)·p(s/S),
-   h the headroom φmax − |φ| left by the average and p a quartic, is solved
-   by Gauss–Newton so that it ends on B (position and heading).
+   signed travel) ends near but not on B. Newton's method moves it onto B
+   (position and heading): the unknowns are the pieces' lengths (the joints
+   slide along the path, the ramps with them) and, where those are not
+   enough, a correction δφ(s) = h(s)·p(s/S), h the headroom φmax − |φ| and p
+   a quadratic.
 3. The profile becomes legs (:class:`~ffplan.route.Leg`): where it is
    constant, exact arcs (:class:`~ffplan.manoeuvres.tight.Arc`) and straights;
    where it varies, pieces of at most ``piece`` m, each the quintic of
@@ -25,9 +28,8 @@ pose B:
    so trajectory, CSV and pictures work as for the street manoeuvres.
 
 Whether the legs keep |φ| ≤ φmax and the clearance is checked afterwards
-(:mod:`ffplan.scenes.plan`); a move that fails is smoothed again over a
-shorter window (a smaller departure from the searched path), down to
-:data:`SHORTEST_WINDOW`.
+(:mod:`ffplan.scenes.plan`); a move that fails is smoothed again with shorter
+ramps (a smaller departure from the searched path), :data:`SHRINKS`.
 """
 
 from __future__ import annotations
@@ -43,12 +45,12 @@ from ffplan.manoeuvres.tight import Arc
 from ffplan.route import Leg, Straight, wrap_angle
 from ffplan.scenes.search import Segment, advance
 
-__all__ = ["Move", "moves_of", "smooth_move", "SHORTEST_SHRINK"]
+__all__ = ["Move", "moves_of", "smooth_move", "SHRINKS"]
 
 FloatArray = NDArray[np.float64]
 
-#: The shortest ramps tried, as a fraction of those σ allows.
-SHORTEST_SHRINK = 1.0 / 64.0
+#: The ramps tried, as fractions of the longest allowed: a failed smoothing is tried again closer to the search.
+SHRINKS = (1.0, 0.35, 0.12, 0.04)
 #: Spacing of the steering profile's samples, m.
 _DS = 0.005
 #: The largest sweep of one arc leg (tight.Arc needs < 90°).
@@ -102,48 +104,68 @@ def moves_of(segments: list[Segment], start, goal) -> list[Move]:
     return moves
 
 
-def _profile(move: Move, wheelbase: float) -> tuple[FloatArray, FloatArray]:
-    """The searched steering φ(s) of a move on a uniform grid of about :data:`_DS`: (s, φ)."""
-    total = move.length
-    n = max(2, int(math.ceil(total / _DS)) + 1)
-    s = np.linspace(0.0, total, n)
-    phi = np.empty(n)
-    start = 0.0
+def _merged(move: Move) -> list[Segment]:
+    """The move's segments with neighbours of the same constant steering joined."""
+    out: list[Segment] = []
     for seg in move.segments:
-        end = start + seg.length
-        inside = (s >= start - 1e-12) & (s <= end + 1e-12)
-        if seg.constant:
-            phi[inside] = math.atan(wheelbase * float(seg.k))
+        if out and out[-1].constant and seg.constant and float(out[-1].k) == float(seg.k):
+            out[-1] = Segment(seg.gear, out[-1].length + seg.length, seg.k)
         else:
-            k = np.asarray(seg.k, dtype=float)
-            phi[inside] = np.arctan(wheelbase * np.interp(s[inside] - start, np.linspace(0.0, seg.length, k.size), k))
-        start = end
-    return s, phi
+            out.append(seg)
+    return out
 
 
-def _ramps(s: FloatArray, phi: FloatArray, move: Move, sigma: float, shrink: float) -> FloatArray:
-    """The profile with each steering jump replaced by a linear ramp centred on it.
+class _Profile:
+    """The ramped steering profile of a move as a function of its pieces' lengths (module docstring, step 1).
 
-    At the joint of two segments with steering φa and φb the ramp is |φb − φa|/σ long (the steering then
-    changes at the gradient bound σ), but no longer than either segment (two ramps never overlap), times
-    ``shrink``; inside it φ runs linearly between the profile's values at its ends.
+    φ(s) = φ_0(s) + Σ_j r_j(s)·(φ_{j+1}(s − S_j) − φ_j(s − S_{j−1})), where φ_i is piece i's steering along
+    it (held beyond its ends), S_j the joints and r_j the unit ramp of width w_j centred on S_j; between the
+    ramps it telescopes to the piece's own steering.
     """
-    out = phi.copy()
-    lengths = [seg.length for seg in move.segments]
-    joints = np.cumsum(lengths)[:-1]
-    ds = s[1] - s[0] if s.size > 1 else 1.0
-    for j, at in enumerate(joints):
-        i = int(round(at / ds))
-        before, after = phi[max(i - 1, 0)], phi[min(i + 1, phi.size - 1)]
-        jump = abs(after - before)
-        if jump <= 1e-12:
-            continue
-        width = min(jump / sigma if sigma > 0 else math.inf, lengths[j], lengths[j + 1]) * shrink
-        half = max(1, int(round(0.5 * width / ds)))
-        lo, hi = max(i - half, 0), min(i + half, phi.size - 1)
-        if hi - lo < 2:
-            continue
-        out[lo:hi + 1] = np.linspace(phi[lo], phi[hi], hi - lo + 1)
+
+    def __init__(self, segments: list[Segment], wheelbase: float, widths: list[float], samples: int) -> None:
+        self.wheelbase = wheelbase
+        self.widths = np.asarray(widths, dtype=float)
+        self.samples = samples
+        self.pieces = []
+        for seg in segments:
+            if seg.constant:
+                self.pieces.append((None, math.atan(wheelbase * float(seg.k))))
+            else:
+                k = np.asarray(seg.k, dtype=float)
+                self.pieces.append((seg.length, np.arctan(wheelbase * k)))
+
+    def _piece(self, i: int, local: FloatArray) -> FloatArray:
+        span, values = self.pieces[i]
+        if span is None:
+            return np.full(local.size, values)
+        return np.interp(local, np.linspace(0.0, span, values.size), values)
+
+    def __call__(self, lengths: FloatArray, widths: FloatArray | None = None) -> tuple[FloatArray, FloatArray]:
+        """(s, φ) for pieces of the given lengths (and ramps of the given widths), on :attr:`samples` points."""
+        widths = self.widths if widths is None else widths
+        joints = np.cumsum(lengths)
+        s = np.linspace(0.0, joints[-1], self.samples)
+        starts = np.concatenate([[0.0], joints[:-1]])
+        phi = self._piece(0, s - starts[0])
+        for j in range(len(lengths) - 1):
+            w = max(widths[j], 1e-9)
+            r = np.clip((s - (joints[j] - 0.5 * w)) / w, 0.0, 1.0)
+            phi = phi + r * (self._piece(j + 1, s - starts[j + 1]) - self._piece(j, s - starts[j]))
+        return s, phi
+
+
+def _widths(segments: list[Segment], wheelbase: float, sigma: float, shrink: float, deviation: float) -> list[float]:
+    """Each joint's ramp: |Δφ|/σ, no longer than either piece nor than √(24·deviation/Δκ), times ``shrink``."""
+    out = []
+    for a, b in zip(segments, segments[1:]):
+        ka = float(np.atleast_1d(np.asarray(a.k, dtype=float))[-1])
+        kb = float(np.atleast_1d(np.asarray(b.k, dtype=float))[0])
+        jump = abs(math.atan(wheelbase * kb) - math.atan(wheelbase * ka))
+        dk = abs(kb - ka)
+        fits = math.sqrt(24.0 * deviation / dk) if dk > 0 and deviation > 0 else math.inf
+        width = min(jump / sigma if sigma > 0 else math.inf, a.length, b.length, fits) * shrink
+        out.append(width if jump > 1e-12 else 0.0)
     return out
 
 
@@ -160,69 +182,86 @@ def _integrate(s: FloatArray, phi: FloatArray, pose, gear: int, wheelbase: float
     return x, y, theta
 
 
-def _correct(s: FloatArray, phi: FloatArray, move: Move, wheelbase: float, limit: float,
-             iterations: int = 24) -> tuple[FloatArray, FloatArray] | None:
-    """(s, φ + δφ) ending on the move's end pose (module docstring, step 2), or None when it cannot be reached.
+def _correct(profile: _Profile, lengths0: FloatArray, move: Move, limit: float,
+             iterations: int = 30) -> tuple[FloatArray, FloatArray] | None:
+    """(s, φ) of a profile that ends on the move's end pose (module docstring, step 2), or None.
 
-    The unknowns are the correction's five coefficients and a stretch 1 + λ of the whole move (cutting a
-    corner shortens the path, which no change of steering alone makes up). Newton's method, the step halved
-    until the miss shrinks, with the exact linearisation of the end pose in the coefficients: a change δk of
-    the curvature over ds at s turns the rest of the path about (x(s), y(s)), so δθ_end = g∫δk ds,
-    δx_end = −g∫δk (y_end − y) ds, δy_end = g∫δk (x_end − x) ds (g the gear), and δk = δφ / (L cos²φ);
-    the stretch's column by a difference.
+    The unknowns: the pieces' lengths and the ramps' widths (a wider ramp cuts its corner more), then
+    (tried only when those cannot) three coefficients of the headroom correction. Newton's method with a
+    difference Jacobian, the step halved until the miss shrinks; the miss is position and heading (weighed
+    as the sideways error it makes over the move).
     """
-    total = s[-1]
-    if total <= 0.0:
-        return None
-    u = s / total
-    headroom = np.maximum(limit - np.abs(phi), 0.0)
-    basis = headroom[None, :] * np.stack([u**j for j in range(5)])  # (5, n)
     target = np.array(move.end, dtype=float)
-    scale = max(total, 1.0)  # heading errors weighed as the lateral error they make over the move
-    half_ends = np.ones(s.size)
-    half_ends[0] = half_ends[-1] = 0.5
+    wheelbase = profile.wheelbase
+    total = float(lengths0.sum())
+    scale = max(total, 1.0)
+    n_len = lengths0.size
+    widths0 = profile.widths
+    ramped = np.flatnonzero(widths0 > 0.0)  # joints with a jump: their widths are unknowns
+    n_wid = ramped.size
 
-    def evaluate(a: FloatArray):
-        raw = phi + a[:5] @ basis
-        p = np.clip(raw, -limit, limit)
-        stretched = s * (1.0 + a[5])
-        x, y, th = _integrate(stretched, p, move.start, move.gear, wheelbase)
+    def shape(unknowns: FloatArray, with_basis: bool):
+        lengths = lengths0 + unknowns[:n_len]
+        if np.any(lengths <= 1e-4):
+            return None
+        widths = widths0.copy()
+        widths[ramped] += unknowns[n_len:n_len + n_wid]
+        if np.any(widths[ramped] <= 1e-4):
+            return None
+        s, phi = profile(lengths, widths)
+        if with_basis:
+            u = s / s[-1]
+            head = np.maximum(limit - np.abs(phi), 0.0)
+            a = unknowns[n_len + n_wid:]
+            phi = np.clip(phi + head * (a[0] + a[1] * u + a[2] * u * u), -limit, limit)
+        return s, phi
+
+    def miss(unknowns: FloatArray, with_basis: bool):
+        made = shape(unknowns, with_basis)
+        if made is None:
+            return None, None
+        s, phi = made
+        x, y, th = _integrate(s, phi, move.start, move.gear, wheelbase)
         r = np.array([x[-1] - target[0], y[-1] - target[1], float(wrap_angle(th[-1] - target[2])) * scale])
-        return p, raw, stretched, x, y, r
+        return r, made
 
-    a = np.zeros(6)
-    p, raw, stretched, x, y, r = evaluate(a)
-    for _ in range(iterations):
-        if abs(r[0]) < 1e-10 and abs(r[1]) < 1e-10 and abs(r[2]) < 1e-11 * scale:
-            return stretched, p
-        free = np.abs(raw) < limit  # where the clip holds φ, a change of the correction changes nothing
-        ds = (stretched[1] - stretched[0]) * half_ends
-        dk = move.gear * ds * free / (wheelbase * np.cos(p) ** 2)  # ∂(g·k·ds)/∂φ at each sample
-        rows = np.stack([-(y[-1] - y), x[-1] - x, scale * np.ones_like(x)]) * dk[None, :]  # (3, n)
-        jac = np.empty((3, 6))
-        jac[:, :5] = rows @ basis.T
-        bump = np.zeros(6)
-        bump[5] = 1e-7
-        jac[:, 5] = (evaluate(a + bump)[5] - r) / 1e-7
-        try:
-            delta = -np.linalg.lstsq(jac, r, rcond=None)[0]
-        except np.linalg.LinAlgError:
-            return None
-        if not np.all(np.isfinite(delta)):
-            return None
-        norm = float(np.linalg.norm(r))
-        for _ in range(12):  # halve the step until the miss shrinks
-            trial = evaluate(a + delta)
-            if float(np.linalg.norm(trial[5])) < norm:
+    for with_basis in (False, True):
+        unknowns = np.zeros(n_len + n_wid + (3 if with_basis else 0))
+        r, made = miss(unknowns, with_basis)
+        if r is None:
+            continue
+        for _ in range(iterations):
+            if abs(r[0]) < 1e-10 and abs(r[1]) < 1e-10 and abs(r[2]) < 1e-11 * scale:
+                return made
+            jac = np.empty((3, unknowns.size))
+            for j in range(unknowns.size):
+                step = np.zeros_like(unknowns)
+                step[j] = 1e-7
+                bumped, _ = miss(unknowns + step, with_basis)
+                if bumped is None:
+                    bumped, _ = miss(unknowns - step, with_basis)
+                    jac[:, j] = (r - bumped) / 1e-7 if bumped is not None else 0.0
+                else:
+                    jac[:, j] = (bumped - r) / 1e-7
+            try:
+                delta = -np.linalg.lstsq(jac, r, rcond=None)[0]
+            except np.linalg.LinAlgError:
                 break
-            delta = 0.5 * delta
-        else:
-            return None
-        a = a + delta
-        p, raw, stretched, x, y, r = trial
-    if math.hypot(r[0], r[1]) > 1e-7 or abs(r[2]) > 1e-8 * scale:
-        return None
-    return stretched, p
+            if not np.all(np.isfinite(delta)):
+                break
+            norm = float(np.linalg.norm(r))
+            for _ in range(12):  # halve the step until the miss shrinks
+                trial, trial_made = miss(unknowns + delta, with_basis)
+                if trial is not None and float(np.linalg.norm(trial)) < norm:
+                    break
+                delta = 0.5 * delta
+            else:
+                break
+            unknowns = unknowns + delta
+            r, made = trial, trial_made
+        if math.hypot(r[0], r[1]) <= 1e-7 and abs(r[2]) <= 1e-8 * scale:
+            return made
+    return None
 
 
 def _quintic_leg(p0, p1, kappa0: float, kappa1: float, gear: int, label: str) -> Leg | None:
@@ -265,7 +304,7 @@ def _constant_legs(pose, gear: int, kappa: float, length: float, label: str) -> 
 
 
 def smooth_move(move: Move, wheelbase: float, max_steer: float, sigma: float, shrink: float = 1.0, *, label: str,
-                piece: float = 1.0) -> list[Leg] | None:
+                deviation: float = math.inf, piece: float = 1.0) -> list[Leg] | None:
     """The legs of one move with continuous steering (module docstring); None when the move cannot be made so.
 
     Parameters
@@ -280,20 +319,22 @@ def smooth_move(move: Move, wheelbase: float, max_steer: float, sigma: float, sh
     shrink : float
         The ramps' length as a fraction of that (the smoothing tried again with less departure from the
         searched path).
+    deviation : float
+        How far the ramps may move the path sideways, m (the room the search kept beyond the clearance).
     label : str
         The legs' label ("move 2 reverse").
     piece : float
         The longest quintic piece, m.
     """
-    segs = move.segments
-    if all(s.constant for s in segs) and len({float(s.k) for s in segs}) == 1:
+    segs = _merged(move)
+    if len(segs) == 1 and segs[0].constant:
         kappa = move.gear * float(segs[0].k)
         legs = _constant_legs(move.start, move.gear, kappa, move.length, label)
         return _close_on(legs, move, wheelbase, label)
-    s, phi = _profile(move, wheelbase)
-    phi = np.clip(phi, -max_steer, max_steer)
-    averaged = _ramps(s, phi, move, sigma, shrink)
-    found = _correct(s, averaged, move, wheelbase, max_steer)
+    widths = _widths(segs, wheelbase, sigma, shrink, deviation)
+    samples = max(2, int(math.ceil(move.length / _DS)) + 1)
+    profile = _Profile(segs, wheelbase, widths, samples)
+    found = _correct(profile, np.array([seg.length for seg in segs]), move, max_steer)
     if found is None:
         return None
     s, corrected = found

@@ -144,12 +144,12 @@ def cases() -> dict[str, tuple]:
     # a narrow gate: 2.25 m between two walls, approached off its line
     walls = [box(-1.0, -20.0, 1.0, -1.125), box(-1.0, 1.125, 1.0, 20.0)]
     out["narrow_gate"] = ((-8.0, 3.5, 0.4), (7.0, 0.0, 0.0), walls)
-    # a narrow corridor with a dog-leg: 2.6 m wide, shifting 3.5 m sideways over a 6 m joint
-    corridor = [box(-30.0, -20.0, 10.0, -1.3), box(-30.0, 1.3, 4.0, 30.0), box(4.0, 4.8, 40.0, 30.0),
-                box(10.0, -20.0, 40.0, 2.2)]
-    out["narrow_corridor"] = ((-8.0, 0.0, 0.0), (16.0, 3.5, 0.0), corridor)
+    # a narrow corridor with a dog-leg: 2.6 m wide, shifting 3.5 m sideways over a 9 m joint
+    corridor = [box(-30.0, -20.0, 13.0, -1.3), box(-30.0, 1.3, 4.0, 30.0), box(4.0, 4.8, 40.0, 30.0),
+                box(13.0, -20.0, 40.0, 2.2)]
+    out["narrow_corridor"] = ((-8.0, 0.0, 0.0), (19.0, 3.5, 0.0), corridor)
     # route choice: the straight way is a passage 1.7 m wide (narrower than the car); round the block is open
-    block = [box(-3.0, -3.0, 3.0, 2.9), box(-3.0, 4.6, 3.0, 30.0)]
+    block = [box(-3.0, -1.0, 3.0, 2.9), box(-3.0, 4.6, 3.0, 30.0)]
     out["route_choice"] = ((-8.0, 3.75, 0.0), (8.0, 3.75, 0.0), block)
     # zig-zag: three walls with openings 4.5 m wide on alternate sides
     zig = [box(-6.0, -30.0, -5.0, 3.5), box(-6.0, 8.0, -5.0, 30.0), box(0.0, -3.5, 1.0, 30.0),

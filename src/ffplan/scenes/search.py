@@ -101,11 +101,15 @@ class Segment:
     k : float or ndarray
         dθ/ds per metre of signed travel (tan φ / L, + left), 1/m: a constant, or samples at equal
         spacing over the piece (first and last at its ends) for a curve.
+    shift : (float, float, float) or None
+        A curve's exact end pose in the frame of its start pose (forward, left, turn), where the samples
+        of ``k`` only approximate it; None for an arc (its closed form is exact).
     """
 
     gear: int
     length: float
     k: Any
+    shift: tuple[float, float, float] | None = None
 
     @property
     def constant(self) -> bool:
@@ -113,7 +117,26 @@ class Segment:
 
     def reversed(self) -> "Segment":
         """The same piece driven backwards in time: the other gear, the same curvature, in the reverse order."""
-        return Segment(-self.gear, self.length, self.k if self.constant else np.asarray(self.k)[::-1].copy())
+        if self.constant:
+            return Segment(-self.gear, self.length, self.k)
+        shift = None
+        if self.shift is not None:
+            a, b, turn = self.shift
+            c, s = math.cos(turn), math.sin(turn)
+            shift = (-a * c - b * s, a * s - b * c, -turn)
+        return Segment(-self.gear, self.length, np.asarray(self.k)[::-1].copy(), shift)
+
+    def end_from(self, x: float, y: float, h: float) -> tuple[float, float, float]:
+        """The pose at the end of the piece driven from (x, y, h): closed form, or the exact shift of a curve."""
+        if self.constant:
+            ex, ey, eh = advance(x, y, h, self.gear, float(self.k), self.length)
+            return float(ex), float(ey), float(eh)
+        if self.shift is not None:
+            a, b, turn = self.shift
+            c, s = math.cos(h), math.sin(h)
+            return x + c * a - s * b, y + s * a + c * b, h + turn
+        _, _, _, end = segment_poses(x, y, h, [self], self.length)
+        return end
 
 
 @dataclass
@@ -164,10 +187,14 @@ def segment_poses(x: float, y: float, h: float, segments: list[Segment], spacing
             px, py, ph = advance(x, y, h, seg.gear, seg.k, t)
         else:
             px, py, ph = _integrate_curve(x, y, h, seg, t)
+        if seg.shift is not None:
+            x, y, h = seg.end_from(x, y, h)
+            px[-1], py[-1], ph[-1] = x, y, h
+        else:
+            x, y, h = float(px[-1]), float(py[-1]), float(ph[-1])
         xs.append(px)
         ys.append(py)
         hs.append(ph)
-        x, y, h = float(px[-1]), float(py[-1]), float(ph[-1])
     if not xs:
         return np.zeros(0), np.zeros(0), np.zeros(0), (x, y, h)
     return np.concatenate(xs), np.concatenate(ys), np.concatenate(hs), (x, y, h)
@@ -216,11 +243,11 @@ class Heuristic:
         gx, gy = np.meshgrid(xs, ys, indexing="ij")
         body = collision.body
         # The rear-axle midpoint carries a disc of radius `inner` inside the body, so it is never nearer than
-        # inner + c to a blocker. A cell is blocked when its centre is nearer than 0.9·inner + c − 0.75·cell:
-        # a cell that a feasible midpoint passes through has its centre no nearer than inner + c − cell/√2,
-        # so no feasible way is cut, and a goal that no chain of open cells reaches is truly enclosed.
+        # inner + c to a blocker. A cell is blocked when its centre is nearer than inner + c − cell/√2: a cell
+        # that a feasible midpoint passes through has its centre no nearer than that, so no feasible way is
+        # cut, and a goal that no chain of open cells reaches is truly enclosed.
         inner = min(body.half_width, body.rear, body.front)
-        reach = 0.9 * inner + clearance - 0.75 * cell
+        reach = inner + clearance - cell / math.sqrt(2.0) - 1e-9
         blocked = np.zeros(gx.shape, dtype=bool)
         if reach > 0.0:
             import shapely
@@ -452,7 +479,10 @@ class Search:
         speed = np.sqrt(1.0 + d1 * d1)
         s = np.concatenate([[0.0], np.cumsum(0.5 * (speed[1:] + speed[:-1]) * np.diff(xf))])
         uniform = np.linspace(0.0, s[-1], 129)
-        return Segment(gear, float(s[-1]), gear * np.interp(uniform, s, kappa))
+        # the exact end (the goal) in the node's frame
+        c, s_ = math.cos(h), math.sin(h)
+        shift = (c * dx + s_ * dy, -s_ * dx + c * dy, float(wrap_angle(gh - h)))
+        return Segment(gear, float(s[-1]), gear * np.interp(uniform, s, kappa), shift)
 
     # -- expansion ------------------------------------------------------------
     def run(self, deadline: float, accept: Callable[[list[Segment], str], bool], batches: int = 4) -> list[Segment] | None:

@@ -43,7 +43,7 @@ from numpy.typing import NDArray
 from ffplan.manoeuvres.connect import quintic_through
 from ffplan.manoeuvres.tight import Arc
 from ffplan.route import Leg, Straight, wrap_angle
-from ffplan.scenes.search import Segment, advance
+from ffplan.scenes.search import Segment
 
 __all__ = ["Move", "moves_of", "smooth_move", "SHRINKS"]
 
@@ -52,7 +52,7 @@ FloatArray = NDArray[np.float64]
 #: The ramps tried, as fractions of the longest allowed: a failed smoothing is tried again closer to the search.
 SHRINKS = (1.0, 0.35, 0.12, 0.04)
 #: Spacing of the steering profile's samples, m.
-_DS = 0.005
+_DS = 0.01
 #: The largest sweep of one arc leg (tight.Arc needs < 90°).
 _MAX_SWEEP = math.radians(60.0)
 
@@ -71,16 +71,6 @@ class Move:
         return float(sum(s.length for s in self.segments))
 
 
-def _end_of(pose, seg: Segment):
-    if seg.constant:
-        x, y, h = advance(pose[0], pose[1], pose[2], seg.gear, float(seg.k), seg.length)
-        return float(x), float(y), float(h)
-    from ffplan.scenes.search import segment_poses
-
-    _, _, _, end = segment_poses(pose[0], pose[1], pose[2], [seg], seg.length)
-    return end
-
-
 def moves_of(segments: list[Segment], start, goal) -> list[Move]:
     """The moves of a searched path (consecutive segments in one gear), with exact end poses; the last ends on
     ``goal``."""
@@ -95,7 +85,7 @@ def moves_of(segments: list[Segment], start, goal) -> list[Move]:
             moves.append(Move(group[0].gear, tuple(group), first, pose))
             group, first = [], pose
         group.append(seg)
-        pose = _end_of(pose, seg)
+        pose = seg.end_from(*pose)
     if group:
         moves.append(Move(group[0].gear, tuple(group), first, pose))
     if moves:
@@ -155,6 +145,24 @@ class _Profile:
         return s, phi
 
 
+    def width_derivatives(self, lengths: FloatArray, widths: FloatArray, s: FloatArray,
+                          joints_wanted: NDArray[np.int_]) -> list[FloatArray]:
+        """∂φ/∂w_j along s for each wanted joint j: −(s − S_j)/w² · (φ_{j+1} − φ_j) inside its ramp, 0 outside."""
+        joints = np.cumsum(lengths)
+        starts = np.concatenate([[0.0], joints[:-1]])
+        out = []
+        for j in joints_wanted:
+            w = max(widths[j], 1e-9)
+            t = s - joints[j]
+            inside = np.abs(t) < 0.5 * w
+            d = np.zeros(s.size)
+            if inside.any():
+                diff = self._piece(j + 1, s[inside] - starts[j + 1]) - self._piece(j, s[inside] - starts[j])
+                d[inside] = -t[inside] / (w * w) * diff
+            out.append(d)
+        return out
+
+
 def _widths(segments: list[Segment], wheelbase: float, sigma: float, shrink: float, deviation: float) -> list[float]:
     """Each joint's ramp: |Δφ|/σ, no longer than either piece nor than √(24·deviation/Δκ), times ``shrink``."""
     out = []
@@ -187,80 +195,105 @@ def _correct(profile: _Profile, lengths0: FloatArray, move: Move, limit: float,
     """(s, φ) of a profile that ends on the move's end pose (module docstring, step 2), or None.
 
     The unknowns: the pieces' lengths and the ramps' widths (a wider ramp cuts its corner more), then
-    (tried only when those cannot) three coefficients of the headroom correction. Newton's method with a
-    difference Jacobian, the step halved until the miss shrinks; the miss is position and heading (weighed
-    as the sideways error it makes over the move).
+    (tried only when those cannot) three coefficients of the headroom correction. Newton's method, the step
+    halved until the miss shrinks; the miss is position and heading (weighed as the sideways error it makes
+    over the move). The Jacobian is the linearisation of the end pose: a change δφ of the steering over ds
+    at s turns the rest of the path about (x(s), y(s)) by δθ = g·δφ·ds / (L cos²φ) (g the gear); a piece
+    lengthened by δ inserts δ of its own steering at its middle, moving the rest by g·δ along the heading
+    there and turning it by g·k·δ.
     """
     target = np.array(move.end, dtype=float)
     wheelbase = profile.wheelbase
+    gear = move.gear
     total = float(lengths0.sum())
     scale = max(total, 1.0)
-    n_len = lengths0.size
+    sliding = np.array([i for i, (span, _) in enumerate(profile.pieces) if span is None], dtype=np.int64)
+    n_len = sliding.size  # the constant pieces' lengths are unknowns (a curve keeps its own)
     widths0 = profile.widths
     ramped = np.flatnonzero(widths0 > 0.0)  # joints with a jump: their widths are unknowns
     n_wid = ramped.size
 
-    def shape(unknowns: FloatArray, with_basis: bool):
-        lengths = lengths0 + unknowns[:n_len]
-        if np.any(lengths <= 1e-4):
-            return None
+    def evaluate(unknowns: FloatArray, with_basis: bool):
+        lengths = lengths0.copy()
+        lengths[sliding] += unknowns[:n_len]
         widths = widths0.copy()
         widths[ramped] += unknowns[n_len:n_len + n_wid]
-        if np.any(widths[ramped] <= 1e-4):
+        if np.any(lengths <= 1e-4) or np.any(widths[ramped] <= 1e-4):
             return None
         s, phi = profile(lengths, widths)
+        head = basis = None
+        free = np.ones(s.size, dtype=bool)
         if with_basis:
             u = s / s[-1]
             head = np.maximum(limit - np.abs(phi), 0.0)
             a = unknowns[n_len + n_wid:]
-            phi = np.clip(phi + head * (a[0] + a[1] * u + a[2] * u * u), -limit, limit)
-        return s, phi
-
-    def miss(unknowns: FloatArray, with_basis: bool):
-        made = shape(unknowns, with_basis)
-        if made is None:
-            return None, None
-        s, phi = made
-        x, y, th = _integrate(s, phi, move.start, move.gear, wheelbase)
+            raw = phi + head * (a[0] + a[1] * u + a[2] * u * u)
+            free = np.abs(raw) < limit
+            phi = np.clip(raw, -limit, limit)
+            basis = head[None, :] * np.stack([np.ones_like(u), u, u * u])
+        x, y, th = _integrate(s, phi, move.start, gear, wheelbase)
         r = np.array([x[-1] - target[0], y[-1] - target[1], float(wrap_angle(th[-1] - target[2])) * scale])
-        return r, made
+        return dict(r=r, s=s, phi=phi, x=x, y=y, th=th, lengths=lengths, widths=widths, basis=basis, free=free)
+
+    def jacobian(e, with_basis: bool) -> FloatArray:
+        s, phi, x, y, th = e["s"], e["phi"], e["x"], e["y"], e["th"]
+        ds = s[1] - s[0]
+        weights = np.full(s.size, ds)
+        weights[0] = weights[-1] = 0.5 * ds
+        rows = np.stack([-(y[-1] - y), x[-1] - x, np.full(s.size, scale)]) * (gear * weights * e["free"]
+                                                                              / (wheelbase * np.cos(phi) ** 2))
+        cols = []
+        lengths = e["lengths"]
+        middles = (np.cumsum(lengths) - 0.5 * lengths)[sliding]
+        for m in np.clip(np.rint(middles / ds).astype(int), 0, s.size - 1):
+            k = math.tan(phi[m]) / wheelbase
+            cols.append([gear * math.cos(th[m]) - gear * k * (y[-1] - y[m]),
+                         gear * math.sin(th[m]) + gear * k * (x[-1] - x[m]), scale * gear * k])
+        for d in profile.width_derivatives(lengths, e["widths"], s, ramped):
+            cols.append(rows @ d)
+        if with_basis:
+            for b in e["basis"]:
+                cols.append(rows @ b)
+        return np.array(cols, dtype=float).T
 
     for with_basis in (False, True):
         unknowns = np.zeros(n_len + n_wid + (3 if with_basis else 0))
-        r, made = miss(unknowns, with_basis)
-        if r is None:
+        e = evaluate(unknowns, with_basis)
+        if e is None:
             continue
+        damping = 1e-9
+        slow = 0
         for _ in range(iterations):
-            if abs(r[0]) < 1e-10 and abs(r[1]) < 1e-10 and abs(r[2]) < 1e-11 * scale:
-                return made
-            jac = np.empty((3, unknowns.size))
-            for j in range(unknowns.size):
-                step = np.zeros_like(unknowns)
-                step[j] = 1e-7
-                bumped, _ = miss(unknowns + step, with_basis)
-                if bumped is None:
-                    bumped, _ = miss(unknowns - step, with_basis)
-                    jac[:, j] = (r - bumped) / 1e-7 if bumped is not None else 0.0
-                else:
-                    jac[:, j] = (bumped - r) / 1e-7
-            try:
-                delta = -np.linalg.lstsq(jac, r, rcond=None)[0]
-            except np.linalg.LinAlgError:
-                break
-            if not np.all(np.isfinite(delta)):
-                break
+            r = e["r"]
+            if abs(r[0]) < 1e-9 and abs(r[1]) < 1e-9 and abs(r[2]) < 1e-9 * scale:
+                return e["s"], e["phi"]
+            jac = jacobian(e, with_basis)
+            normal = jac.T @ jac
             norm = float(np.linalg.norm(r))
-            for _ in range(12):  # halve the step until the miss shrinks
-                trial, trial_made = miss(unknowns + delta, with_basis)
-                if trial is not None and float(np.linalg.norm(trial)) < norm:
-                    break
-                delta = 0.5 * delta
-            else:
+            trial = None
+            for _ in range(10):  # Levenberg–Marquardt: damp the step until the miss shrinks
+                try:
+                    delta = -np.linalg.solve(normal + damping * (np.trace(normal) + 1e-12) * np.eye(unknowns.size),
+                                             jac.T @ r)
+                except np.linalg.LinAlgError:
+                    delta = None
+                if delta is not None and np.all(np.isfinite(delta)):
+                    trial = evaluate(unknowns + delta, with_basis)
+                    if trial is not None and float(np.linalg.norm(trial["r"])) < norm:
+                        break
+                trial = None
+                damping *= 10.0
+            if trial is None:
                 break
+            damping = max(damping / 10.0, 1e-12)
+            slow = slow + 1 if float(np.linalg.norm(trial["r"])) > 0.5 * norm else 0
             unknowns = unknowns + delta
-            r, made = trial, trial_made
-        if math.hypot(r[0], r[1]) <= 1e-7 and abs(r[2]) <= 1e-8 * scale:
-            return made
+            e = trial
+            if slow >= 4:
+                break
+        r = e["r"]
+        if math.hypot(r[0], r[1]) <= 1e-6 and abs(r[2]) <= 1e-7 * scale:
+            return e["s"], e["phi"]
     return None
 
 

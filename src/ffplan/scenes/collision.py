@@ -48,6 +48,8 @@ BOUNDARY = "boundary"
 _MAX_CELLS = 160_000
 #: Finest side of a grid cell, m.
 _FINEST_CELL = 0.05
+#: A sample this close below the target still counts as at it (a start or goal pose given at exactly c), m.
+_AT_TARGET = 1e-9
 
 
 @dataclass(frozen=True)
@@ -290,15 +292,16 @@ class Collision:
         return self._shared["cell"] * math.sqrt(2.0)
 
     # -- poses ----------------------------------------------------------------
-    def free(self, x: Any, y: Any, heading: Any, *, clearance: float | None = None) -> NDArray[np.bool_]:
-        """Whether the body at each pose keeps ``clearance`` (default: the model's c) from every blocker.
+    def free(self, x: Any, y: Any, heading: Any, *, clearance: Any = None) -> NDArray[np.bool_]:
+        """Whether the body at each pose keeps more than ``clearance`` (default: the model's c; a number or one
+        per pose) from every blocker.
 
         Exact (module docstring): the grid decides the poses it can, GEOS the rest. Shape of the inputs.
         """
-        c = self.clearance if clearance is None else float(clearance)
-        x, y, heading = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (x, y, heading)))
+        c = self.clearance if clearance is None else clearance
+        x, y, heading, c = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (x, y, heading, c)))
         shape = x.shape
-        x, y, h = x.ravel(), y.ravel(), heading.ravel()
+        x, y, h, c = x.ravel(), y.ravel(), heading.ravel(), c.ravel()
         if not self.has_grid:
             self._shared["exact"] += x.size
             if self._shared["exact"] <= self.GRID_AFTER:
@@ -308,12 +311,12 @@ class Collision:
         cy = y[:, None] + sin[:, None] * self.disc_a[None, :]
         d = self.grid_distance(cx, cy)
         err = self.grid_error
-        sure_free = np.all(d - err >= self.disc_radius + c, axis=1)
-        sure_blocked = np.any(d + err < self.disc_inner[None, :] + c, axis=1)
+        sure_free = np.all(d - err > self.disc_radius + c[:, None], axis=1)
+        sure_blocked = np.any(d + err < self.disc_inner[None, :] + c[:, None], axis=1)
         result = sure_free.copy()
         todo = np.flatnonzero(~sure_free & ~sure_blocked)
         if todo.size:
-            result[todo] = self.exact_free(x[todo], y[todo], h[todo], clearance=c)
+            result[todo] = self.exact_free(x[todo], y[todo], h[todo], clearance=c[todo])
         return result.reshape(shape)
 
     def bodies(self, x: Any, y: Any, heading: Any) -> NDArray[np.object_]:
@@ -322,15 +325,24 @@ class Collision:
 
         return shapely.polygons(self.body.place(x, y, heading))
 
-    def exact_free(self, x: Any, y: Any, heading: Any, *, clearance: float | None = None) -> NDArray[np.bool_]:
-        """:meth:`free` decided by GEOS alone (1-D arrays)."""
-        c = self.clearance if clearance is None else float(clearance)
+    def exact_free(self, x: Any, y: Any, heading: Any, *, clearance: Any = None) -> NDArray[np.bool_]:
+        """:meth:`free` decided by GEOS alone (1-D arrays): no blocker within ``clearance`` (nor touching)."""
+        import shapely
+
+        c = np.broadcast_to(np.asarray(self.clearance if clearance is None else clearance, dtype=float),
+                            np.shape(x))
         polys = self.bodies(x, y, heading)
-        if c > 0.0:
-            hits = self.tree.query(polys, predicate="dwithin", distance=c)
+        ok = np.ones(len(polys), dtype=bool)
+        if not len(polys):
+            return ok
+        most = float(c.max())
+        if most > 0.0:
+            hits = self.tree.query(polys, predicate="dwithin", distance=most)
+            if hits.shape[1] and float(c.min()) < most:  # the poses asked for less: their own distances decide
+                d = shapely.distance(polys[hits[0]], self.blockers[hits[1]])
+                hits = hits[:, (d <= c[hits[0]])]
         else:
             hits = self.tree.query(polys, predicate="intersects")
-        ok = np.ones(len(polys), dtype=bool)
         ok[hits[0]] = False
         return ok
 
@@ -388,16 +400,17 @@ class Collision:
         return self.clearances([leg], kappa_max=[kappa_max], target=target)[0]
 
     def clearances(self, legs: list[Leg], *, kappa_max: Any, target: float | None = None, step: float = 0.02,
-                   finest: float = 1e-6) -> list[LegClearance]:
+                   finest: float = 1e-7) -> list[LegClearance]:
         """The clearance of the body over each whole leg, found densely and certified.
 
         The distance d(s) from the body to the nearest blocker is sampled every ``step`` m of arc length
         s (at least 9 samples a leg). Between two samples s_i < s_j it is Λ-Lipschitz
         (:meth:`lipschitz`, Λ from the leg's largest curvature ``kappa_max``), so on [s_i, s_j] it is at
         least (d_i + d_j − Λ(s_j − s_i))/2. Every interval whose bound is below ``target`` (default: the
-        model's c) is halved until its bound reaches the target, a sample falls below it, or it is
-        ``finest`` long; so ``lower_bound`` is a guarantee over the whole leg, never a sample, within
-        Λ·finest/2 (about 1e-6 m) of the true minimum where the minimum is at the target. The smallest
+        model's c) is halved until its bound reaches the target, a sample falls below it (by more than
+        1e-9 m: a start or goal may itself be given at exactly c), or it is ``finest`` long; so
+        ``lower_bound`` is a guarantee over the whole leg, never a sample, within Λ·finest/2 (about
+        1e-7 m) of the true minimum where the minimum is at the target. The smallest
         sample is then refined by a golden-section search between its neighbours (``value``, to about
         1e-10 m). With the default step the bound before refinement lies within Λ·1 cm of the samples
         (2.3 cm for the benchmark car). All legs are sampled and refined together (:class:`LegSet`, one
@@ -435,7 +448,8 @@ class Collision:
             same = leg_of[1:] == leg_of[:-1]
             ds = np.diff(s)
             bound = 0.5 * (d[:-1] + d[1:] - lam[leg_of[:-1]] * ds)
-            need = np.flatnonzero(same & (bound < target) & (ds > finest) & (np.minimum(d[:-1], d[1:]) >= target))
+            need = np.flatnonzero(same & (bound < target) & (ds > finest)
+                                  & (np.minimum(d[:-1], d[1:]) >= target - _AT_TARGET))
             if need.size == 0:
                 break
             mid_leg = leg_of[need]

@@ -203,6 +203,10 @@ def _polygon_problem(local: np.ndarray, origin: tuple[float, float]) -> str | No
     if len(local) < 3 or len(distinct) < 3:
         count = len(distinct)
         return f"has {count} distinct vert{'ex' if count == 1 else 'ices'}; a polygon needs at least 3"
+    centred = distinct - distinct.mean(axis=0)
+    spread = np.linalg.svd(centred, compute_uv=False)
+    if spread[-1] <= 1e-12 * max(spread[0], 1e-300):
+        return "is degenerate (its vertices lie on a line: zero area)"
     polygon = shapely.Polygon(local)
     if not polygon.is_valid:
         reason = shapely.is_valid_reason(polygon)
@@ -214,8 +218,6 @@ def _polygon_problem(local: np.ndarray, origin: tuple[float, float]) -> str | No
                 place = f" at ({px + origin[0]:.6g}, {py + origin[1]:.6g})"
             except ValueError:
                 place = ""
-        if abs(polygon.area) <= MIN_AREA:
-            return "is degenerate (its vertices lie on a line: zero area)"
         kind = words.strip().lower() or "invalid"
         return f"is not a simple polygon ({kind}{place}); its edges must not cross or touch"
     if polygon.area <= MIN_AREA:
@@ -435,7 +437,7 @@ class Scene:
 
     def __repr__(self) -> str:
         def at(p: Pose) -> str:
-            return f"({p.x:.6g}, {p.y:.6g}, {math.degrees(p.heading):.4g}°)"
+            return f"({p.x:.6g}, {p.y:.6g}, {p.heading_deg:.4g}°)"
 
         vehicle = f", vehicle {self.vehicle.name}" if self.vehicle is not None else ""
         return (f"Scene({len(self.obstacles)} obstacle{'s' if len(self.obstacles) != 1 else ''}, "
@@ -734,11 +736,12 @@ def street_scene(plan: Any, *, margin: float = DEFAULT_MARGIN) -> Scene:
     Raises
     ------
     FieldError
-        ``plan`` when it has no route (an infeasible plan has no poses to plan between).
+        ``plan`` when it is infeasible (it has no start and goal to plan between).
     """
     route = getattr(plan, "route", None)
-    if route is None:
-        raise FieldError("plan", "has no route (an infeasible plan has no start and goal to plan between)")
+    if route is None or not getattr(plan, "feasible", True):
+        raise FieldError("plan", "has no route to take the start and goal from: it is infeasible "
+                                 f"({getattr(plan, 'reason', '')})")
     start, goal = route.start_pose, route.end_pose
     rects = tuple(getattr(plan, "obstacles", ()) or ())
     kerbs = [r for r in rects if "kerb" in r.name]

@@ -48,6 +48,11 @@ _LONGEST = 86_400.0
 _MOST_MOVES = 100
 #: Steering at two sides of a joint inside a move closer than this is continuous, rad.
 _CONTINUOUS = 1e-9
+#: A start or goal this little (m) below the clearance is at it (a street plan ends at exactly c).
+_AT_CLEARANCE = 1e-9
+#: The certified clearance of every leg is at least c minus this, m (the certificate's own resolution,
+#: Λ·1e-7 m, where the body touches c, as at a start or goal given at exactly c).
+_CERTIFIED = 1e-6
 
 
 def _pose_dict(x: float, y: float, heading: float, steer: float) -> dict[str, float]:
@@ -323,9 +328,9 @@ def _infeasible(scene, vehicle, clearance, reason, begin, **extra) -> ScenePlan:
 def _pose_problem(collision: Collision, scene: Scene, which: str, pose: Pose, clearance: float) -> str | None:
     """Why the body at the start or goal is not allowed, or None."""
     value, closest = collision.pose_clearance(pose.x, pose.y, pose.heading)
-    if value >= clearance and value > 0.0:
+    if value >= clearance - _AT_CLEARANCE and value > 0.0:
         return None
-    blocking = collision.overlapped(pose.x, pose.y, pose.heading, clearance)
+    blocking = collision.overlapped(pose.x, pose.y, pose.heading, clearance - _AT_CLEARANCE)
     words = []
     for name in blocking or [closest]:
         d, _ = collision.pose_distances([pose.x], [pose.y], [pose.heading], reach=clearance + 1.0)
@@ -464,7 +469,7 @@ def plan_scene(scene: Scene | Any, vehicle: Vehicle | str | None = None, clearan
         return True
 
     solution, expansions, why = search_schedule(
-        lambda margin: collision.with_clearance(clearance + margin), (start.x, start.y, start.heading),
+        collision, (start.x, start.y, start.heading),
         (goal.x, goal.y, goal.heading), max_moves=max_moves, deadline=deadline, accept=accept,
         vehicle_length=vehicle.length, clearance=clearance, heuristics={"forward": to_goal, "backward": to_start})
     if solution is None:
@@ -513,7 +518,8 @@ def _smooth_and_check(segments, start: Pose, goal: Pose, collision: Collision, v
                      for i in range(len(legs) - 1) if leg_moves[i] == leg_moves[i + 1])
     kappas = [math.tan(p) / wheelbase for p in peaks]
     found = collision.clearances(legs, kappa_max=kappas, target=clearance)
-    if min(f.lower_bound for f in found) < clearance - 1e-12 or min(f.value for f in found) <= 0.0:
+    if (min(f.lower_bound for f in found) < clearance - _CERTIFIED or min(f.value for f in found) < clearance - _AT_CLEARANCE
+            or min(f.value for f in found) <= 0.0):
         return None
     return dict(legs=legs, leg_moves=leg_moves, clearances=found, ends=ends, continuous=continuous, peaks=peaks,
                 moves=len(moves))

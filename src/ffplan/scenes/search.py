@@ -177,12 +177,17 @@ def _arcs_meet(segments: list[Segment]) -> bool:
                for a, b in zip(segments, segments[1:]))
 
 
-def segment_poses(x: float, y: float, h: float, segments: list[Segment], spacing: float):
-    """Poses along segments from (x, y, h), at most ``spacing`` apart, and the end pose: (xs, ys, hs), end."""
-    xs, ys, hs = [], [], []
+def segment_poses(x: float, y: float, h: float, segments: list[Segment], spacing: float, *,
+                  distances: bool = False):
+    """Poses along segments from (x, y, h), at most ``spacing`` apart, and the end pose: (xs, ys, hs, end), and
+    with ``distances`` the distance driven to each pose as a fifth item."""
+    xs, ys, hs, ds = [], [], [], []
+    driven = 0.0
     for seg in segments:
         n = max(1, int(math.ceil(seg.length / spacing)))
         t = seg.length * np.arange(1, n + 1) / n
+        ds.append(driven + t)
+        driven += seg.length
         if seg.constant:
             px, py, ph = advance(x, y, h, seg.gear, seg.k, t)
         else:
@@ -196,8 +201,10 @@ def segment_poses(x: float, y: float, h: float, segments: list[Segment], spacing
         ys.append(py)
         hs.append(ph)
     if not xs:
-        return np.zeros(0), np.zeros(0), np.zeros(0), (x, y, h)
-    return np.concatenate(xs), np.concatenate(ys), np.concatenate(hs), (x, y, h)
+        out = (np.zeros(0), np.zeros(0), np.zeros(0), (x, y, h))
+        return out + (np.zeros(0),) if distances else out
+    out = (np.concatenate(xs), np.concatenate(ys), np.concatenate(hs), (x, y, h))
+    return out + (np.concatenate(ds),) if distances else out
 
 
 def _integrate_curve(x: float, y: float, h: float, seg: Segment, t: FloatArray):
@@ -336,6 +343,9 @@ class Search:
                  reverse_gear: int, heuristic: Heuristic, direction: str, costs: _Costs | None = None,
                  batch: int = 12) -> None:
         self.collision = collision
+        self.c0 = collision.clearance
+        self.margin = resolution.margin
+        self.taper = resolution.step  # the margin grows from 0 at the ends to its full size over this
         self.goal = tuple(float(v) for v in goal)
         self.start = tuple(float(v) for v in start)
         self.res = resolution
@@ -365,6 +375,7 @@ class Search:
         self.k: list[float] = []
         self.moves: list[int] = []
         self.rs: list[float] = []
+        self.driven: list[float] = []
         self.best: dict[tuple[int, int, int], float] = {}
         self.closed: set[tuple[int, int, int]] = set()
         self.open: list[tuple[float, int, int]] = []
@@ -383,6 +394,7 @@ class Search:
 
     def _add(self, x, y, h, g, parent, gear, k, moves, hval, rs) -> int:
         i = len(self.x)
+        self.driven.append(0.0 if parent < 0 else self.driven[parent] + self.res.step)
         self.x.append(x)
         self.y.append(y)
         self.h.append(h)
@@ -433,10 +445,20 @@ class Search:
         options.sort(key=lambda o: o[0])
         spacing = self.res.check
         for _, i, segs, kind in options[:6]:
-            xs, ys, hs, _ = segment_poses(self.x[i], self.y[i], self.h[i], segs, spacing)
-            if xs.size and bool(np.all(self.collision.free(xs, ys, hs))):
+            xs, ys, hs, _, ds = segment_poses(self.x[i], self.y[i], self.h[i], segs, spacing, distances=True)
+            room = self._clearance(self.driven[i] + ds, ds[-1] - ds if ds.size else ds)
+            if xs.size and bool(np.all(self.collision.free(xs, ys, hs, clearance=room))):
                 return i, segs, kind
         return None
+
+    def _clearance(self, from_start: FloatArray, to_end: FloatArray | None = None) -> FloatArray:
+        """The clearance asked of poses this far (m driven) from the search's start and from the goal: c plus
+        the resolution's margin (room for the smoothing), the margin tapering to 0 at both ends, where the
+        start and goal may themselves be at c."""
+        near = np.minimum(1.0, np.asarray(from_start, dtype=float) / self.taper)
+        if to_end is not None:
+            near = np.minimum(near, np.asarray(to_end, dtype=float) / self.taper)
+        return self.c0 + self.margin * np.maximum(near, 0.0)
 
     def _cost(self, segs: list[Segment], gear: int) -> float:
         c = self.costs
@@ -528,7 +550,8 @@ class Search:
             K = self.prim_k[None, :, None]
             T = self.prim_t[None, None, :]
             px, py, ph = advance(bx[:, None, None], by[:, None, None], bh[:, None, None], G, K, T)
-            ok = self.collision.free(px, py, ph).all(axis=2)
+            room = self._clearance(np.array([self.driven[j] for j in idx])[:, None, None] + T)
+            ok = self.collision.free(px, py, ph, clearance=np.broadcast_to(room, px.shape)).all(axis=2)
             nb, npr = ok.shape
             ex, ey, eh = px[:, :, -1], py[:, :, -1], ph[:, :, -1]
             sel = np.argwhere(ok)
@@ -562,14 +585,14 @@ class Search:
         return None
 
 
-def search_schedule(collision_for: Callable[[float], Collision], start, goal, *, max_moves: int, deadline: float,
+def search_schedule(collision: Collision, start, goal, *, max_moves: int, deadline: float,
                     accept: Callable[[list[Segment], str, Resolution, str], bool], vehicle_length: float,
                     clearance: float, heuristics: dict[str, Heuristic]) -> tuple[Solution | None, int, str]:
     """Run the searches of :func:`resolutions`, forwards and backwards, interleaved, until one is accepted.
 
-    ``collision_for(margin)`` gives the blockers with clearance c + margin; ``heuristics`` the heuristic to
-    the goal (``"forward"``) and to the start (``"backward"``). Returns (solution or None, expansions, why
-    none: "exhausted" or "time").
+    ``collision`` holds the blockers with the clearance c (each search asks its margin more, tapered at the
+    ends); ``heuristics`` the heuristic to the goal (``"forward"``) and to the start (``"backward"``).
+    Returns (solution or None, expansions, why none: "exhausted" or "time").
     """
     begin = time.perf_counter()
     total = max(deadline - begin, 1e-6)
@@ -580,7 +603,6 @@ def search_schedule(collision_for: Callable[[float], Collision], start, goal, *,
 
     def start_level(level: int) -> None:
         res = levels[level]
-        collision = collision_for(res.margin)
         for direction, a, b, rev in (("forward", start, goal, -1), ("backward", goal, start, 1)):
             active.append(Search(collision, a, b, res, max_moves=max_moves, reverse_gear=rev,
                                  heuristic=heuristics[direction], direction=direction))

@@ -445,10 +445,12 @@ def plan_scene(scene: Scene | Any, vehicle: Vehicle | str | None = None, clearan
     if scene.area.area < body_area:
         return _infeasible(scene, vehicle, clearance, f"the boundary ({scene.area.area:.3f} m²) is smaller than the "
                            f"{vehicle.name} ({vehicle.length:g} × {vehicle.width:g} m)", begin, **common)
+    room = {}
     for which, pose in (("start", start), ("goal", goal)):
         problem = _pose_problem(collision, scene, which, pose, clearance)
         if problem:
             return _infeasible(scene, vehicle, clearance, problem, begin, **common)
+        room[which] = collision.pose_clearance(pose.x, pose.y, pose.heading)[0]
 
     from ffplan.scenes.search import Heuristic, search_schedule
 
@@ -471,7 +473,8 @@ def plan_scene(scene: Scene | Any, vehicle: Vehicle | str | None = None, clearan
     solution, expansions, why = search_schedule(
         collision, (start.x, start.y, start.heading),
         (goal.x, goal.y, goal.heading), max_moves=max_moves, deadline=deadline, accept=accept,
-        vehicle_length=vehicle.length, clearance=clearance, heuristics={"forward": to_goal, "backward": to_start})
+        vehicle_length=vehicle.length, clearance=clearance, heuristics={"forward": to_goal, "backward": to_start},
+        tighter="backward" if room["goal"] <= room["start"] else "forward")
     if solution is None:
         if why == "time":
             reason = f"no plan found within {time_limit:g} s"

@@ -225,6 +225,10 @@ def _integrate_curve(x: float, y: float, h: float, seg: Segment, t: FloatArray):
 #: The heuristic uses the Reeds–Shepp length within this many turning radii of the target.
 _RS_NEAR = 3.0
 _TURN = 2.0 * math.pi
+#: When each finer resolution joins the searches already running: after this many seconds, or this share of
+#: the time limit, whichever comes first (or as soon as the coarser ones run out of nodes).
+_LEVEL_STARTS = (0.0, 0.25, 0.8)
+_LEVEL_SHARES = (0.0, 0.05, 0.15)
 #: The analytic expansion's Reeds–Shepp paths of R_min times this (a steering 11 % below the limit).
 _ROOMY = 1.12
 
@@ -383,6 +387,7 @@ class Search:
         self.exhausted = False
         self._counter = 0
         self._since_analytic = 0
+        self._nearest_tried = math.inf
         hs, rs = heuristic(np.array([self.start[0]]), np.array([self.start[1]]), np.array([self.start[2]]))
         self._add(self.start[0], self.start[1], self.start[2], 0.0, -1, 0, 0.0, 0, float(hs[0]), float(rs[0]))
 
@@ -445,9 +450,15 @@ class Search:
         options.sort(key=lambda o: o[0])
         spacing = self.res.check
         for _, i, segs, kind in options[:6]:
+            # a sparse look first (most paths that collide do so at several places), then every sample
             xs, ys, hs, _, ds = segment_poses(self.x[i], self.y[i], self.h[i], segs, spacing, distances=True)
-            room = self._clearance(self.driven[i] + ds, ds[-1] - ds if ds.size else ds)
-            if xs.size and bool(np.all(self.collision.free(xs, ys, hs, clearance=room))):
+            if not xs.size:
+                continue
+            room = self._clearance(self.driven[i] + ds, ds[-1] - ds)
+            sparse = slice(None, None, 4)
+            if not bool(np.all(self.collision.free(xs[sparse], ys[sparse], hs[sparse], clearance=room[sparse]))):
+                continue
+            if bool(np.all(self.collision.free(xs, ys, hs, clearance=room))):
                 return i, segs, kind
         return None
 
@@ -531,10 +542,14 @@ class Search:
                 return None
             # analytic expansion from the most promising of the batch: every batch near the goal, every few
             # batches farther away (one every batch per two turning radii of distance)
+            # analytic expansion: when the batch comes nearer the goal than any tried yet (by 2 %), and every
+            # few batches in any case (more often near the goal)
             self._since_analytic += 1
             best = min(popped, key=lambda j: self.rs[j])
-            if self._since_analytic > min(6, int(self.rs[best] / (2.0 * self.radius))):
+            nearer = self.rs[best] < 0.98 * self._nearest_tried
+            if nearer or self._since_analytic > min(6, 2 + int(self.rs[best] / (2.0 * self.radius))):
                 self._since_analytic = 0
+                self._nearest_tried = min(self._nearest_tried, self.rs[best])
                 found = self._analytic(sorted(popped, key=lambda j: self.rs[j])[:3])
                 if found is not None:
                     node, segs, kind = found
@@ -587,25 +602,34 @@ class Search:
 
 def search_schedule(collision: Collision, start, goal, *, max_moves: int, deadline: float,
                     accept: Callable[[list[Segment], str, Resolution, str], bool], vehicle_length: float,
-                    clearance: float, heuristics: dict[str, Heuristic]) -> tuple[Solution | None, int, str]:
-    """Run the searches of :func:`resolutions`, forwards and backwards, interleaved, until one is accepted.
+                    clearance: float, heuristics: dict[str, Heuristic],
+                    tighter: str = "backward") -> tuple[Solution | None, int, str]:
+    """Run the searches of :func:`resolutions` interleaved until one is accepted.
 
-    ``collision`` holds the blockers with the clearance c (each search asks its margin more, tapered at the
-    ends); ``heuristics`` the heuristic to the goal (``"forward"``) and to the start (``"backward"``).
-    Returns (solution or None, expansions, why none: "exhausted" or "time").
+    The coarsest searches both ways, forwards from the start and backwards from the goal; the finer ones only
+    from the ``tighter`` end (``"backward"``: the goal's body is the nearer to the blockers, as in a slot),
+    where the fine steps are needed, with half the batches of the coarsest. ``collision`` holds the blockers
+    with the clearance c (each search asks its margin more, tapered at the ends); ``heuristics`` the
+    heuristic to the goal (``"forward"``) and to the start (``"backward"``). Returns (solution or None,
+    expansions, why none: "exhausted" or "time").
     """
     begin = time.perf_counter()
     total = max(deadline - begin, 1e-6)
     levels = resolutions(vehicle_length)
     active: list[Search] = []
+    share: dict[int, int] = {}
     started = 0
     expansions_done = 0
+    ends = {"forward": (start, goal, -1), "backward": (goal, start, 1)}
 
     def start_level(level: int) -> None:
         res = levels[level]
-        for direction, a, b, rev in (("forward", start, goal, -1), ("backward", goal, start, 1)):
-            active.append(Search(collision, a, b, res, max_moves=max_moves, reverse_gear=rev,
-                                 heuristic=heuristics[direction], direction=direction))
+        for direction in (("forward", "backward") if level == 0 else (tighter,)):
+            a, b, rev = ends[direction]
+            search = Search(collision, a, b, res, max_moves=max_moves, reverse_gear=rev,
+                            heuristic=heuristics[direction], direction=direction)
+            share[id(search)] = 2 if level == 0 else 1
+            active.append(search)
 
     start_level(0)
     started = 1
@@ -615,7 +639,8 @@ def search_schedule(collision: Collision, start, goal, *, max_moves: int, deadli
         if now > deadline:
             return None, expansions_done + sum(s.expansions for s in active), "time"
         running = [s for s in active if not s.exhausted]
-        level_due = started < len(levels) and (not running or now - begin > total * (0.12 if started == 1 else 0.35))
+        level_due = started < len(levels) and (not running or now - begin > min(_LEVEL_STARTS[started],
+                                                                                 _LEVEL_SHARES[started] * total))
         if level_due:
             start_level(started)
             started += 1
@@ -630,7 +655,7 @@ def search_schedule(collision: Collision, start, goal, *, max_moves: int, deadli
                     return True
                 return False
 
-            found = search.run(deadline, take, batches=2)
+            found = search.run(deadline, take, batches=share[id(search)])
             if found is not None:
                 solution = result[-1]
                 solution.expansions = sum(s.expansions for s in active)

@@ -45,7 +45,7 @@ FloatArray = NDArray[np.float64]
 #: The name of the drivable area's outside among the blockers.
 BOUNDARY = "boundary"
 #: Most cells of the distance grid: its side grows with the scene beyond this.
-_MAX_CELLS = 160_000
+_MAX_CELLS = 90_000
 #: Finest side of a grid cell, m.
 _FINEST_CELL = 0.05
 #: A sample this close below the target still counts as at it (a start or goal pose given at exactly c), m.
@@ -263,11 +263,13 @@ class Collision:
         xs = x0 + g * np.arange(nx)
         ys = y0 + g * np.arange(ny)
         gx, gy = np.meshgrid(xs, ys, indexing="ij")
-        half_diagonal = g / math.sqrt(2.0)
-        inside = shapely.buffer(self.area, -half_diagonal)
+        # buffers drawn with two segments a quarter circle lie within their true curves by the factor
+        # cos 22.5°: buffered by r / cos 22.5° they cover the true buffer of r (and erode at least by r)
+        half_diagonal = g / math.sqrt(2.0) / math.cos(math.pi / 8.0)
+        inside = shapely.buffer(self.area, -half_diagonal, quad_segs=2)
         occupied = ~shapely.contains_xy(inside, gx, gy) if not inside.is_empty else np.ones(gx.shape, dtype=bool)
         if self.polygons:
-            near = shapely.union_all([shapely.buffer(p, half_diagonal) for p in self.polygons])
+            near = shapely.union_all(shapely.buffer(np.array(self.polygons, dtype=object), half_diagonal, quad_segs=2))
             shapely.prepare(near)
             occupied |= shapely.contains_xy(near, gx, gy)
         distance = ndimage.distance_transform_edt(~occupied).astype(float) * g if (~occupied).any() \

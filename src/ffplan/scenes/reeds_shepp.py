@@ -299,13 +299,20 @@ def candidates(start: tuple[float, float, float], goal: tuple[float, float, floa
     return sorted(found.values(), key=lambda p: p.length)
 
 
-def candidates_many(starts, goal: tuple[float, float, float], radius: float, *, min_piece: float = 1e-9,
-                    best: int = 8) -> list[list[ReedsSheppPath]]:
+def candidates_many(starts, goal: tuple[float, float, float], radius, *, min_piece: float = 1e-9,
+                    best: int = 8, split: int | None = None) -> list[list[ReedsSheppPath]]:
     """:func:`candidates` from each of many starts (arrays x, y, heading) to one goal, the ``best`` shortest of
-    each, shortest first: all the words solved in one vectorised pass, only the chosen made into paths."""
-    if not radius > 0.0 or not math.isfinite(radius):
+    each, shortest first: all the words solved in one vectorised pass, only the chosen made into paths.
+
+    ``radius`` may be two radii with ``split``: the first ``split`` starts use the first, the rest the second
+    (one pass for both).
+    """
+    radii = np.atleast_1d(np.asarray(radius, dtype=float))
+    if not np.all(radii > 0.0) or not np.all(np.isfinite(radii)):
         raise ValueError(f"radius must be a positive finite number, got {radius!r}")
-    x, y, phi = (np.atleast_1d(np.asarray(a, dtype=float)).ravel() for a in _relative(starts, goal, radius))
+    n = np.size(np.atleast_1d(np.asarray(starts[0])))
+    per = np.full(n, radii[0]) if radii.size == 1 else np.where(np.arange(n) < split, radii[0], radii[1])
+    x, y, phi = (np.atleast_1d(np.asarray(a, dtype=float)).ravel() for a in _relative(starts, goal, per))
     words: list[str] = []
     pieces: list[FloatArray] = []
     totals: list[FloatArray] = []
@@ -322,11 +329,11 @@ def candidates_many(starts, goal: tuple[float, float, float], radius: float, *, 
         for w in order[i]:
             if not np.isfinite(table[i, w]) or len(found) >= best:
                 break
-            made = tuple((letter, float(t) * radius) for letter, t in zip(words[w], pieces[w][i])
-                         if abs(float(t)) * radius > min_piece)
+            r = float(per[i])
+            made = tuple((letter, float(t) * r) for letter, t in zip(words[w], pieces[w][i]) if abs(float(t)) * r > min_piece)
             key = tuple((letter, round(t, 9)) for letter, t in made)
             if key not in found:
-                found[key] = ReedsSheppPath(made, float(radius))
+                found[key] = ReedsSheppPath(made, r)
         out.append(list(found.values()))
     return out
 

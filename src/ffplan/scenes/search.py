@@ -225,6 +225,8 @@ def _integrate_curve(x: float, y: float, h: float, seg: Segment, t: FloatArray):
 #: The heuristic uses the Reeds–Shepp length within this many turning radii of the target.
 _RS_NEAR = 3.0
 _TURN = 2.0 * math.pi
+#: A node whose primitives are free in fewer than this share is in a tight spot (contact arcs are added).
+_TIGHT = 0.6
 #: When each finer resolution joins the searches already running: after this many seconds, or this share of
 #: the time limit, whichever comes first (or as soon as the coarser ones run out of nodes).
 _LEVEL_STARTS = (0.0, 0.25, 0.8)
@@ -380,6 +382,7 @@ class Search:
         self.moves: list[int] = []
         self.rs: list[float] = []
         self.driven: list[float] = []
+        self.length: list[float] = []
         self.best: dict[tuple[int, int, int], float] = {}
         self.closed: set[tuple[int, int, int]] = set()
         self.open: list[tuple[float, int, int]] = []
@@ -397,9 +400,10 @@ class Search:
         return (int(math.floor(x / r.cell)), int(math.floor(y / r.cell)),
                 int(math.floor((h % _TURN) / _TURN * r.headings)) % r.headings)
 
-    def _add(self, x, y, h, g, parent, gear, k, moves, hval, rs) -> int:
+    def _add(self, x, y, h, g, parent, gear, k, moves, hval, rs, length: float = 0.0) -> int:
         i = len(self.x)
-        self.driven.append(0.0 if parent < 0 else self.driven[parent] + self.res.step)
+        self.driven.append(0.0 if parent < 0 else self.driven[parent] + length)
+        self.length.append(length)
         self.x.append(x)
         self.y.append(y)
         self.h.append(h)
@@ -417,9 +421,31 @@ class Search:
         """The segments from the search's start to node ``i``."""
         out = []
         while self.parent[i] >= 0:
-            out.append(Segment(self.gear[i], self.res.step, self.k[i]))
+            out.append(Segment(self.gear[i], self.length[i], self.k[i]))
             i = self.parent[i]
         return out[::-1]
+
+    def _contact_children(self, nodes: NDArray[np.int_]) -> list[tuple]:
+        """Arcs at full lock, each gear and side, from each node until the body would come nearer than its
+        clearance to a blocker (or a quarter turn): (parent, gear, k, length, x, y, heading) of those longer
+        than 1.5 primitives."""
+        gears = np.array([1.0, 1.0, -1.0, -1.0])
+        ks = np.array([1.0, -1.0, 1.0, -1.0]) * self.kappa
+        longest = 0.5 * math.pi * self.radius
+        t = np.arange(1, int(math.ceil(longest / self.res.check)) + 1) * self.res.check
+        bx = np.array([self.x[j] for j in nodes])[:, None, None]
+        by = np.array([self.y[j] for j in nodes])[:, None, None]
+        bh = np.array([self.h[j] for j in nodes])[:, None, None]
+        px, py, ph = advance(bx, by, bh, gears[None, :, None], ks[None, :, None], t[None, None, :])
+        room = self._clearance(np.array([self.driven[j] for j in nodes])[:, None, None] + t[None, None, :])
+        ok = self.collision.free(px, py, ph, clearance=np.broadcast_to(room, px.shape))
+        first_blocked = np.where(ok.all(axis=2), t.size, np.argmin(ok, axis=2))  # samples free before a contact
+        out = []
+        for a, b in np.argwhere(first_blocked * self.res.check > 1.5 * self.res.step):
+            m = int(first_blocked[a, b]) - 1
+            out.append((int(nodes[a]), int(gears[b]), float(ks[b]), float(t[m]),
+                        float(px[a, b, m]), float(py[a, b, m]), float(ph[a, b, m])))
+        return out
 
     # -- analytic expansion ---------------------------------------------------
     def _analytic(self, nodes: list[int]) -> tuple[int, list[Segment], str] | None:
@@ -431,8 +457,10 @@ class Search:
         # Paths of a radius a little larger than R_min leave the smoothing headroom; R_min's own are kept
         # where no move of theirs joins two arcs directly (full lock one way, then the other: a joint that no
         # continuous steering within the limit can round off nearby).
-        by_radius = [(r, reeds_shepp.candidates_many(starts, self.goal, r, best=6))
-                     for r in (self.radius * _ROOMY, self.radius)]
+        radii = (self.radius * _ROOMY, self.radius)
+        both = reeds_shepp.candidates_many(tuple(np.concatenate([v, v]) for v in starts), self.goal, radii,
+                                           best=6, split=len(nodes))
+        by_radius = [(radii[0], both[:len(nodes)]), (radii[1], both[len(nodes):])]
         for n, i in enumerate(nodes):
             gear, moves = self.gear[i], self.moves[i]
             for radius, found in by_radius:
@@ -567,36 +595,39 @@ class Search:
             px, py, ph = advance(bx[:, None, None], by[:, None, None], bh[:, None, None], G, K, T)
             room = self._clearance(np.array([self.driven[j] for j in idx])[:, None, None] + T)
             ok = self.collision.free(px, py, ph, clearance=np.broadcast_to(room, px.shape)).all(axis=2)
-            nb, npr = ok.shape
-            ex, ey, eh = px[:, :, -1], py[:, :, -1], ph[:, :, -1]
             sel = np.argwhere(ok)
-            if sel.size == 0:
-                continue
-            cx, cy, chh = ex[sel[:, 0], sel[:, 1]], ey[sel[:, 0], sel[:, 1]], eh[sel[:, 0], sel[:, 1]]
-            hv, rv = self.heuristic(cx, cy, chh)
             step = self.res.step
-            for n, (a, p) in enumerate(sel):
-                j = int(idx[a])
-                gear = int(self.prim_gear[p])
-                k = float(self.prim_k[p])
+            children = [(int(idx[a]), int(self.prim_gear[p]), float(self.prim_k[p]), step,
+                         float(px[a, p, -1]), float(py[a, p, -1]), float(ph[a, p, -1])) for a, p in sel]
+            # where most primitives are blocked (a tight spot), also drive at full lock until the body comes
+            # near a blocker: the moves people make to get out of a slot
+            tight = idx[ok.mean(axis=1) < _TIGHT]
+            if tight.size:
+                children += self._contact_children(tight)
+            if not children:
+                continue
+            cx = np.array([ch[4] for ch in children])
+            cy = np.array([ch[5] for ch in children])
+            chh = np.array([ch[6] for ch in children])
+            hv, rv = self.heuristic(cx, cy, chh)
+            for n, (j, gear, k, length, x, y, h) in enumerate(children):
                 moves = self.moves[j] + (1 if gear != self.gear[j] else 0)
                 if moves > self.max_moves:
                     continue
-                g = self.g[j] + step * (c.reverse if gear == self.reverse_gear else 1.0)
-                g += c.steer * step * abs(k) / self.kappa
+                g = self.g[j] + length * (c.reverse if gear == self.reverse_gear else 1.0)
+                g += c.steer * length * abs(k) / self.kappa
                 if self.gear[j] != 0:
                     if gear != self.gear[j]:
                         g += c.gear
                     else:
                         g += c.steer_change * abs(k - self.k[j]) / self.kappa
-                x, y, h = float(cx[n]), float(cy[n]), float(chh[n])
                 cell = self._cell(x, y, h)
                 if cell in self.closed:
                     continue
                 if self.best.get(cell, math.inf) <= g:
                     continue
                 self.best[cell] = g
-                self._add(x, y, h, g, j, gear, k, moves, float(hv[n]), float(rv[n]))
+                self._add(x, y, h, g, j, gear, k, moves, float(hv[n]), float(rv[n]), length)
         return None
 
 

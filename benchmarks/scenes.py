@@ -333,7 +333,10 @@ def _load():
 
 
 def _warm_up() -> None:
-    """Imports and first-call costs of both planners, outside the timings."""
+    """Imports and first-call costs of both planners, outside the timings (each process pays them once)."""
+    import scipy.ndimage  # noqa: F401  (the distance grid, built only in harder scenes)
+    import scipy.sparse.csgraph  # noqa: F401
+
     from ffplan.scenes import Scene, plan_scene
 
     plan_scene(Scene((0.0, 0.0, 0.0), (6.0, 1.0, 0.3), [[[2, 3], [4, 3], [4, 5]]]), "benchmark-car", clearance=0.0)

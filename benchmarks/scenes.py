@@ -262,8 +262,12 @@ def oracle_plan(scene, plan) -> dict[str, object]:
 # --------------------------------------------------------------------------- the peer
 
 
-def ompl_plan(scene, time_limit: float) -> dict[str, object]:
-    """OMPL RRTConnect in a ReedsSheppStateSpace(R_min) with the body-polygon validity check (Shapely)."""
+def ompl_plan(scene, time_limit: float, resolution: float | None = None) -> dict[str, object]:
+    """OMPL RRTConnect in a ReedsSheppStateSpace(R_min) with the body-polygon validity check (Shapely).
+
+    ``resolution``: the motions' validity checked every this many metres (None: OMPL's default, 1 % of the
+    space's extent, which can step over a corner of an obstacle).
+    """
     import shapely
     from ompl import base as ob
     from ompl import geometric as og
@@ -295,6 +299,8 @@ def ompl_plan(scene, time_limit: float) -> dict[str, object]:
         return bool(area.covers(body) and (obstacles is None or not obstacles.intersects(body)))
 
     setup.setStateValidityChecker(valid)
+    if resolution is not None:
+        setup.getSpaceInformation().setStateValidityCheckingResolution(resolution / space.getMaximumExtent())
     start, goal = space.allocState(), space.allocState()
     for state, pose in ((start, scene.local_start), (goal, scene.local_goal)):
         state.setX(pose.x)
@@ -351,7 +357,9 @@ def run(args) -> None:
     loaded = _load()
     if args.cases:
         loaded = [(n, s) for n, s in loaded if any(c in n for c in args.cases)]
-    print(f"load average before: {os.getloadavg()[0]:.2f}; time limit {args.time_limit:g} s per case per planner")
+    checked = "OMPL's default" if args.peer_resolution is None else f"every {args.peer_resolution:g} m"
+    print(f"load average before: {os.getloadavg()[0]:.2f}; time limit {args.time_limit:g} s per case per planner; "
+          f"OMPL's motions checked at {checked}")
     header = (f"{'case':28s} | {'ffplan':>6s} {'time s':>7s} {'dist m':>7s} {'gears':>5s} {'clear m':>7s} {'ok':>3s} "
               f"| {'ompl':>5s} {'time s':>7s} {'dist m':>7s} {'gears':>5s} {'ok':>3s}")
     print(header)
@@ -367,7 +375,8 @@ def run(args) -> None:
                     and plan.steering_continuous_in_motion)
             ours.update(distance=plan.driven_distance, gear_changes=plan.gear_changes, clearance=plan.worst_clearance,
                         ok=good)
-        peer = ompl_plan(scene, args.time_limit) if not args.no_peer else {"solved": False, "time": math.nan}
+        peer = (ompl_plan(scene, args.time_limit, args.peer_resolution) if not args.no_peer
+                else {"solved": False, "time": math.nan})
         rows.append((name, ours, peer))
 
         def cell(d, key, fmt):
@@ -461,6 +470,8 @@ def main(argv: list[str] | None = None) -> int:
     r.add_argument("cases", nargs="*")
     r.add_argument("--time-limit", type=float, default=10.0)
     r.add_argument("--no-peer", action="store_true")
+    r.add_argument("--peer-resolution", type=float, default=None,
+                   help="check OMPL's motions every this many metres (default: OMPL's own, 1%% of the extent)")
     s = sub.add_parser("scale")
     s.add_argument("--time-limit", type=float, default=10.0)
     s.add_argument("--repeat", type=int, default=3)

@@ -11,9 +11,9 @@ Three levels of answer, from fast to exact:
 
 * :meth:`Collision.free` decides many poses at once for the search. A
   distance grid (``scipy.ndimage.distance_transform_edt`` over cells of side
-  g whose centres lie within g/√2 of a blocker) gives, for any point p, a
-  lower bound D − g√2 and an upper bound D + g√2 of its distance to the
-  blockers (D: the grid distance of p's cell). The body is covered by k discs
+  g, occupied where the centre lies within g/√2 of a blocker) gives, for any
+  point p, a lower bound D − e and an upper bound D + e of its distance to the
+  blockers (e ≈ 1.47 g: :attr:`Collision.grid_error`) (D: the grid distance of p's cell). The body is covered by k discs
   on its axis: a pose is certainly free when every disc's centre clears its
   radius plus c by the lower bound, certainly blocked when some blocker lies,
   by the upper bound, inside a disc inscribed in the body. The few poses left
@@ -44,8 +44,10 @@ FloatArray = NDArray[np.float64]
 
 #: The name of the drivable area's outside among the blockers.
 BOUNDARY = "boundary"
-#: Most cells of the distance grid: its side grows with the scene beyond this.
+#: Cells of the distance grid (its side grows with the scene): this many, and more per obstacle, up to a most.
 _MAX_CELLS = 90_000
+_CELLS_PER_OBSTACLE = 250
+_MOST_CELLS = 500_000
 #: Finest side of a grid cell, m.
 _FINEST_CELL = 0.05
 #: A sample this close below the target still counts as at it (a start or goal pose given at exactly c), m.
@@ -255,7 +257,8 @@ class Collision:
         from scipy import ndimage
 
         width, height = bounds[2] - bounds[0], bounds[3] - bounds[1]
-        g = max(_FINEST_CELL, math.sqrt(max(width * height, 1e-9) / _MAX_CELLS))
+        cells = min(_MAX_CELLS + _CELLS_PER_OBSTACLE * len(self.polygons), _MOST_CELLS)  # finer among clutter
+        g = max(_FINEST_CELL, math.sqrt(max(width * height, 1e-9) / cells))
         pad = 2.0 * g
         x0, y0 = bounds[0] - pad, bounds[1] - pad
         nx = int(math.ceil((width + 2 * pad) / g)) + 1
@@ -263,18 +266,39 @@ class Collision:
         xs = x0 + g * np.arange(nx)
         ys = y0 + g * np.arange(ny)
         gx, gy = np.meshgrid(xs, ys, indexing="ij")
-        # buffers drawn with two segments a quarter circle lie within their true curves by the factor
-        # cos 22.5°: buffered by r / cos 22.5° they cover the true buffer of r (and erode at least by r)
-        half_diagonal = g / math.sqrt(2.0) / math.cos(math.pi / 8.0)
-        inside = shapely.buffer(self.area, -half_diagonal, quad_segs=2)
-        occupied = ~shapely.contains_xy(inside, gx, gy) if not inside.is_empty else np.ones(gx.shape, dtype=bool)
-        if self.polygons:
-            near = shapely.union_all(shapely.buffer(np.array(self.polygons, dtype=object), half_diagonal, quad_segs=2))
-            shapely.prepare(near)
-            occupied |= shapely.contains_xy(near, gx, gy)
+        occupied = self.near_blockers(x0, y0, g, (nx, ny), g / math.sqrt(2.0))
         distance = ndimage.distance_transform_edt(~occupied).astype(float) * g if (~occupied).any() \
             else np.zeros(occupied.shape)
         self._shared.update(cell=g, origin=(x0, y0), shape=(nx, ny), distance=distance)
+
+    def near_blockers(self, x0: float, y0: float, cell: float, shape: tuple[int, int], distance: float) -> NDArray[np.bool_]:
+        """Which centres (x0 + i·cell, y0 + j·cell) of a grid of ``shape`` lie within ``distance`` of a blocker
+        (or outside the drivable area): at least all of those, and only ones within distance / cos 22.5°.
+
+        Each obstacle is tested only over the cells of its bounding box grown by the distance; its buffer is
+        drawn with two segments a quarter circle, which lie within the true curves by the factor cos 22.5°,
+        so it is buffered by distance / cos 22.5° to cover the true buffer (the area eroded likewise).
+        """
+        import shapely
+
+        widened = distance / math.cos(math.pi / 8.0)
+        nx, ny = shape
+        xs = x0 + cell * np.arange(nx)
+        ys = y0 + cell * np.arange(ny)
+        inside = shapely.buffer(self.area, -widened, quad_segs=2)
+        if inside.is_empty:
+            return np.ones(shape, dtype=bool)
+        gx, gy = np.meshgrid(xs, ys, indexing="ij")
+        mask = ~shapely.contains_xy(inside, gx, gy)
+        for polygon in shapely.buffer(np.array(self.polygons, dtype=object), widened, quad_segs=2) if self.polygons else ():
+            bx0, by0, bx1, by1 = polygon.bounds
+            i0, i1 = max(0, int(math.floor((bx0 - x0) / cell))), min(nx, int(math.ceil((bx1 - x0) / cell)) + 1)
+            j0, j1 = max(0, int(math.floor((by0 - y0) / cell))), min(ny, int(math.ceil((by1 - y0) / cell)) + 1)
+            if i1 <= i0 or j1 <= j0:
+                continue
+            wx, wy = np.meshgrid(xs[i0:i1], ys[j0:j1], indexing="ij")
+            mask[i0:i1, j0:j1] |= shapely.contains_xy(polygon, wx, wy)
+        return mask
 
     def grid_distance(self, px: Any, py: Any) -> FloatArray:
         """D at points (any shape): the grid distance of the cell containing each point (0 outside the grid), m."""
@@ -289,9 +313,11 @@ class Collision:
 
     @property
     def grid_error(self) -> float:
-        """How far the grid distance D may be from a point's true distance to the blockers: g√2, m."""
+        """How far the grid distance D may be from a point's true distance to the blockers, m: a point lies
+        within g/√2 of its cell's centre, and an occupied centre within g/√2 of a blocker (at most
+        g/(√2·cos 22.5°): :meth:`near_blockers`), so the error is at most g(1 + 1/cos 22.5°)/√2 ≈ 1.47 g."""
         self.build_grid()
-        return self._shared["cell"] * math.sqrt(2.0)
+        return self._shared["cell"] * (1.0 + 1.0 / math.cos(math.pi / 8.0)) / math.sqrt(2.0)
 
     # -- poses ----------------------------------------------------------------
     def free(self, x: Any, y: Any, heading: Any, *, clearance: Any = None) -> NDArray[np.bool_]:

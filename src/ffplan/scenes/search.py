@@ -260,14 +260,12 @@ class Heuristic:
         # that a feasible midpoint passes through has its centre no nearer than that, so no feasible way is
         # cut, and a goal that no chain of open cells reaches is truly enclosed.
         inner = min(body.half_width, body.rear, body.front)
-        reach = inner + clearance - cell / math.sqrt(2.0) - 1e-9
+        # the cells surely within `reach`: near_blockers marks some up to reach / cos 22.5° too, so it is asked
+        # for reach·cos 22.5°
+        reach = (inner + clearance - cell / math.sqrt(2.0) - 1e-9) * math.cos(math.pi / 8.0)
         blocked = np.zeros(gx.shape, dtype=bool)
         if reach > 0.0:
-            import shapely
-
-            near = shapely.union_all([shapely.buffer(b, reach) for b in collision.blockers])
-            shapely.prepare(near)
-            blocked = shapely.contains_xy(near, gx, gy)
+            blocked = collision.near_blockers(x0, y0, cell, (nx, ny), reach)
         ti = int(np.clip(round((target[0] - x0) / cell), 0, nx - 1))
         tj = int(np.clip(round((target[1] - y0) / cell), 0, ny - 1))
         blocked[ti, tj] = False

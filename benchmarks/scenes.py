@@ -416,9 +416,10 @@ def scale(args) -> None:
     _warm_up()
     rng = np.random.default_rng(7)
     print(f"load average: {os.getloadavg()[0]:.2f}")
-    print("planning time against the number of random boxes (sides 0.3-1.2 m, posts to pillars) in a 100 m x 100 m "
+    print("planning time against the number of random boxes (sides 0.2-0.6 m: posts and bollards) in a 100 m x 100 m "
           "lot, start (-40, -40) to goal (40, 40):")
-    print(f"{'boxes':>6s} {'repeat':>6s} {'feasible':>8s} {'time s':>8s} {'expansions':>10s} {'driven m':>9s}")
+    print(f"{'boxes':>6s} {'repeat':>6s} {'feasible':>8s} {'time s':>8s} {'expansions':>10s} {'driven m':>9s} "
+          f"{'setup s':>8s}  (setup: the collision grid and the two heuristic grids, timed alone)")
     for count in (10, 100, 1000):
         for repeat in range(args.repeat):
             boxes = []
@@ -426,19 +427,19 @@ def scale(args) -> None:
                 cx, cy = rng.uniform(-50, 50, 2)
                 if math.hypot(cx + 40, cy + 40) < 6 or math.hypot(cx - 40, cy - 40) < 6:
                     continue
-                w, h = rng.uniform(0.3, 1.2, 2)
+                w, h = rng.uniform(0.2, 0.6, 2)
                 boxes.append(rect(cx, cy, w, h, rng.uniform(0, math.pi)))
             scene = Scene((-40.0, -40.0, 0.0), (40.0, 40.0, 0.0), boxes, box(-50, -50, 50, 50))
             plan = plan_scene(scene, "benchmark-car", clearance=0.0, time_limit=args.time_limit)
             print(f"{count:6d} {repeat + 1:6d} {str(plan.feasible):>8s} {plan.planning_time_s:8.3f} {plan.expansions:10d} "
-                  f"{plan.driven_distance or math.nan:9.2f}", flush=True)
+                  f"{plan.driven_distance or math.nan:9.2f} {_setup_time(scene):8.3f}", flush=True)
     print("planning time against the start-goal distance (100 random boxes fixed, goal moved along the diagonal):")
     boxes = []
     while len(boxes) < 100:
         cx, cy = rng.uniform(-50, 50, 2)
         if abs(cx - cy) < 8:  # keep the diagonal corridor open enough to compare distances
             continue
-        w, h = rng.uniform(0.3, 1.2, 2)
+        w, h = rng.uniform(0.2, 0.6, 2)
         boxes.append(rect(cx, cy, w, h, rng.uniform(0, math.pi)))
     print(f"{'distance m':>10s} {'feasible':>8s} {'time s':>8s} {'expansions':>10s} {'driven m':>9s}")
     for d in (10, 20, 40, 80, 120):
@@ -447,6 +448,21 @@ def scale(args) -> None:
         plan = plan_scene(scene, "benchmark-car", clearance=0.0, time_limit=args.time_limit)
         print(f"{d:10.0f} {str(plan.feasible):>8s} {plan.planning_time_s:8.3f} {plan.expansions:10d} "
               f"{plan.driven_distance or math.nan:9.2f}", flush=True)
+
+
+def _setup_time(scene) -> float:
+    """Seconds to build what a search needs before its first node: the distance grid and both heuristics."""
+    from ffplan.profiles import resolve_vehicle
+    from ffplan.scenes.collision import Collision
+    from ffplan.scenes.search import Heuristic
+
+    car = resolve_vehicle("benchmark-car")
+    begin = time.perf_counter()
+    collision = Collision(scene.polygons, scene.area, car, 0.0)
+    collision.build_grid()
+    for pose in (scene.local_start, scene.local_goal):
+        Heuristic(collision, (pose.x, pose.y, pose.heading), car.r_min, 0.0)
+    return time.perf_counter() - begin
 
 
 def street(args) -> None:

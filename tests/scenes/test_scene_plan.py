@@ -11,7 +11,7 @@ import pytest
 
 import ffplan
 from ffplan.errors import FieldError
-from ffplan.scenes import Scene, plan_scene, read_scene, street_scene
+from ffplan.scenes import Scene, plan_scene, street_scene
 
 import oracle
 
@@ -206,3 +206,12 @@ def test_a_park_planned_again_as_a_scene_keeps_its_clearance():
     plan = plan_scene(scene, time_limit=60)
     oracle.check_plan(plan, clearance=park.clearance)
     assert plan.moves <= 3
+
+
+def test_the_docstring_example_runs():
+    import doctest
+
+    import ffplan.scenes
+
+    result = doctest.testmod(ffplan.scenes, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted > 0 and result.failed == 0

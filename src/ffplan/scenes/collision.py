@@ -38,7 +38,7 @@ from numpy.typing import NDArray
 from ffplan.route import Leg
 from ffplan.vehicle import Vehicle
 
-__all__ = ["Body", "Collision", "LegClearance", "BOUNDARY"]
+__all__ = ["Body", "Collision", "LegClearance", "LegSet", "BOUNDARY"]
 
 FloatArray = NDArray[np.float64]
 
@@ -230,19 +230,11 @@ class Collision:
             shapely.prepare(geometry)
         self.disc_a, self.disc_radius, self.disc_inner = self.body.discs(discs)
         self._bounds = bounds
-        self._shared = {"exact": 0}  # shared with the views of other clearances: the grid, once built
+        self._shared = {"exact": 0}  # how many poses GEOS has decided; the grid, once built
 
     #: Poses decided by GEOS alone before the distance grid is built (it pays for itself beyond them).
     GRID_AFTER = 20_000
 
-    def with_clearance(self, clearance: float) -> "Collision":
-        """The same blockers, grid and tree with another clearance (nothing is rebuilt)."""
-        other = object.__new__(Collision)
-        other.__dict__.update(self.__dict__)
-        other.clearance = float(clearance)
-        return other
-
-    # -- the distance grid ----------------------------------------------------
     @property
     def has_grid(self) -> bool:
         return "distance" in self._shared
@@ -253,7 +245,6 @@ class Collision:
             self._grid(self._bounds)
 
     def _grid(self, bounds: FloatArray) -> None:
-        import shapely
         from scipy import ndimage
 
         width, height = bounds[2] - bounds[0], bounds[3] - bounds[1]
@@ -422,10 +413,6 @@ class Collision:
         out_d[i] = d
         out_j[i] = j
         return out_d, out_j
-
-    def leg_clearance(self, leg: Leg, *, kappa_max: float, target: float | None = None) -> LegClearance:
-        """:meth:`clearances` of one leg."""
-        return self.clearances([leg], kappa_max=[kappa_max], target=target)[0]
 
     def clearances(self, legs: list[Leg], *, kappa_max: Any, target: float | None = None, step: float = 0.02,
                    finest: float = 1e-7) -> list[LegClearance]:

@@ -522,7 +522,6 @@ def scene_from_numbers(values: Sequence[float] | np.ndarray, source: str = "", *
     scene's vehicle (default the built-in ``benchmark-car``, the format's own; None: none).
     """
     a = np.asarray(values, dtype=float).ravel()
-    names = ("x0", "y0", "theta0", "xf", "yf", "thetaf", "m")
     if a.size < 7:
         raise SceneError(source, "values", f"the format starts x0, y0, θ0, xf, yf, θf, m: needs at least 7 numbers, "
                                            f"got {a.size}")

@@ -333,7 +333,6 @@ def _pose_problem(collision: Collision, scene: Scene, which: str, pose: Pose, cl
     blocking = collision.overlapped(pose.x, pose.y, pose.heading, clearance - _AT_CLEARANCE)
     words = []
     for name in blocking or [closest]:
-        d, _ = collision.pose_distances([pose.x], [pose.y], [pose.heading], reach=clearance + 1.0)
         if name == BOUNDARY:
             words.append("leaves the boundary (the drivable area)" if value == 0.0 or _outside(collision, pose)
                          else f"comes within {value:.3f} m of the boundary (clearance {clearance:g} m)")
@@ -494,7 +493,6 @@ def _smooth_and_check(segments, start: Pose, goal: Pose, collision: Collision, v
     from ffplan.scenes.smoothing import SHRINKS, moves_of, smooth_move
 
     wheelbase, max_steer = vehicle.wheelbase, vehicle.max_steer
-    kappa = vehicle.kappa_max
     moves = moves_of(segments, (start.x, start.y, start.heading), (goal.x, goal.y, goal.heading))
     legs: list[Leg] = []
     leg_moves: list[int] = []

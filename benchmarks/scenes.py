@@ -416,7 +416,7 @@ def scale(args) -> None:
     _warm_up()
     rng = np.random.default_rng(7)
     print(f"load average: {os.getloadavg()[0]:.2f}")
-    print("planning time against the number of random boxes (sides 0.2-0.6 m: posts and bollards) in a 100 m x 100 m "
+    print("planning time against the number of random boxes (sides 0.5-2 m) in a 100 m x 100 m "
           "lot, start (-40, -40) to goal (40, 40):")
     print(f"{'boxes':>6s} {'repeat':>6s} {'feasible':>8s} {'time s':>8s} {'expansions':>10s} {'driven m':>9s} "
           f"{'setup s':>8s}  (setup: the collision grid and the two heuristic grids, timed alone)")
@@ -427,7 +427,7 @@ def scale(args) -> None:
                 cx, cy = rng.uniform(-50, 50, 2)
                 if math.hypot(cx + 40, cy + 40) < 6 or math.hypot(cx - 40, cy - 40) < 6:
                     continue
-                w, h = rng.uniform(0.2, 0.6, 2)
+                w, h = rng.uniform(0.5, 2.0, 2)
                 boxes.append(rect(cx, cy, w, h, rng.uniform(0, math.pi)))
             scene = Scene((-40.0, -40.0, 0.0), (40.0, 40.0, 0.0), boxes, box(-50, -50, 50, 50))
             plan = plan_scene(scene, "benchmark-car", clearance=0.0, time_limit=args.time_limit)
@@ -439,7 +439,7 @@ def scale(args) -> None:
         cx, cy = rng.uniform(-50, 50, 2)
         if abs(cx - cy) < 8:  # keep the diagonal corridor open enough to compare distances
             continue
-        w, h = rng.uniform(0.2, 0.6, 2)
+        w, h = rng.uniform(0.5, 2.0, 2)
         boxes.append(rect(cx, cy, w, h, rng.uniform(0, math.pi)))
     print(f"{'distance m':>10s} {'feasible':>8s} {'time s':>8s} {'expansions':>10s} {'driven m':>9s}")
     for d in (10, 20, 40, 80, 120):

@@ -251,3 +251,21 @@ def test_street_scene_of_an_infeasible_plan_is_refused():
 def test_scene_from_numbers_directly():
     scene = scene_from_numbers(numbers((0, 0, 0), (3, 0, 0), [SQUARE]), vehicle=None)
     assert scene.vehicle is None and len(scene.obstacles) == 1
+
+
+def test_street_scenes_of_a_moveoff_and_a_turn():
+    moveoff = ffplan.moveoff("car", space_ahead=0.6, space_behind=0.5)
+    scene = street_scene(moveoff)
+    assert [o.name for o in scene.obstacles] == ["car_ahead", "car_behind"]
+    assert scene.local_start.x == 0.0 and scene.clearance == moveoff.clearance
+    turn = ffplan.turn("car", road_width=9.0)
+    scene = street_scene(turn)
+    names = [o.name for o in scene.obstacles]
+    assert names == ["near_kerb", "far_kerb"]
+    # the road is closed at the kerbs' outer edges, and both kerbs run across it
+    x0, y0, x1, y1 = scene.area.bounds
+    oy = scene.origin[1]
+    assert y0 + oy == pytest.approx(-0.3) and y1 + oy == pytest.approx(9.3)
+    for o in scene.obstacles:
+        xs = [v[0] for v in o.vertices]
+        assert min(xs) == pytest.approx(x0 + scene.origin[0]) and max(xs) == pytest.approx(x1 + scene.origin[0])

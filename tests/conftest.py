@@ -146,8 +146,3 @@ def dense_steering_bounds(curve, length: float, offset: float, wheelbase: float)
     phi = np.arctan(wheelbase * t.d2y(x) / (1.0 + t.dy(x) ** 2) ** 1.5)
     s = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(x), np.diff(t.y(x))))])
     return np.abs(phi).max(), np.abs(np.diff(phi) / np.diff(s)).max()
-
-
-def pytest_configure(config):
-    """The ``slow`` marker: long property and stress tests (``pytest -m "not slow"`` leaves them out)."""
-    config.addinivalue_line("markers", "slow: a long property or stress test")

@@ -23,6 +23,8 @@ from ffplan.records import record
 def _record_classes() -> list[type]:
     found = {}
     for info in pkgutil.walk_packages(ffplan.__path__, "ffplan."):
+        if info.name.startswith("ffplan.scenes"):
+            continue  # the scenes' value objects are the standard library's frozen dataclasses, as @record goes
         module = importlib.import_module(info.name)
         for value in vars(module).values():
             if isinstance(value, type) and dataclasses.is_dataclass(value) and value.__module__ == module.__name__:

@@ -16,6 +16,7 @@ from ffplan.vehicle import Vehicle
 
 import oracle
 
+pytestmark = [pytest.mark.hostile, pytest.mark.oracle]
 finite = st.floats(-30.0, 30.0, allow_nan=False)
 angle = st.floats(-7.0, 7.0, allow_nan=False)
 

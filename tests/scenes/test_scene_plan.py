@@ -15,6 +15,7 @@ from ffplan.scenes import Scene, plan_scene, street_scene
 
 import oracle
 
+pytestmark = pytest.mark.oracle
 CAR = ffplan.vehicle("benchmark-car")
 
 

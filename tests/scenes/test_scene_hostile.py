@@ -53,27 +53,30 @@ def _plan_and_check(scene, vehicle, clearance, time_limit):
     return plan
 
 
-@settings(max_examples=12, suppress_health_check=list(HealthCheck))
-@given(st.lists(polygon(), max_size=6), finite, finite, angle, finite, finite, angle, vehicles,
-       st.sampled_from([0.0, 0.05, 0.2]))
-def test_random_scenes_answer_and_feasible_plans_pass_the_oracle(polys, x0, y0, h0, x1, y1, h1, vehicle, c):
+def _scene_or_refusal(polys, start, goal, vehicle, c, time_limit):
+    """Plan a generated scene, which is either planned (and checked) or refused by name."""
     try:
-        scene = Scene((x0, y0, h0), (x1, y1, h1), polys)
+        scene = Scene(start, goal, polys)
     except SceneError:  # a star whose edges cross: refused by name, which is the other allowed answer
         return
-    _plan_and_check(scene, vehicle, c, time_limit=1.5)
+    _plan_and_check(scene, vehicle, c, time_limit=time_limit)
+
+
+scenes = st.tuples(st.tuples(finite, finite, angle), st.tuples(finite, finite, angle), vehicles,
+                   st.sampled_from([0.0, 0.05, 0.2]))
+
+
+@settings(max_examples=12, suppress_health_check=list(HealthCheck))
+@given(st.lists(polygon(), max_size=6), scenes)
+def test_random_scenes_answer_and_feasible_plans_pass_the_oracle(polys, rest):
+    _scene_or_refusal(polys, *rest, time_limit=1.5)
 
 
 @pytest.mark.slow
 @settings(max_examples=40, suppress_health_check=list(HealthCheck))
-@given(st.lists(polygon(), max_size=12), finite, finite, angle, finite, finite, angle, vehicles,
-       st.sampled_from([0.0, 0.05, 0.2]))
-def test_many_random_scenes(polys, x0, y0, h0, x1, y1, h1, vehicle, c):
-    try:
-        scene = Scene((x0, y0, h0), (x1, y1, h1), polys)
-    except SceneError:
-        return
-    _plan_and_check(scene, vehicle, c, time_limit=4.0)
+@given(st.lists(polygon(), max_size=12), scenes)
+def test_many_random_scenes(polys, rest):
+    _scene_or_refusal(polys, *rest, time_limit=4.0)
 
 
 junk = st.one_of(st.none(), st.booleans(), st.integers(-10**30, 10**30), st.floats(), st.text(max_size=8),

@@ -358,6 +358,19 @@ def _distance_to(collision: Collision, pose: Pose, index: int) -> float:
     return float(body.distance(collision.polygons[int(index)]))
 
 
+def _room_to_move(collision: Collision, pose: Pose) -> int:
+    """How many of the drives of a car length from ``pose`` (both gears; full lock either way, half lock,
+    straight) keep the body clear: few in a slot, all in open space."""
+    from ffplan.scenes.search import advance
+
+    levels = np.array([-1.0, -0.5, 0.0, 0.5, 1.0]) * collision.vehicle.kappa_max
+    gear = np.repeat([1.0, -1.0], levels.size)[:, None]
+    k = np.tile(levels, 2)[:, None]
+    t = np.linspace(0.1, 1.0, 10)[None, :] * collision.vehicle.length
+    x, y, h = advance(pose.x, pose.y, pose.heading, gear, k, t)
+    return int(np.count_nonzero(collision.free(x, y, h).all(axis=1)))
+
+
 def _peak_steer(leg: Leg, wheelbase: float) -> float:
     """The largest |φ| along a leg, rad: exact for an arc or a straight; else the largest |κ| of 257 samples,
     resampled twice 33 times between the neighbours of the largest (to 1e-6 of the leg's length)."""
@@ -473,7 +486,7 @@ def plan_scene(scene: Scene | Any, vehicle: Vehicle | str | None = None, clearan
         collision, (start.x, start.y, start.heading),
         (goal.x, goal.y, goal.heading), max_moves=max_moves, deadline=deadline, accept=accept,
         vehicle_length=vehicle.length, clearance=clearance, heuristics={"forward": to_goal, "backward": to_start},
-        tighter="backward" if room["goal"] <= room["start"] else "forward")
+        tighter="backward" if _room_to_move(collision, goal) <= _room_to_move(collision, start) else "forward")
     if solution is None:
         if why == "time":
             reason = f"no plan found within {time_limit:g} s"

@@ -57,7 +57,7 @@ def test_builtin_profiles_ship_inside_the_installed_package():
     if (package.parent.name == "src") and (package.parents[1] / "pyproject.toml").exists():
         pytest.skip("running from a source checkout (editable install)")
     assert builtin_dir() == package / "vehicles"
-    assert sorted(p.name for p in builtin_dir().glob("*.yaml")) == ["car.yaml", "robot.yaml", "truck.yaml"]
+    assert sorted(p.name for p in builtin_dir().glob("*.yaml")) == ["benchmark-car.yaml", "car.yaml", "robot.yaml", "truck.yaml"]
 
 
 def test_r_min_of_the_car_is_2_86_not_the_printed_2_38():
